@@ -1,0 +1,200 @@
+"""Immutable model of a symbolic (PDDL-like, probabilistic) domain and its user models.
+
+The loader (``tamp.symbolic.loader``) builds these from YAML after validation;
+the grounder and planner only read them. Terms in lifted conditions and effects
+are parameter names or object names; ``Action.params`` says which are which.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Mapping, Union
+
+# ----------------------------------------------------------------------------- atoms and conditions
+
+
+@dataclass(frozen=True, order=True)
+class Atom:
+    """A predicate applied to terms (parameters when lifted, objects when ground)."""
+
+    predicate: str
+    terms: tuple[str, ...] = ()
+
+    def __str__(self) -> str:
+        return f"{self.predicate}({', '.join(self.terms)})"
+
+
+@dataclass(frozen=True)
+class Lit:
+    atom: Atom
+    positive: bool = True
+
+
+@dataclass(frozen=True)
+class Eq:
+    left: str
+    right: str
+    positive: bool = True
+
+
+@dataclass(frozen=True)
+class And:
+    parts: tuple["Condition", ...]
+
+
+@dataclass(frozen=True)
+class Or:
+    parts: tuple["Condition", ...]
+
+
+@dataclass(frozen=True)
+class Not:
+    part: "Condition"
+
+
+Condition = Union[Lit, Eq, And, Or, Not]
+TRUE = And(())
+
+# ----------------------------------------------------------------------------- probabilities
+
+# How an outcome's probability depends on the step and the person:
+#   "const"     value                        p: 0.8
+#   "speed"     by the chosen speed level    p: {slow: 0.95, medium: 0.9, quick: 0.7}
+#   "relative"  chosen speed vs the user's   p: {slower: 0.1, match: 0.02, quicker: 0.4}
+#   "verbosity" by the chosen verbosity      p: {informative: 0.05, quiet: 0.15}
+#   "rest"      1 - the others               p: rest
+RELATIVE_KEYS = ("slower", "match", "quicker")
+
+
+@dataclass(frozen=True)
+class Prob:
+    mode: str  # const | speed | relative | verbosity | rest
+    value: float = 0.0
+    table: tuple[tuple[str, float], ...] = ()
+
+    def resolve(self, speed: str | None, verbosity: str | None, user: "UserModel", speed_levels: tuple[str, ...]) -> float:
+        """The probability for this step and person (``rest`` is resolved by the caller)."""
+        if self.mode == "const":
+            return self.value
+        table = dict(self.table)
+        if self.mode == "speed":
+            return table[speed] if speed is not None else table.get(user.speed, next(iter(table.values())))
+        if self.mode == "verbosity":
+            return table[verbosity] if verbosity is not None else table.get(user.verbosity, next(iter(table.values())))
+        if self.mode == "relative":
+            if speed is None:
+                return table["match"]
+            diff = speed_levels.index(speed) - speed_levels.index(user.speed)
+            return table["slower" if diff < 0 else "quicker" if diff > 0 else "match"]
+        raise ValueError(f"'{self.mode}' probabilities are resolved by the caller")
+
+
+# ----------------------------------------------------------------------------- actions
+
+
+@dataclass(frozen=True)
+class Outcome:
+    name: str
+    prob: Prob
+    add: tuple[Atom, ...] = ()
+    delete: tuple[Atom, ...] = ()
+    why: str = ""
+
+
+@dataclass(frozen=True)
+class PrimitiveBinding:
+    """Which learned primitive carries out a motion action, and which frames it tracks."""
+
+    name: str
+    frames: tuple[tuple[str, str], ...] = ()  # frame role -> action parameter or object name
+
+
+@dataclass(frozen=True)
+class Action:
+    name: str
+    params: tuple[tuple[str, str], ...]  # (parameter name, type)
+    pre: Condition
+    outcomes: tuple[Outcome, ...]
+    reward: float = -1.0
+    primitive: PrimitiveBinding | None = None
+    speech: str | None = None  # template such as "Could you put your {f} back, please?"
+    inform: str | None = None  # what an informative robot says before this motion
+
+    @property
+    def is_motion(self) -> bool:
+        return self.primitive is not None
+
+
+# ----------------------------------------------------------------------------- preferences and users
+
+
+@dataclass(frozen=True)
+class SpeedPreference:
+    levels: tuple[str, ...] = ("slow", "medium", "quick")
+    penalty: float = 3.0
+    duration_factors: tuple[tuple[str, float], ...] = (("slow", 1.5), ("medium", 1.0), ("quick", 0.6))
+
+
+@dataclass(frozen=True)
+class VerbosityPreference:
+    levels: tuple[str, ...] = ("informative", "quiet")
+    penalty: float = 2.0
+    informs: str = "informative"  # the level at which the robot speaks before a motion
+
+
+@dataclass(frozen=True)
+class UserModel:
+    """A person's preferences, and optionally how they really respond (used only to simulate them)."""
+
+    name: str
+    speed: str
+    verbosity: str
+    # action -> outcome name -> probability: the simulated person's own responses
+    responses: tuple[tuple[str, tuple[tuple[str, Prob], ...]], ...] = ()
+    adapt: bool = True
+    source: Path | None = None
+    description: str = ""
+
+    def response(self, action: str, outcome: str) -> Prob | None:
+        for act, table in self.responses:
+            if act == action:
+                return dict(table).get(outcome)
+        return None
+
+
+# ----------------------------------------------------------------------------- the domain
+
+
+@dataclass(frozen=True)
+class SymbolicDomain:
+    name: str
+    source: Path
+    types: tuple[str, ...]
+    objects: tuple[tuple[str, str], ...]  # (object, type)
+    predicates: tuple[tuple[str, tuple[str, ...]], ...]  # (name, argument types)
+    actions: tuple[Action, ...]
+    init: frozenset[Atom]
+    goal: Condition
+    speed: SpeedPreference = field(default_factory=SpeedPreference)
+    verbosity: VerbosityPreference = field(default_factory=VerbosityPreference)
+    sensing: tuple[tuple[str, str], ...] = ()  # atom pattern -> geometric test (sim world)
+    scene: Path | None = None
+    primitives: tuple[tuple[str, Mapping], ...] = ()  # primitive name -> learning spec (demos, model, states)
+    dead_end_penalty: float = 1000.0
+    max_steps: int = 60
+    max_replans: int = 20
+    description: str = ""
+
+    def action(self, name: str) -> Action:
+        for act in self.actions:
+            if act.name == name:
+                return act
+        raise KeyError(name)
+
+    def objects_of(self, type_name: str) -> tuple[str, ...]:
+        return tuple(o for o, t in self.objects if t == type_name)
+
+    @property
+    def predicate_arity(self) -> dict[str, int]:
+        return {name: len(args) for name, args in self.predicates}
