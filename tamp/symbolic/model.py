@@ -100,6 +100,7 @@ class Outcome:
     add: tuple[Atom, ...] = ()
     delete: tuple[Atom, ...] = ()
     why: str = ""
+    person: str | None = None  # named reaction the simulated person performs (sim world), e.g. retract_foot
 
 
 @dataclass(frozen=True)
