@@ -19,6 +19,7 @@ class RunStatus(enum.Enum):
 
     GOAL_REACHED = "goal reached"
     DEAD_END = "dead end"
+    NO_PROGRESS = "no progress"
     STEP_BUDGET = "step budget exhausted"
     REPLAN_BUDGET = "replan budget exhausted"
     EXECUTION_FAILED = "execution failed"
@@ -59,6 +60,7 @@ class Expected:
     probability: float
     why: str
     state: Any
+    outcome: str = ""  # the outcome's name in the domain, when it has one
 
 
 @dataclass(frozen=True)
@@ -130,7 +132,8 @@ class World(Protocol):
 class UserAdapter(Protocol):
     """Watches the person's reactions and proposes a corrected user model."""
 
-    def update(self, state: Any, step: Step, expected: Sequence[Expected], observed: Any) -> tuple[Any, str] | None:
+    def update(self, state: Any, step: Step, expected: Sequence[Expected], observed: Any,
+               result: StepResult) -> tuple[Any, str] | None:
         """A (new user model, reason) when the reactions contradict the current model."""
 
 

@@ -1,0 +1,219 @@
+"""The executive: observe, decide, act, compare with the model, replan.
+
+Kind-agnostic: it only speaks the contracts in :mod:`tamp.contracts`, so the
+symbolic, request-MDP and goal-selection kinds all run under this one loop.
+"""
+
+from __future__ import annotations
+
+import logging
+import time
+from dataclasses import dataclass, field
+from typing import Any, Callable
+
+from .contracts import (
+    Budget,
+    Domain,
+    Expected,
+    Policy,
+    RunStatus,
+    Step,
+    StepResult,
+    StepStatus,
+    World,
+)
+
+log = logging.getLogger(__name__)
+
+
+@dataclass(frozen=True)
+class TraceLine:
+    """One step of an episode, as written to the JSON-lines trace."""
+
+    index: int
+    state: Any
+    step: Step
+    expected: tuple[dict, ...]
+    observed: Any
+    outcome: str | None  # the modelled outcome that matched, or None when surprised
+    result: StepResult
+    replanned: bool
+    replan_reason: str
+    plan_ms: float
+    user_update: str = ""
+
+    def to_json(self) -> dict[str, Any]:
+        return {
+            "step": self.index,
+            "state": self.state,
+            **self.step.to_json(),
+            "expected": list(self.expected),
+            "observed": self.observed,
+            "outcome": self.outcome,
+            "status": self.result.status.value,
+            "duration": round(self.result.duration, 4),
+            "events": list(self.result.events),
+            "motion": dict(self.result.motion),
+            "reason": self.result.reason,
+            "snapshot": self.result.snapshot,
+            "replanned": self.replanned,
+            "replan_reason": self.replan_reason,
+            "plan_ms": round(self.plan_ms, 3),
+            "user_update": self.user_update,
+        }
+
+
+@dataclass
+class Episode:
+    """The outcome of one run: final status, reason, every step and the planning effort."""
+
+    status: RunStatus
+    reason: str
+    lines: list[TraceLine] = field(default_factory=list)
+    replans: int = 0
+    plan_ms: list[float] = field(default_factory=list)
+    initial_state: Any = None
+    final_state: Any = None
+    user: Any = None
+
+    @property
+    def steps(self) -> int:
+        return len(self.lines)
+
+    @property
+    def succeeded(self) -> bool:
+        return self.status is RunStatus.GOAL_REACHED
+
+    def summary_json(self) -> dict[str, Any]:
+        return {
+            "summary": True,
+            "status": self.status.value,
+            "reason": self.reason,
+            "steps": self.steps,
+            "replans": self.replans,
+            "plan_ms_total": round(sum(self.plan_ms), 3),
+            "final_state": self.final_state,
+        }
+
+
+def _expected_json(domain: Domain, expected: list[Expected]) -> tuple[dict, ...]:
+    return tuple({"p": round(e.probability, 6), "why": e.why, "state": domain.describe_state(e.state)} for e in expected)
+
+
+def _match(domain: Domain, expected: list[Expected], observed: Any) -> Expected | None:
+    for e in expected:
+        if domain.same_state(e.state, observed):
+            return e
+    return None
+
+
+def run_episode(
+    domain: Domain,
+    user: Any,
+    world: World,
+    *,
+    max_steps: int,
+    max_replans: int,
+    adapt: bool = True,
+    budget: Budget | None = None,
+    on_step: Callable[[TraceLine], None] | None = None,
+) -> Episode:
+    """Run one episode until the goal, a dead end, or a budget runs out."""
+    adapter = domain.adapter(user) if adapt else None
+
+    def plan(state: Any) -> tuple[Policy, float]:
+        start = time.perf_counter()
+        policy = domain.planner(user).solve(state, budget)
+        return policy, (time.perf_counter() - start) * 1000.0
+
+    state = world.observe().state
+    episode = Episode(RunStatus.DEAD_END, "", initial_state=domain.describe_state(state), user=user)
+    policy, ms = plan(state)
+    episode.plan_ms.append(ms)
+    pending_replan_ms = ms
+
+    while True:
+        if domain.is_goal(state):
+            episode.status, episode.reason = RunStatus.GOAL_REACHED, "the goal holds"
+            break
+        if episode.steps >= max_steps:
+            episode.status, episode.reason = RunStatus.STEP_BUDGET, f"stopped after {max_steps} steps without reaching the goal"
+            break
+        step = policy.decide(state)
+        if step is None:
+            episode.status = RunStatus.DEAD_END
+            episode.reason = _dead_end_reason(domain, policy, state)
+            break
+        expected = list(policy.expected(state, step))
+        result = world.execute(step)
+        observed = world.observe().state
+        matched = _match(domain, expected, observed) if expected else None
+
+        replan_reason = ""
+        if result.status is not StepStatus.DONE:
+            replan_reason = f"step {result.status.value}: {result.reason}"
+        elif expected and matched is None:
+            replan_reason = "unexpected outcome"
+        elif not policy.covers(observed) and not domain.is_goal(observed):
+            replan_reason = "state not covered by the policy"
+
+        user_update = ""
+        if adapter is not None:
+            change = adapter.update(state, step, expected, observed)
+            if change is not None:
+                user, user_update = change
+                replan_reason = replan_reason or "user model changed"
+
+        replanned = False
+        this_ms = pending_replan_ms
+        pending_replan_ms = 0.0
+        if replan_reason and not domain.is_goal(observed):
+            if episode.replans >= max_replans:
+                episode.lines.append(_line(domain, episode, state, step, expected, observed, matched, result,
+                                           False, replan_reason, this_ms, user_update, on_step))
+                episode.status = RunStatus.REPLAN_BUDGET
+                episode.reason = f"needed replan {episode.replans + 1} ({replan_reason}) but the budget is {max_replans}"
+                state = observed
+                break
+            policy, ms = plan(observed)
+            episode.plan_ms.append(ms)
+            episode.replans += 1
+            replanned = True
+            this_ms += ms
+            log.info("replanned after %s (%s)", step.label(), replan_reason)
+        episode.lines.append(_line(domain, episode, state, step, expected, observed, matched, result,
+                                   replanned, replan_reason, this_ms, user_update, on_step))
+        state = observed
+    episode.final_state = domain.describe_state(state)
+    episode.user = user
+    return episode
+
+
+def _line(domain, episode, state, step, expected, observed, matched, result, replanned, reason, ms, user_update, on_step):
+    line = TraceLine(
+        index=episode.steps + 1,
+        state=domain.describe_state(state),
+        step=step,
+        expected=_expected_json(domain, expected),
+        observed=domain.describe_state(observed),
+        outcome=matched.why if matched else None,
+        result=result,
+        replanned=replanned,
+        replan_reason=reason,
+        plan_ms=ms,
+        user_update=user_update,
+    )
+    if on_step is not None:
+        on_step(line)
+    return line
+
+
+def _dead_end_reason(domain: Domain, policy: Policy, state: Any) -> str:
+    why = getattr(domain, "why_stopped", None)
+    if why is not None:
+        text = why(state)
+        if text:
+            return text
+    if policy.stats.goal_probability <= 0.0:
+        return "no sequence of actions can reach the goal from this state"
+    return "the policy has no step for this state"
