@@ -114,11 +114,16 @@ def run_episode(
     *,
     max_steps: int,
     max_replans: int,
+    max_repeats: int = 6,
     adapt: bool = True,
     budget: Budget | None = None,
     on_step: Callable[[TraceLine], None] | None = None,
 ) -> Episode:
-    """Run one episode until the goal, a dead end, or a budget runs out."""
+    """Run one episode until the goal, a dead end, or a budget runs out.
+
+    ``max_repeats`` stops an episode in which the same step from the same state
+    has had no effect that many times in a row (a person who never complies).
+    """
     adapter = domain.adapter(user) if adapt else None
 
     def plan(state: Any) -> tuple[Policy, float]:
@@ -131,6 +136,7 @@ def run_episode(
     policy, ms = plan(state)
     episode.plan_ms.append(ms)
     pending_replan_ms = ms
+    repeats = 0
 
     while True:
         if domain.is_goal(state):
@@ -159,7 +165,7 @@ def run_episode(
 
         user_update = ""
         if adapter is not None:
-            change = adapter.update(state, step, expected, observed)
+            change = adapter.update(state, step, expected, observed, result)
             if change is not None:
                 user, user_update = change
                 replan_reason = replan_reason or "user model changed"
@@ -183,7 +189,14 @@ def run_episode(
             log.info("replanned after %s (%s)", step.label(), replan_reason)
         episode.lines.append(_line(domain, episode, state, step, expected, observed, matched, result,
                                    replanned, replan_reason, this_ms, user_update, on_step))
+        repeats = repeats + 1 if domain.same_state(state, observed) else 0
         state = observed
+        if repeats >= max_repeats:
+            episode.status = RunStatus.NO_PROGRESS
+            outcome = f" (last outcome: {matched.outcome or matched.why})" if matched else ""
+            episode.reason = (f"{step.label()} was tried {repeats} times in a row without changing the state{outcome}; "
+                              "the person does not respond")
+            break
     episode.final_state = domain.describe_state(state)
     episode.user = user
     return episode

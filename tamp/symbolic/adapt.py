@@ -1,0 +1,95 @@
+"""User-model adaptation: revise the speed and verbosity preferences from the person's reactions.
+
+The paper (seed 002, section III) leaves this out of scope. Rule used here:
+an outcome whose ``person:`` reaction is a *scare* (retract_foot, shift_foot)
+after a motion at speed s counts as evidence that s is too quick; a *tiredness*
+reaction (lower_foot) after a motion at speed s counts as evidence that s is too
+slow; an adverse reaction after an uninformed motion counts against the quiet
+verbosity. ``threshold`` pieces of evidence in a row (no contrary evidence in
+between) move the model one level; a person who *says* a preference (a scripted
+``user:`` event) is believed at once.
+"""
+
+from __future__ import annotations
+
+from collections import Counter
+from dataclasses import replace
+from typing import Sequence
+
+from ..contracts import Expected, Step, StepResult
+from .events import PERSON_SAYS
+from .model import SymbolicDomain, UserModel
+
+SCARED = frozenset({"retract_foot", "shift_foot", "pull_shoe_off"})
+TIRED = frozenset({"lower_foot"})
+
+
+class PreferenceAdapter:
+    def __init__(self, domain: SymbolicDomain, user: UserModel, threshold: int = 2):
+        self.domain = domain
+        self.user = user
+        self.threshold = threshold
+        self.evidence: Counter[str] = Counter()
+
+    def update(self, state, step: Step, expected: Sequence[Expected], observed, result: StepResult):
+        said = self._stated(result)
+        if said:
+            self.user = replace(self.user, **said)
+            self.evidence.clear()
+            return self.user, "the person asked for " + ", ".join(f"{k} {v}" for k, v in said.items())
+        reaction = self._reaction(step, expected, observed)
+        if step.speed is None:
+            return None
+        if reaction in SCARED:
+            self.evidence["slower"] += 1
+            self.evidence["quicker"] = 0
+        elif reaction in TIRED:
+            self.evidence["quicker"] += 1
+            self.evidence["slower"] = 0
+        else:
+            self.evidence["slower"] = self.evidence["quicker"] = 0
+        if reaction in SCARED | TIRED and step.verbosity != self.domain.verbosity.informs:
+            self.evidence["inform"] += 1
+        return self._revise(step)
+
+    def _revise(self, step: Step):
+        levels = self.domain.speed.levels
+        used = levels.index(step.speed)
+        changes: dict[str, str] = {}
+        reasons = []
+        if self.evidence["slower"] >= self.threshold and used > 0:
+            changes["speed"] = levels[used - 1]
+            reasons.append(f"{self.evidence['slower']} scared reactions at {step.speed} speed")
+        elif self.evidence["quicker"] >= self.threshold and used < len(levels) - 1:
+            changes["speed"] = levels[used + 1]
+            reasons.append(f"{self.evidence['quicker']} tired reactions at {step.speed} speed")
+        if self.evidence["inform"] >= self.threshold and self.user.verbosity != self.domain.verbosity.informs:
+            changes["verbosity"] = self.domain.verbosity.informs
+            reasons.append(f"{self.evidence['inform']} adverse reactions to uninformed motions")
+        changes = {k: v for k, v in changes.items() if getattr(self.user, k) != v}
+        if not changes:
+            return None
+        for key in ("slower", "quicker", "inform"):
+            self.evidence[key] = 0
+        old = {k: getattr(self.user, k) for k in changes}
+        self.user = replace(self.user, **changes)
+        moves = ", ".join(f"{k} {old[k]} -> {v}" for k, v in changes.items())
+        return self.user, f"user model adapted ({moves}) after {' and '.join(reasons)}"
+
+    def _reaction(self, step: Step, expected: Sequence[Expected], observed) -> str | None:
+        """The person's reaction named by the modelled outcome that happened, if any."""
+        action = self.domain.action(step.action)
+        names = [e.outcome for e in expected if e.state == observed and e.outcome]
+        for outcome in action.outcomes:
+            if outcome.name in names and outcome.person:
+                return outcome.person
+        return None
+
+    @staticmethod
+    def _stated(result: StepResult) -> dict[str, str]:
+        said = {}
+        for note in result.events:
+            if note.startswith(PERSON_SAYS):
+                key, _, value = note[len(PERSON_SAYS):].partition("=")
+                said[key] = value
+        return said

@@ -1,0 +1,121 @@
+"""Scripted scenario events for symbolic domains.
+
+```yaml
+events:
+  - after: release_shoe        # an action name (fires after its first execution)
+    nth: 1                     # optional: after the n-th execution (default 1)
+    set: [not fitted(shoe, right_foot)]
+  - at_step: 3                 # or after step number N
+    user: {speed: slow}        # the person tells the robot a new preference
+```
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from ..errors import Collector
+from ..kinds import did_you_mean
+from ..yamlsource import YList, YMap
+from .model import Atom, SymbolicDomain
+
+_KEYS = ("after", "nth", "at_step", "set", "user")
+PERSON_SAYS = "person says: "
+
+
+@dataclass(frozen=True)
+class Event:
+    after: str | None
+    nth: int
+    at_step: int | None
+    add: frozenset[Atom]
+    delete: frozenset[Atom]
+    user: tuple[tuple[str, str], ...] = ()
+
+    def fires(self, action: str, executions: int, step_index: int) -> bool:
+        if self.at_step is not None:
+            return step_index == self.at_step
+        return action == self.after and executions == self.nth
+
+    def describe(self) -> list[str]:
+        """Trace notes: the scripted change, and what the person says (read by the adapter)."""
+        notes = []
+        changes = [f"+{a}" for a in sorted(self.add)] + [f"-{a}" for a in sorted(self.delete)]
+        if changes:
+            notes.append("event: " + ", ".join(changes))
+        notes += [f"{PERSON_SAYS}{key}={value}" for key, value in self.user]
+        return notes
+
+
+def load_events(domain: SymbolicDomain, node: Any, source: Path) -> tuple[Event, ...]:
+    """Validate and build the events of a scenario against ``domain``."""
+    from .loader import parse_atom  # the loader owns atom syntax and its error messages
+
+    problems = Collector(source)
+    if node is None:
+        return ()
+    if not isinstance(node, YList):
+        problems.error(getattr(node, "pos", None), "events: must be a list of events", "write one '- after: ...' item per event")
+        problems.raise_if_errors()
+    actions = [a.name for a in domain.actions]
+    events = []
+    for index, item in enumerate(node):
+        pos = node.where(index)
+        if not isinstance(item, YMap):
+            problems.error(pos, "each event must be a mapping", "write e.g. '- {after: release_shoe, set: [not fitted(shoe, right_foot)]}'")
+            continue
+        for key in item:
+            if key not in _KEYS:
+                problems.error(item.where_key(key), f"unknown event key '{key}'{did_you_mean(key, _KEYS)}",
+                               f"use {', '.join(_KEYS)}")
+        after, at_step = item.get("after"), item.get("at_step")
+        if (after is None) == (at_step is None):
+            problems.error(pos, "an event needs exactly one of 'after: <action>' or 'at_step: <n>'",
+                           "add 'after: <action name>' (or 'at_step: 3')")
+        if after is not None and str(after) not in actions:
+            problems.error(item.where("after"), f"unknown action '{after}'{did_you_mean(after, actions)}",
+                           f"use one of {', '.join(actions)}")
+        nth = item.get("nth", 1)
+        if not isinstance(nth, int) or isinstance(nth, bool) or nth < 1:
+            problems.error(item.where("nth"), "nth: must be a whole number >= 1", "write e.g. 'nth: 2'")
+            nth = 1
+        if at_step is not None and (not isinstance(at_step, int) or isinstance(at_step, bool) or at_step < 1):
+            problems.error(item.where("at_step"), "at_step: must be a whole number >= 1", "write e.g. 'at_step: 3'")
+            at_step = None
+        add, delete = set(), set()
+        sets = item.get("set", [])
+        if not isinstance(sets, YList):
+            problems.error(item.where("set"), "set: must be a list of atoms", "write e.g. 'set: [not fitted(shoe, right_foot)]' as a block list")
+            sets = []
+        for i, text in enumerate(sets):
+            raw = str(text).strip()
+            negative = raw.startswith("not ")
+            try:
+                atom = parse_atom(raw[4:].strip() if negative else raw, domain=domain, source=source,
+                                  pos=sets.where(i), container=sets)
+            except Exception as exc:  # the loader raises InputError with a precise message
+                for p in getattr(exc, "problems", []):
+                    problems.problems.append(p)
+                if not getattr(exc, "problems", None):
+                    problems.error(sets.where(i), str(exc), "write an atom such as fitted(shoe, right_foot)")
+                continue
+            (delete if negative else add).add(atom)
+        user = item.get("user", {})
+        pairs = []
+        if not isinstance(user, YMap):
+            problems.error(item.where("user"), "user: must be a mapping such as {speed: slow}", "write 'user: {speed: slow}'")
+        else:
+            for key, value in user.items():
+                levels = {"speed": domain.speed.levels, "verbosity": domain.verbosity.levels}.get(key)
+                if levels is None:
+                    problems.error(user.where_key(key), f"unknown user preference '{key}'", "use speed or verbosity")
+                elif value not in levels:
+                    problems.error(user.where(key), f"unknown {key} level '{value}'{did_you_mean(value, levels)}",
+                                   f"use one of {', '.join(levels)}")
+                else:
+                    pairs.append((str(key), str(value)))
+        events.append(Event(None if after is None else str(after), nth, at_step, frozenset(add), frozenset(delete), tuple(pairs)))
+    problems.raise_if_errors()
+    return tuple(events)

@@ -1,0 +1,99 @@
+"""The ``symbolic`` domain kind: PDDL-like probabilistic domains solved by the preference-aware planner."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+from ..contracts import WorldConfig
+from ..errors import InputError
+from .model import Atom, SymbolicDomain, UserModel
+
+
+class SymbolicKind:
+    name = "symbolic"
+
+    def load(self, node, source: Path) -> "Symbolic":
+        from .loader import load_symbolic
+
+        model, warnings = load_symbolic(node, source)
+        return Symbolic(model, tuple(warnings))
+
+
+class Symbolic:
+    """A loaded symbolic domain behind the kind-agnostic :class:`tamp.contracts.Domain` protocol."""
+
+    kind = "symbolic"
+
+    def __init__(self, model: SymbolicDomain, warnings: tuple = ()):
+        self.model = model
+        self.name = model.name
+        self.source = model.source
+        self.warnings = warnings
+        self.max_steps = model.max_steps
+        self.max_replans = model.max_replans
+        self._planners: dict[UserModel, Any] = {}
+
+    # planning
+    def planner(self, user: UserModel):
+        # one planner per user model, so grounding is done once and replans are cheap
+        if user not in self._planners:
+            from .planner import SymbolicPlanner
+
+            self._planners[user] = SymbolicPlanner(self.model, user)
+        return self._planners[user]
+
+    def is_goal(self, state: frozenset[Atom]) -> bool:
+        from .conditions import holds
+
+        return holds(self.model.goal, state)
+
+    def same_state(self, a, b) -> bool:
+        return a == b
+
+    def describe_state(self, state: frozenset[Atom]) -> list[str]:
+        return sorted(str(a) for a in state)
+
+    # users and scenarios
+    def load_user(self, path: Path) -> UserModel:
+        from .loader import load_user
+
+        return load_user(Path(path), self.model)
+
+    def default_user(self) -> UserModel:
+        users = self.source.parent / "users"
+        for name in ("default.yaml", "default.yml"):
+            if (users / name).exists():
+                return self.load_user(users / name)
+        return UserModel("default", self.model.speed.levels[len(self.model.speed.levels) // 2],
+                         self.model.verbosity.levels[0])
+
+    def load_events(self, node, source: Path):
+        from .events import load_events
+
+        return load_events(self.model, node, source)
+
+    # execution
+    def worlds(self) -> tuple[str, ...]:
+        return ("sim", "symbolic") if self.model.scene is not None else ("symbolic",)
+
+    def make_world(self, config: WorldConfig):
+        if config.name == "symbolic":
+            from ..worlds.symbolic import SymbolicWorld
+
+            return SymbolicWorld(self.model, config)
+        if config.name == "sim":
+            if self.model.scene is None:
+                raise InputError.at(self.source, None, None, "this domain has no scene, so it cannot run in the sim world",
+                                    "add 'scene: scene.yaml' to the domain, or run with --world symbolic")
+            from ..worlds.sim import SimWorld
+
+            return SimWorld(self.model, config)
+        raise InputError.at(self.source, None, None, f"unknown world '{config.name}'", "use --world symbolic or --world sim")
+
+    def adapter(self, user: UserModel):
+        if not user.adapt:
+            return None
+        from .adapt import PreferenceAdapter
+
+        return PreferenceAdapter(self.model, user)
