@@ -1,0 +1,105 @@
+"""The ``tamp`` command line: validate, plan, run, test, learn, bench.
+
+Exit codes: 0 success, 1 the task failed (goal not reached, a scenario failed),
+2 bad input (a message naming file and line, never a traceback).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import logging
+import os
+import sys
+import tempfile
+from pathlib import Path
+from typing import Sequence
+
+from .errors import InputError
+
+EXIT_OK, EXIT_FAILED, EXIT_BAD_INPUT = 0, 1, 2
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message: str):  # argparse's own exit code 2 is ours too; keep its message short
+        self.print_usage(sys.stderr)
+        self.exit(EXIT_BAD_INPUT, f"tamp: error: {message}\n")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = _Parser(prog="tamp", description="Task-and-motion planning for assistive human-robot interaction.")
+    parser.add_argument("-v", "--verbose", action="store_true", help="log planner and world details")
+    sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
+
+    p = sub.add_parser("validate", help="check domain, user and scenario files")
+    p.add_argument("paths", nargs="+", type=Path)
+
+    p = sub.add_parser("plan", help="solve a domain from its initial state and show the policy")
+    p.add_argument("path", type=Path)
+    p.add_argument("--user", type=Path)
+    p.add_argument("--json", action="store_true", help="print the policy as JSON")
+
+    p = sub.add_parser("run", help="plan and execute a domain in a world")
+    p.add_argument("path", type=Path)
+    p.add_argument("--user", type=Path)
+    p.add_argument("--world", help="symbolic or sim (default: sim when the domain has a scene)")
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--gui", action="store_true", help="open the pybullet window (sim world)")
+    p.add_argument("--trace", type=Path, help="write one JSON line per step to this file")
+    p.add_argument("--snapshots", type=Path, help="write PNG scene snapshots here (sim world)")
+    p.add_argument("--max-steps", type=int)
+    p.add_argument("--max-replans", type=int)
+    p.add_argument("--no-adapt", action="store_true", help="never change the user model during the run")
+    p.add_argument("--json", action="store_true", help="print the trace lines and summary as JSON")
+
+    p = sub.add_parser("test", help="run scenario regression tests")
+    p.add_argument("paths", nargs="*", type=Path)
+
+    p = sub.add_parser("learn", help="fit (and cache) what a domain learns from its data")
+    p.add_argument("path", type=Path)
+    p.add_argument("--plot", action="store_true", help="write PNGs of demonstrations and models")
+    p.add_argument("--force", action="store_true", help="refit even when the cache is up to date")
+
+    p = sub.add_parser("bench", help="run benchmarks; prints one JSON object per benchmark")
+    p.add_argument("names", nargs="*")
+    p.add_argument("--json", action="store_true", help="print only the JSON object")
+    p.add_argument("--quick", action="store_true", help="small sizes (a smoke test)")
+    p.add_argument("--plot", action="store_true", help="write the benchmark's figures")
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    logging.basicConfig(level=logging.INFO if args.verbose else logging.WARNING, format="%(levelname)s %(name)s: %(message)s")
+    from . import commands
+
+    handler = getattr(commands, f"cmd_{args.command}")
+    try:
+        return handler(args)
+    except InputError as exc:
+        print(str(exc), file=sys.stderr)
+        return EXIT_BAD_INPUT
+    except KeyboardInterrupt:
+        print("interrupted", file=sys.stderr)
+        return EXIT_FAILED
+
+
+def write_atomically(path: Path, text: str) -> None:
+    """Write a whole file or nothing (no half-written trace when a run is interrupted)."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.")
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8") as handle:
+            handle.write(text)
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+
+
+def dumps(obj) -> str:
+    return json.dumps(obj, sort_keys=False, default=str)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

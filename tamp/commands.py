@@ -1,0 +1,206 @@
+"""What each ``tamp`` subcommand does; :mod:`tamp.cli` parses arguments and maps errors to exit codes."""
+
+from __future__ import annotations
+
+import importlib
+import inspect
+import json
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+from .cli import EXIT_BAD_INPUT, EXIT_FAILED, EXIT_OK, dumps, write_atomically
+from .contracts import WorldConfig
+from .errors import InputError
+from .executive import TraceLine, run_episode
+from .kinds import load_domain
+from .report import describe_domain, policy_lines, step_line, summary_lines
+from .yamlsource import YMap, load_file
+
+
+def _err(text: str) -> None:
+    print(text, file=sys.stderr)
+
+
+# ----------------------------------------------------------------------------- validate
+
+
+def _validate_one(path: Path) -> list[str]:
+    """Validate one file; returns the lines to print. Raises InputError on errors."""
+    node = load_file(path, "file")
+    if isinstance(node, YMap) and "expect" in node:
+        from .scenarios import load_scenario
+
+        scenario = load_scenario(path)
+        return [f"ok   {path}  (scenario '{scenario.name}', world {scenario.world}, seed {scenario.seed})"]
+    if path.parent.name == "users" and (path.parent.parent / "domain.yaml").exists():
+        domain = load_domain(path.parent.parent / "domain.yaml")
+        user = domain.load_user(path)
+        return [f"ok   {path}  (user '{getattr(user, 'name', path.stem)}' for {domain.name})"]
+    domain = load_domain(path)
+    lines = [f"ok   {path}  ({describe_domain(domain)})"]
+    lines += [w.format() for w in getattr(domain, "warnings", ())]
+    return lines
+
+
+def _expand(paths: list[Path]) -> list[Path]:
+    files: list[Path] = []
+    for path in paths:
+        if path.is_dir():
+            files += [path / "domain.yaml"] if (path / "domain.yaml").exists() else []
+            files += sorted((path / "users").glob("*.yaml")) + sorted((path / "scenarios").glob("*.yaml"))
+            if not files:
+                raise InputError.at(path, None, None, "no domain.yaml in this folder", "give a domain file or a domain folder")
+        else:
+            files.append(path)
+    return files
+
+
+def cmd_validate(args) -> int:
+    failed = 0
+    for path in _expand(args.paths):
+        try:
+            for line in _validate_one(path):
+                print(line)
+        except InputError as exc:
+            failed += 1
+            _err(str(exc))
+    return EXIT_BAD_INPUT if failed else EXIT_OK
+
+
+# ----------------------------------------------------------------------------- plan and run
+
+
+def _domain_and_user(args):
+    domain = load_domain(args.path)
+    user = domain.load_user(args.user) if args.user else domain.default_user()
+    return domain, user
+
+
+def _initial_state(domain, user):
+    world = domain.make_world(WorldConfig("symbolic", user, np.random.default_rng(0)))
+    try:
+        return world.observe().state
+    finally:
+        world.close()
+
+
+def cmd_plan(args) -> int:
+    domain, user = _domain_and_user(args)
+    state = _initial_state(domain, user)
+    policy = domain.planner(user).solve(state)
+    table = policy.table() if hasattr(policy, "table") else []
+    if args.json:
+        print(dumps({"domain": domain.name, "user": getattr(user, "name", None), "stats": vars(policy.stats), "policy": table}))
+    else:
+        for line in policy_lines(domain, user, policy, table):
+            print(line)
+    return EXIT_OK if policy.stats.goal_probability > 0 else EXIT_FAILED
+
+
+def cmd_run(args) -> int:
+    domain, user = _domain_and_user(args)
+    world_name = args.world or domain.worlds()[0]
+    if world_name not in domain.worlds():
+        raise InputError.at(domain.source, None, None, f"world '{world_name}' is not available for {domain.name}",
+                            f"use --world {' or --world '.join(domain.worlds())}")
+    config = WorldConfig(world_name, user, np.random.default_rng(args.seed), gui=args.gui, snapshot_dir=args.snapshots)
+    lines: list[TraceLine] = []
+
+    def show(line: TraceLine) -> None:
+        lines.append(line)
+        if args.json:
+            print(dumps(line.to_json()), flush=True)
+        else:
+            print(step_line(line), flush=True)
+
+    if not args.json:
+        print(f"{domain.name}: user {getattr(user, 'name', '?')}, world {world_name}, seed {args.seed}")
+    world = domain.make_world(config)
+    started = time.perf_counter()
+    try:
+        episode = run_episode(
+            domain, user, world,
+            max_steps=args.max_steps or getattr(domain, "max_steps", 60),
+            max_replans=args.max_replans if args.max_replans is not None else getattr(domain, "max_replans", 20),
+            adapt=not args.no_adapt, on_step=show,
+        )
+    finally:
+        world.close()
+    wall = time.perf_counter() - started
+    summary = episode.summary_json() | {"wall_seconds": round(wall, 3)}
+    if args.trace:
+        text = "".join(dumps(l.to_json()) + "\n" for l in lines) + dumps(summary) + "\n"
+        write_atomically(args.trace, text)
+    if args.json:
+        print(dumps(summary))
+    else:
+        for line in summary_lines(episode, wall):
+            print(line)
+        if args.trace:
+            print(f"trace written to {args.trace}")
+    return EXIT_OK if episode.succeeded else EXIT_FAILED
+
+
+# ----------------------------------------------------------------------------- test, learn, bench
+
+
+def cmd_test(args) -> int:
+    from .scenarios import find_scenarios, load_scenario, run_scenario
+
+    paths = find_scenarios(args.paths or [Path("domains")])
+    passed = failed = 0
+    for path in paths:
+        started = time.perf_counter()
+        try:
+            result = run_scenario(load_scenario(path))
+        except InputError as exc:
+            failed += 1
+            print(f"ERROR {path}\n{exc}")
+            continue
+        ms = (time.perf_counter() - started) * 1000
+        if result.passed:
+            passed += 1
+            print(f"PASS  {path}  {result.scenario.name}  ({result.episode.steps} steps, {result.episode.replans} replans, {ms:.0f} ms)")
+        else:
+            failed += 1
+            print(f"FAIL  {path}  {result.scenario.name}")
+            for failure in result.failures:
+                print(f"        - {failure}")
+    print(f"{passed} passed, {failed} failed")
+    return EXIT_OK if failed == 0 and passed > 0 else EXIT_FAILED
+
+
+def cmd_learn(args) -> int:
+    domain = load_domain(args.path)
+    learn = getattr(domain, "learn", None)
+    if learn is None:
+        raise InputError.at(domain.source, None, None, f"domain {domain.name} has nothing to learn",
+                            "add a 'primitives:' section naming demonstrations")
+    for line in learn(progress=lambda text: print(text, flush=True), force=args.force, plot=args.plot):
+        print(line)
+    return EXIT_OK
+
+
+BENCHMARKS = ("planner", "primitives", "motion", "shoe-sim", "backpack", "tidying")
+
+
+def cmd_bench(args) -> int:
+    names = args.names or ["planner"]
+    for name in names:
+        if name not in BENCHMARKS:
+            raise InputError.at("<command line>", None, None, f"unknown benchmark '{name}'", f"use one of {', '.join(BENCHMARKS)}")
+    for name in names:
+        module = importlib.import_module(f"tamp.bench.{name.replace('-', '_')}")
+        kwargs = {"quick": args.quick}
+        if args.plot:
+            if "plot" not in inspect.signature(module.run).parameters:
+                raise InputError.at("<command line>", None, None, f"benchmark '{name}' draws no figures", "drop --plot")
+            kwargs["plot"] = True
+        if not args.json:
+            _err(f"running benchmark {name} ...")
+        result = module.run(**kwargs)
+        print(json.dumps({"benchmark": name, **result}, indent=None if args.json else 2, default=str))
+    return EXIT_OK

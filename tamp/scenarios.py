@@ -1,0 +1,203 @@
+"""Scenario regression tests: a domain, a user, a world, a seed, scripted events, and what must hold.
+
+```yaml
+name: shoe pulled off after fitting
+domain: ../domain.yaml
+user: ../users/default.yaml
+world: symbolic
+seed: 3
+events:
+  - {after: release_shoe, set: [not fitted(shoe, right_foot)]}
+expect:
+  goal: reached                    # or not_reached
+  status: goal reached             # optional: exact final status
+  reason_contains: does not respond
+  actions_include: [grasp_shoe, grasp_shoe]   # a multiset: at least twice
+  actions_exclude: [retreat]
+  speeds: [slow]                   # every motion used one of these speeds
+  speeds_include: [medium]         # each of these speeds was used at least once
+  informs: present                 # or absent
+  replans: {min: 1, max: 4}
+  steps: {max: 20}
+  user_updates: {min: 1}
+```
+"""
+
+from __future__ import annotations
+
+from collections import Counter
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from .contracts import WorldConfig
+from .errors import Collector, InputError
+from .executive import Episode, run_episode
+from .kinds import did_you_mean, load_domain
+from .yamlsource import YList, YMap, load_file
+
+_TOP = ("name", "description", "domain", "user", "world", "seed", "events", "expect", "max_steps", "max_replans", "adapt")
+_EXPECT = ("goal", "status", "reason_contains", "actions_include", "actions_exclude", "speeds", "speeds_include",
+           "informs", "replans", "steps", "user_updates")
+
+
+@dataclass(frozen=True)
+class Scenario:
+    name: str
+    path: Path
+    domain: Any
+    user: Any
+    world: str
+    seed: int
+    events: tuple
+    expect: dict
+    max_steps: int
+    max_replans: int
+    adapt: bool
+
+
+@dataclass(frozen=True)
+class ScenarioResult:
+    scenario: Scenario
+    episode: Episode
+    failures: tuple[str, ...]
+
+    @property
+    def passed(self) -> bool:
+        return not self.failures
+
+
+def _bounds_ok(value: Any) -> bool:
+    return isinstance(value, YMap) and all(k in ("min", "max") and isinstance(v, int) for k, v in value.items())
+
+
+def load_scenario(path: str | Path) -> Scenario:
+    path = Path(path)
+    node = load_file(path, "scenario file")
+    problems = Collector(path)
+    if not isinstance(node, YMap):
+        raise InputError.at(path, 1, 1, "a scenario must be a mapping", "start with 'name:', 'domain:', 'expect:'")
+    for key in node:
+        if key not in _TOP:
+            problems.error(node.where_key(key), f"unknown scenario key '{key}'{did_you_mean(key, _TOP)}", f"use {', '.join(_TOP)}")
+    for key in ("domain", "expect"):
+        if key not in node:
+            problems.error(node.pos, f"missing '{key}:'", f"add '{key}:' (see the scenario format in the README)")
+    expect = node.get("expect", YMap())
+    if not isinstance(expect, YMap):
+        problems.error(node.where("expect"), "expect: must be a mapping", "write e.g. 'expect: {goal: reached}'")
+        expect = YMap()
+    for key, value in expect.items():
+        if key not in _EXPECT:
+            problems.error(expect.where_key(key), f"unknown expectation '{key}'{did_you_mean(key, _EXPECT)}", f"use {', '.join(_EXPECT)}")
+        elif key == "goal" and value not in ("reached", "not_reached"):
+            problems.error(expect.where(key), "goal: must be 'reached' or 'not_reached'", "write 'goal: reached'")
+        elif key == "informs" and value not in ("present", "absent"):
+            problems.error(expect.where(key), "informs: must be 'present' or 'absent'", "write 'informs: present'")
+        elif key in ("replans", "steps", "user_updates") and not _bounds_ok(value):
+            problems.error(expect.where(key), f"{key}: must be a mapping with min and/or max whole numbers", f"write '{key}: {{min: 1, max: 4}}'")
+        elif key in ("actions_include", "actions_exclude", "speeds", "speeds_include") and not isinstance(value, YList):
+            problems.error(expect.where(key), f"{key}: must be a list", f"write '{key}: [name, ...]'")
+    seed = node.get("seed", 0)
+    if not isinstance(seed, int) or isinstance(seed, bool):
+        problems.error(node.where("seed"), "seed: must be a whole number", "write 'seed: 3'")
+    problems.raise_if_errors()
+
+    domain = load_domain(path.parent / str(node["domain"]))
+    user = domain.load_user(path.parent / str(node["user"])) if "user" in node else domain.default_user()
+    world = str(node.get("world", "symbolic"))
+    if world not in domain.worlds():
+        raise InputError.at(path, *(node.where("world") or (None, None)), f"world '{world}' is not available for this domain",
+                            f"use one of {', '.join(domain.worlds())}")
+    events = domain.load_events(node.get("events"), path)
+    _check_names(domain, expect, path)
+    return Scenario(
+        name=str(node.get("name", path.stem)), path=path, domain=domain, user=user, world=world, seed=int(seed),
+        events=events, expect=dict(expect), max_steps=int(node.get("max_steps", getattr(domain, "max_steps", 60))),
+        max_replans=int(node.get("max_replans", getattr(domain, "max_replans", 20))), adapt=bool(node.get("adapt", True)),
+    )
+
+
+def _check_names(domain: Any, expect: YMap, path: Path) -> None:
+    """Action names in expectations must exist, or a typo would make a test that cannot fail."""
+    names = getattr(domain, "action_names", None)
+    if names is None:
+        model = getattr(domain, "model", None)
+        names = [a.name for a in getattr(model, "actions", ())] or None
+    if not names:
+        return
+    problems = Collector(path)
+    for key in ("actions_include", "actions_exclude"):
+        for i, name in enumerate(expect.get(key, [])):
+            if name not in names:
+                problems.error(expect[key].where(i), f"unknown action '{name}'{did_you_mean(name, names)}", f"use one of {', '.join(names)}")
+    problems.raise_if_errors()
+
+
+def run_scenario(scenario: Scenario) -> ScenarioResult:
+    world = scenario.domain.make_world(WorldConfig(scenario.world, scenario.user, np.random.default_rng(scenario.seed),
+                                                   scenario.events))
+    try:
+        episode = run_episode(scenario.domain, scenario.user, world, max_steps=scenario.max_steps,
+                              max_replans=scenario.max_replans, adapt=scenario.adapt)
+    finally:
+        world.close()
+    return ScenarioResult(scenario, episode, tuple(check(scenario.expect, episode)))
+
+
+def check(expect: dict, episode: Episode) -> list[str]:
+    """Every expectation that does not hold, in words."""
+    failures = []
+    actions = [line.step.action for line in episode.lines]
+    speeds = [line.step.speed for line in episode.lines if line.step.speed]
+    informs = [line for line in episode.lines if line.step.speed and line.step.utterance]
+    goal = expect.get("goal")
+    if goal == "reached" and not episode.succeeded:
+        failures.append(f"goal not reached: {episode.status.value} ({episode.reason})")
+    if goal == "not_reached" and episode.succeeded:
+        failures.append("goal reached but the scenario expects it not to be")
+    if "status" in expect and episode.status.value != expect["status"]:
+        failures.append(f"status is '{episode.status.value}', expected '{expect['status']}'")
+    if "reason_contains" in expect and str(expect["reason_contains"]) not in episode.reason:
+        failures.append(f"reason '{episode.reason}' does not contain '{expect['reason_contains']}'")
+    have = Counter(actions)
+    for name, count in Counter(map(str, expect.get("actions_include", []))).items():
+        if have[name] < count:
+            failures.append(f"expected {name} at least {count} time(s), got {have[name]}")
+    for name in expect.get("actions_exclude", []):
+        if have[name]:
+            failures.append(f"expected no {name}, got {have[name]}")
+    allowed = set(map(str, expect.get("speeds", [])))
+    if allowed and not set(speeds) <= allowed:
+        failures.append(f"speeds used {sorted(set(speeds))}, expected only {sorted(allowed)}")
+    for speed in expect.get("speeds_include", []):
+        if speed not in speeds:
+            failures.append(f"speed {speed} never used (used {sorted(set(speeds))})")
+    if expect.get("informs") == "present" and not informs:
+        failures.append("expected the robot to inform before a motion, it never did")
+    if expect.get("informs") == "absent" and informs:
+        failures.append(f"expected no informs, got {len(informs)}")
+    updates = sum(1 for line in episode.lines if line.user_update)
+    for key, value in (("replans", episode.replans), ("steps", episode.steps), ("user_updates", updates)):
+        bounds = expect.get(key, {})
+        if "min" in bounds and value < bounds["min"]:
+            failures.append(f"{key} = {value}, expected at least {bounds['min']}")
+        if "max" in bounds and value > bounds["max"]:
+            failures.append(f"{key} = {value}, expected at most {bounds['max']}")
+    return failures
+
+
+def find_scenarios(paths: list[str | Path]) -> list[Path]:
+    """Scenario files under the given files or folders (default: every domains/*/scenarios/*.yaml)."""
+    found: list[Path] = []
+    for raw in paths:
+        p = Path(raw)
+        if p.is_file():
+            found.append(p)
+        elif p.is_dir():
+            found.extend(sorted(p.glob("**/scenarios/*.yaml")) or sorted(p.glob("*.yaml")))
+        else:
+            raise InputError.at(p, None, None, "no such scenario file or folder", "check the path")
+    return found
