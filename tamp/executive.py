@@ -11,6 +11,8 @@ import time
 from dataclasses import dataclass, field
 from typing import Any, Callable
 
+import numpy as np
+
 from .contracts import (
     Budget,
     Domain,
@@ -21,6 +23,7 @@ from .contracts import (
     StepResult,
     StepStatus,
     World,
+    WorldConfig,
 )
 
 log = logging.getLogger(__name__)
@@ -230,3 +233,17 @@ def _dead_end_reason(domain: Domain, policy: Policy, state: Any) -> str:
     if policy.stats.goal_probability <= 0.0:
         return "no sequence of actions can reach the goal from this state"
     return "the policy has no step for this state"
+
+
+def run_seeded(domain: Domain, user: Any, world_name: str, seed: int, *, events: tuple = (), adapt: bool = True,
+               max_steps: int | None = None, max_replans: int | None = None, **world_options: Any) -> Episode:
+    """Build the named world with a seeded generator, run one episode in it, and close it."""
+    config = WorldConfig(world_name, user, np.random.default_rng(seed), events, **world_options)
+    world = domain.make_world(config)
+    try:
+        return run_episode(domain, user, world,
+                           max_steps=max_steps or getattr(domain, "max_steps", 60),
+                           max_replans=max_replans if max_replans is not None else getattr(domain, "max_replans", 20),
+                           adapt=adapt)
+    finally:
+        world.close()

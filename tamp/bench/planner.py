@@ -1,0 +1,80 @@
+"""`tamp bench planner`: planning speed on shoe fitting, exactness against value iteration, scale, robustness."""
+
+from __future__ import annotations
+
+import statistics
+import time
+from pathlib import Path
+
+from ..executive import run_seeded
+from ..kinds import load_domain
+
+SHOE = Path(__file__).resolve().parents[2] / "domains" / "shoe_fitting" / "domain.yaml"
+
+
+def _median_ms(fn, repeats: int) -> float:
+    times = []
+    for _ in range(repeats):
+        start = time.perf_counter()
+        fn()
+        times.append((time.perf_counter() - start) * 1000.0)
+    return statistics.median(times)
+
+
+def _timings(domain, user, repeats: int) -> dict:
+    from ..symbolic.planner import SymbolicPlanner
+
+    model = domain.model
+    scratch = _median_ms(lambda: SymbolicPlanner(model, user).solve(model.init), repeats)
+    planner = SymbolicPlanner(model, user)
+    policy = planner.solve(model.init)
+    states = [frozenset(row["state_atoms"]) for row in policy.table()]
+    decide = _median_ms(lambda: [policy.decide(s) for s in states], repeats) / max(1, len(states))
+    # a replan starts from a state the first policy did not expect: the successors of its outcomes
+    others = [e.state for s in states if (st := policy.decide(s)) for e in policy.expected(s, st)]
+    replan_states = [s for s in others if s != model.init] or [model.init]
+    replan = statistics.median(
+        _median_ms(lambda s=s: planner.solve(s), max(3, repeats // 5)) for s in replan_states[:10])
+    return {"policy_from_scratch_ms": round(scratch, 3), "decide_ms": round(decide, 5), "replan_ms": round(replan, 3),
+            "policy_states": len(states), "value": round(policy.stats.value, 6),
+            "goal_probability": round(policy.stats.goal_probability, 6), "method": policy.stats.method}
+
+
+def _robustness(domain, user, seeds: int) -> dict:
+    steps, replans, reached, over = [], [], 0, 0
+    for seed in range(seeds):
+        episode = run_seeded(domain, user, "symbolic", seed)
+        reached += episode.succeeded
+        steps.append(episode.steps)
+        replans.append(episode.replans)
+        over += episode.steps > domain.max_steps or episode.replans > domain.max_replans
+    return {"runs": seeds, "goal_rate": reached / seeds, "over_budget": over,
+            "steps": _distribution(steps), "replans": _distribution(replans)}
+
+
+def _distribution(values: list[int]) -> dict:
+    ordered = sorted(values)
+    return {"min": ordered[0], "median": statistics.median(ordered), "p90": ordered[int(0.9 * (len(ordered) - 1))],
+            "max": ordered[-1], "mean": round(statistics.fmean(ordered), 3)}
+
+
+def run(quick: bool = False) -> dict:
+    from .planner_core import run as core
+
+    domain = load_domain(SHOE)
+    users = sorted((SHOE.parent / "users").glob("*.yaml"))
+    shoe = {}
+    for path in users:
+        user = domain.load_user(path)
+        shoe[user.name] = {"timing": _timings(domain, user, 5 if quick else 30),
+                           "robustness": _robustness(domain, user, 10 if quick else 100)}
+    result = {"shoe_fitting": shoe}
+    result.update(core(quick=quick))
+    result["targets"] = {
+        "policy_from_scratch_ms<20": all(u["timing"]["policy_from_scratch_ms"] < 20 for u in shoe.values()),
+        "decide_ms<0.5": all(u["timing"]["decide_ms"] < 0.5 for u in shoe.values()),
+        "replan_ms<20": all(u["timing"]["replan_ms"] < 20 for u in shoe.values()),
+        "goal_rate>=0.95": all(u["robustness"]["goal_rate"] >= 0.95 for u in shoe.values()),
+        "no_run_over_budget": all(u["robustness"]["over_budget"] == 0 for u in shoe.values()),
+    }
+    return result
