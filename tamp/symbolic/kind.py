@@ -34,6 +34,15 @@ class Symbolic:
         self.max_replans = model.max_replans
         self._planners: dict[UserModel, Any] = {}
 
+    def summary(self) -> str:
+        m = self.model
+        return (f"{len(m.actions)} actions, {len(m.objects)} objects, {len(m.predicates)} predicates, "
+                f"{len(m.init)} initial atoms" + (f", scene {m.scene.name}" if m.scene else ""))
+
+    @property
+    def action_names(self) -> list[str]:
+        return [a.name for a in self.model.actions]
+
     # planning
     def planner(self, user: UserModel):
         # one planner per user model, so grounding is done once and replans are cheap
@@ -72,6 +81,17 @@ class Symbolic:
         from .events import load_events
 
         return load_events(self.model, node, source)
+
+    # learning
+    def learn(self, progress=None, force: bool = False, plot: bool = False) -> list[str]:
+        """Fit every primitive named in the domain's ``primitives:`` section; returns report lines."""
+        if not self.model.primitives:
+            raise InputError.at(self.source, None, None, f"domain {self.name} names no primitives to learn",
+                                "add a 'primitives:' section (name -> demos, model, states)")
+        from ..learning import learn_domain
+
+        results = learn_domain(self.source.parent, dict(self.model.primitives), plot=plot, force=force, progress=progress)
+        return [str(r) for r in results]
 
     # execution
     def worlds(self) -> tuple[str, ...]:
