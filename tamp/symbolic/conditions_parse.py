@@ -1,0 +1,358 @@
+"""Parse atoms and conditions written as strings (``fitted(s, f)``, ``not near(f)``, ``a != b``).
+
+Used by the domain loader and by scenario loading. Every problem goes to a
+:class:`tamp.errors.Collector` with the position of the offending string; the
+parsers return ``None`` for a part they could not read, so checking goes on and
+all problems are reported at once.
+"""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Mapping
+
+from ..errors import Collector
+from ..kinds import did_you_mean
+from ..yamlsource import Pos, YList, YMap, position_of
+from .model import And, Atom, Condition, Eq, Lit, Not, Or
+
+NAME = re.compile(r"^[A-Za-z_][A-Za-z0-9_\-]*$")
+_ATOM = re.compile(r"^([A-Za-z_][A-Za-z0-9_\-]*)\s*(?:\((.*)\))?$", re.S)
+
+
+@dataclass(frozen=True)
+class Scope:
+    """What names a condition may use: predicates, objects and (inside an action) parameters."""
+
+    predicates: Mapping[str, tuple[str, ...]]
+    objects: Mapping[str, str]
+    params: Mapping[str, str] = field(default_factory=dict)
+    what: str = ""  # e.g. "action 'approach_foot'" for messages
+    variables: bool = False  # sensing patterns: unknown terms are variables typed by the predicate
+
+    @classmethod
+    def of(cls, domain: Any, params: Mapping[str, str] | None = None, what: str = "") -> "Scope":
+        """The scope of a loaded :class:`SymbolicDomain` (for scenario events and tests)."""
+        return cls(dict(domain.predicates), dict(domain.objects), dict(params or {}), what)
+
+    def type_of(self, term: str) -> str | None:
+        if term in self.params:
+            return self.params[term]
+        return self.objects.get(term)
+
+
+def _where(scope: Scope) -> str:
+    return f" in {scope.what}" if scope.what else ""
+
+
+def _names_hint(scope: Scope) -> str:
+    known = list(scope.params) + list(scope.objects)
+    return ", ".join(known) if known else "(none declared)"
+
+
+def _check_term(term: str, expected: str | None, scope: Scope, pos: Pos | None, c: Collector, atom_text: str) -> bool:
+    if not NAME.match(term):
+        c.error(pos, f"'{term}' in '{atom_text}' is not a valid name", "use letters, digits and '_' (a name starts with a letter)")
+        return False
+    actual = scope.type_of(term)
+    if actual is None:
+        if scope.variables:
+            return True
+        kind = "a parameter or an object" if scope.params else "an object"
+        c.error(pos, f"'{term}' in '{atom_text}' is not {kind}{_where(scope)}{did_you_mean(term, list(scope.params) + list(scope.objects))}",
+                f"use one of: {_names_hint(scope)}; or declare it under {'params:' if scope.params else 'objects:'}")
+        return False
+    if expected is not None and actual != expected:
+        what = "parameter" if term in scope.params else "object"
+        c.error(pos, f"type mismatch in '{atom_text}': {what} '{term}' is a {actual}, but this argument must be a {expected}",
+                f"use a {expected} here ({', '.join(n for n, t in {**scope.objects, **scope.params}.items() if t == expected) or 'none declared'})")
+        return False
+    return True
+
+
+def parse_atom(text: Any, scope: Scope | None = None, collector: Collector | None = None, *,
+               pos: Pos | None = None, source: str | Path = "<text>", domain: Any = None,
+               container: Any = None) -> Atom | None:
+    """Read ``pred(a, b)``; check the predicate, arity, names and types against ``scope`` when given.
+
+    ``domain`` (a :class:`SymbolicDomain`) is a shortcut for ``Scope.of(domain)``; ``container``
+    (the YList holding ``text``) supplies the position. Without a collector, problems raise
+    :class:`InputError` at once (naming ``source``).
+    """
+    c = collector if collector is not None else Collector(source)
+    if scope is None and domain is not None:
+        scope = Scope.of(domain)
+    if pos is None and isinstance(container, YList) and text in container:
+        pos = container.where(container.index(text))
+    pos = pos or position_of(text)
+    atom = _parse_atom(text, scope, c, pos)
+    if collector is None:
+        c.raise_if_errors()
+    return atom
+
+
+def _parse_atom(text: Any, scope: Scope | None, c: Collector, pos: Pos | None) -> Atom | None:
+    if not isinstance(text, str):
+        c.error(pos, f"expected an atom such as 'pred(a, b)', found {_describe(text)}", "write the atom as a string: pred(arg1, arg2)")
+        return None
+    s = str(text).strip()
+    if s.count("(") != s.count(")"):
+        missing = "')'" if s.count("(") > s.count(")") else "'('"
+        c.error(pos, f"malformed atom '{s}': missing {missing}", "write it as pred(arg1, arg2); in a [..] flow list quote it or use a block list")
+        return None
+    m = _ATOM.match(s)
+    if not m:
+        c.error(pos, f"malformed atom '{s}'", "write it as pred(arg1, arg2) with names made of letters, digits and '_'")
+        return None
+    name, inner = m.group(1), m.group(2)
+    terms = tuple(t.strip() for t in inner.split(",")) if inner is not None and inner.strip() else ()
+    if any(t == "" for t in terms):
+        c.error(pos, f"malformed atom '{s}': an argument is empty", "remove the extra ',' or write the missing argument")
+        return None
+    if scope is None:
+        bad = [t for t in terms if not NAME.match(t)]
+        if bad:
+            c.error(pos, f"'{bad[0]}' in '{s}' is not a valid name", "use letters, digits and '_'")
+            return None
+        return Atom(name, terms)
+    if name not in scope.predicates:
+        c.error(pos, f"unknown predicate '{name}' in '{s}'{_where(scope)}{did_you_mean(name, scope.predicates)}",
+                f"declare it under predicates: or use one of: {', '.join(scope.predicates) or '(none declared)'}")
+        return None
+    arg_types = scope.predicates[name]
+    if len(terms) != len(arg_types):
+        c.error(pos, f"'{name}' takes {len(arg_types)} argument(s) ({', '.join(arg_types) or 'none'}) but '{s}' gives {len(terms)}",
+                f"write {name}({', '.join(arg_types)}) with one name per argument")
+        return None
+    ok = True
+    for term, expected in zip(terms, arg_types):
+        ok = _check_term(term, expected, scope, pos, c, s) and ok
+    return Atom(name, terms) if ok else None
+
+
+def parse_literal(text: Any, scope: Scope | None = None, collector: Collector | None = None, *,
+                  pos: Pos | None = None, source: str | Path = "<text>", domain: Any = None) -> tuple[Atom, bool] | None:
+    """Read ``pred(a)`` or ``not pred(a)``: the atom and whether it is positive (scenario ``set:`` lists)."""
+    c = collector if collector is not None else Collector(source)
+    if scope is None and domain is not None:
+        scope = Scope.of(domain)
+    pos = pos or position_of(text)
+    result = None
+    if isinstance(text, str):
+        s, positive = _strip_not(str(text).strip())
+        atom = _parse_atom(s, scope, c, pos)
+        result = (atom, positive) if atom is not None else None
+    else:
+        c.error(pos, f"expected an atom such as 'pred(a)' or 'not pred(a)', found {_describe(text)}", "write the atom as a string")
+    if collector is None:
+        c.raise_if_errors()
+    return result
+
+
+def _strip_not(s: str) -> tuple[str, bool]:
+    positive = True
+    while s.startswith("not ") or s.startswith("not(") or s.startswith("!"):
+        s = s[1:] if s.startswith("!") else s[3:]
+        s = s.strip()
+        if s.startswith("(") and s.endswith(")"):  # not(pred(a))
+            s = s[1:-1].strip()
+        positive = not positive
+    return s, positive
+
+
+def _describe(value: Any) -> str:
+    if isinstance(value, bool):
+        return f"the boolean {str(value).lower()}"
+    if isinstance(value, (int, float)):
+        return f"the number {value}"
+    if value is None:
+        return "nothing (an empty value)"
+    if isinstance(value, dict):
+        return "a mapping"
+    if isinstance(value, list):
+        return "a list"
+    return f"'{value}'"
+
+
+def join_split_atoms(items: YList, c: Collector, what: str) -> list[tuple[Any, Pos | None]]:
+    """Items of a list with their positions; report atoms that a YAML flow list split at commas.
+
+    ``[fitted(shoe, right_foot)]`` reads as two strings ``fitted(shoe`` and ``right_foot)``:
+    the pieces are reported once, with the block-list fix, and left out.
+    """
+    out: list[tuple[Any, Pos | None]] = []
+    i = 0
+    while i < len(items):
+        item, pos = items[i], items.where(i)
+        if isinstance(item, str) and item.count("(") > item.count(")") and getattr(items, "flow_style", False):
+            j, pieces = i, [str(item).strip()]
+            while j + 1 < len(items) and isinstance(items[j + 1], str) and \
+                    sum(p.count("(") - p.count(")") for p in pieces) > 0:
+                j += 1
+                pieces.append(str(items[j]).strip())
+            if sum(p.count("(") - p.count(")") for p in pieces) == 0:
+                joined = ", ".join(pieces)
+                c.error(pos, f"the YAML flow list [...] in {what} split the atom '{joined}' at its comma(s) into "
+                             f"{', '.join(repr(p) for p in pieces)}",
+                        f"write {what} as a block list, one atom per line:\n        - {joined}\n"
+                        f"      or quote the atom inside the brackets: [\"{joined}\"]")
+                i = j + 1
+                continue
+        out.append((item, pos))
+        i += 1
+    return out
+
+
+def parse_atom_list(node: Any, scope: Scope, c: Collector, what: str, pos: Pos | None = None,
+                    allow_negative: bool = False) -> list[Atom | tuple[Atom, bool]]:
+    """A list of atoms (effects, init); with ``allow_negative`` items may be ``not p(..)`` (then pairs)."""
+    if node is None:
+        return []
+    if isinstance(node, str):
+        node_list = YList([node])
+        node_list.item_pos = [position_of(node) or pos]
+        node_list.pos = node_list.item_pos[0]
+        node = node_list
+    if not isinstance(node, list):
+        c.error(position_of(node) or pos, f"{what} must be a list of atoms, found {_describe(node)}",
+                f"write {what} as a block list:\n        - pred(a, b)")
+        return []
+    if not isinstance(node, YList):
+        node = YList(node)
+    result: list = []
+    for item, ipos in join_split_atoms(node, c, what):
+        if isinstance(item, str):
+            s, positive = _strip_not(str(item).strip())
+            if not positive and not allow_negative:
+                c.error(ipos, f"'{item}' in {what} is negative; {what} lists atoms that become true",
+                        "put the atom (without 'not') under del: to make it false")
+                continue
+            atom = _parse_atom(s, scope, c, ipos)
+            if atom is not None:
+                result.append((atom, positive) if allow_negative else atom)
+        else:
+            c.error(ipos, f"expected an atom in {what}, found {_describe(item)}", "write each atom as a string: pred(a, b)")
+    return result
+
+
+# ----------------------------------------------------------------------------- conditions
+
+_EQ = re.compile(r"^(.+?)\s*(==|!=)\s*(.+)$")
+_COND_KEYS = ("and", "or", "not")
+
+
+def parse_condition(node: Any, scope: Scope, collector: Collector | None = None, *, what: str = "condition",
+                    pos: Pos | None = None, source: str | Path = "<text>") -> Condition | None:
+    """Read a condition: a list (conjunction) of strings and ``{and|or|not: ...}`` mappings.
+
+    The result of a top-level read is always an :class:`And` so that equal inputs give equal models.
+    """
+    c = collector if collector is not None else Collector(source)
+    cond = _parse(node, scope, c, what, pos or position_of(node))
+    if cond is not None and not isinstance(cond, And):
+        cond = And((cond,))
+    if collector is None:
+        c.raise_if_errors()
+    return cond
+
+
+def _parse(node: Any, scope: Scope, c: Collector, what: str, pos: Pos | None) -> Condition | None:
+    if isinstance(node, list):
+        lst = node if isinstance(node, YList) else YList(node)
+        parts, ok = [], True
+        for item, ipos in join_split_atoms(lst, c, what):
+            part = _parse(item, scope, c, what, ipos or pos)
+            ok = ok and part is not None
+            if part is not None:
+                parts.append(part)
+        if len(parts) != len(lst):
+            ok = False
+        return And(tuple(parts)) if ok else None
+    if isinstance(node, dict):
+        return _parse_mapping(node, scope, c, what, pos)
+    if isinstance(node, str):
+        return _parse_string(node, scope, c, what, pos)
+    c.error(pos, f"expected a condition in {what} (such as 'pred(a)', 'not pred(a)', 'a != b'), found {_describe(node)}",
+            "write each condition as a string, or use {or: [...]}, {and: [...]}, {not: ...}")
+    return None
+
+
+def _parse_mapping(node: dict, scope: Scope, c: Collector, what: str, pos: Pos | None) -> Condition | None:
+    if len(node) != 1:
+        c.error(pos, f"a condition mapping in {what} must have exactly one key (and, or, not), found {len(node)}: "
+                     f"{', '.join(map(str, node))}", "split it into several list items, e.g. - {or: [a(x), b(x)]}")
+        return None
+    key, value = next(iter(node.items()))
+    vpos = node.where(key) if isinstance(node, YMap) else pos
+    if key not in _COND_KEYS:
+        c.error(node.where_key(key) if isinstance(node, YMap) else pos,
+                f"unknown condition operator '{key}' in {what}{did_you_mean(key, _COND_KEYS)}", "use and:, or: or not:")
+        return None
+    if key == "not":
+        inner = _parse(value, scope, c, what, vpos)
+        if inner is None:
+            return None
+        if isinstance(inner, And) and len(inner.parts) == 1:
+            inner = inner.parts[0]
+        if isinstance(inner, Lit):
+            return Lit(inner.atom, not inner.positive)
+        if isinstance(inner, Eq):
+            return Eq(inner.left, inner.right, not inner.positive)
+        return Not(inner)
+    if not isinstance(value, list):
+        c.error(vpos, f"'{key}:' in {what} needs a list of conditions, found {_describe(value)}",
+                f"write {{{key}: [cond1, cond2]}} or a block list under {key}:")
+        return None
+    inner = _parse(value, scope, c, what, vpos)
+    if inner is None:
+        return None
+    assert isinstance(inner, And)
+    return inner if key == "and" else Or(inner.parts)
+
+
+def _parse_string(node: str, scope: Scope, c: Collector, what: str, pos: Pos | None) -> Condition | None:
+    s = str(node).strip()
+    for word in (" and ", " or "):
+        if word in f" {s} " and "(" in s:
+            c.error(pos, f"'{s}' in {what} combines conditions with '{word.strip()}' inside one string",
+                    "list the parts (a list means 'and'), or use {or: [a(x), b(x)]}")
+            return None
+    s, positive = _strip_not(s)
+    m = _EQ.match(s) if "(" not in s else None
+    if m:
+        left, op, right = m.group(1).strip(), m.group(2), m.group(3).strip()
+        ok = _check_term(left, None, scope, pos, c, s) & _check_term(right, None, scope, pos, c, s)
+        if not ok:
+            return None
+        lt, rt = scope.type_of(left), scope.type_of(right)
+        if lt and rt and lt != rt:
+            c.warning(pos, f"'{s}' compares a {lt} with a {rt}: it is always {'false' if op == '==' else 'true'}",
+                      "compare names of the same type")
+        return Eq(left, right, (op == "==") == positive)
+    atom = _parse_atom(s, scope, c, pos)
+    return Lit(atom, positive) if atom is not None else None
+
+
+# ----------------------------------------------------------------------------- writing back
+
+
+def format_condition(cond: Condition) -> Any:
+    """Plain data that :func:`parse_condition` reads back into an equal condition."""
+    if isinstance(cond, Lit):
+        return str(cond.atom) if cond.positive else f"not {cond.atom}"
+    if isinstance(cond, Eq):
+        return f"{cond.left} {'==' if cond.positive else '!='} {cond.right}"
+    if isinstance(cond, Or):
+        return {"or": [format_condition(p) for p in cond.parts]}
+    if isinstance(cond, Not):
+        return {"not": format_condition(cond.part)}
+    return {"and": [format_condition(p) for p in cond.parts]}
+
+
+def format_top(cond: Condition) -> list:
+    """A top-level condition as the list form (conjunction) used for ``pre:`` and ``goal:``."""
+    if isinstance(cond, And):
+        return [format_condition(p) for p in cond.parts]
+    return [format_condition(cond)]

@@ -1,0 +1,323 @@
+"""Load a symbolic domain from YAML into the immutable model, checking everything first.
+
+All problems in a file are collected and raised together as one
+:class:`tamp.errors.InputError`; nothing is built when there is any error.
+Warnings (an unreachable goal, an unused parameter, ...) are returned.
+"""
+
+from __future__ import annotations
+
+import logging
+import os
+from pathlib import Path
+from typing import Any
+
+from ..errors import Collector, InputError, Problem
+from ..kinds import did_you_mean
+from ..yamlsource import YMap
+from .actions_parse import Context, read_action
+from .conditions_parse import Scope, parse_atom, parse_atom_list, parse_condition, parse_literal  # noqa: F401 (re-export)
+from .dump import dump_symbolic  # noqa: F401 (re-export)
+from .model import SpeedPreference, SymbolicDomain, VerbosityPreference
+from .reachability import unreachable_goal_atoms
+from .sections import (check_keys, freeze, name_list, want_int, want_list, want_map, want_name, want_number,
+                       want_text)
+from .users import load_user  # noqa: F401 (re-export)
+
+log = logging.getLogger(__name__)
+
+TOP_KEYS = ("domain", "kind", "description", "scene", "types", "objects", "predicates", "preferences", "primitives",
+            "actions", "sensing", "init", "goal", "limits")
+REQUIRED = {
+    "domain": "domain: my_domain",
+    "types": "types: [shoe, foot]",
+    "objects": "objects: {shoe: [shoe], foot: [right_foot]}",
+    "predicates": "predicates: {grasped: [shoe], near: [foot]}",
+    "actions": "actions:\n        grasp_shoe: {params: {s: shoe}, primitive: {name: grasp_shoe, frames: {target: s}}, ...}",
+    "goal": "goal:\n        - fitted(shoe, right_foot)",
+}
+SPEED_KEYS = ("levels", "penalty", "duration_factors")
+VERBOSITY_KEYS = ("levels", "penalty", "informs")
+LIMIT_KEYS = ("max_steps", "max_replans", "dead_end_penalty")
+
+
+def load_symbolic(node: Any, source: Path) -> tuple[SymbolicDomain, list[Problem]]:
+    """The domain in ``node`` (from :func:`tamp.yamlsource.load_file`) and its warnings.
+
+    Raises :class:`InputError` carrying every error found in the file.
+    """
+    source = Path(source)
+    c = Collector(source)
+    if not isinstance(node, YMap):
+        raise InputError.at(source, 1, 1, "a symbolic domain file must be a mapping (domain:, types:, actions:, ...)",
+                            "start the file with 'domain: <name>' and 'kind: symbolic'")
+    check_keys(node, TOP_KEYS, c, "the domain file")
+    for key, example in REQUIRED.items():
+        if key not in node:
+            c.error(node.pos, f"the domain file has no '{key}:' section", f"add it, e.g.\n        {example}")
+    name = want_name(node["domain"], node.where("domain"), c, "domain:") if "domain" in node else None
+    if "kind" in node and node["kind"] != "symbolic":
+        c.error(node.where("kind"), f"kind: is '{node['kind']}', but this loader reads symbolic domains", "write kind: symbolic")
+    description = want_text(node.get("description", ""), node.where("description"), c, "description:") or ""
+    types = _types(node, c)
+    objects = _objects(node, types, c)
+    predicates = _predicates(node, types, c)
+    speed, verbosity = _preferences(node, c)
+    primitives = _primitives(node, c)
+    ctx = Context(tuple(types), predicates, objects, speed.levels, verbosity.levels,
+                  tuple(n for n, _ in primitives) if "primitives" in node else None)
+    actions = _actions(node, ctx, c)
+    scope = Scope(predicates, objects, {}, "the domain's objects")
+    init = [a for a in parse_atom_list(node.get("init"), scope, c, "init:", node.where("init"))]
+    for atom in {a for a in init if init.count(a) > 1}:
+        c.warning(node.where("init"), f"init: lists {atom} more than once", "list each atom once")
+    goal = None
+    if "goal" in node:
+        goal = parse_condition(node["goal"], scope, c, what="goal:", pos=node.where("goal")) \
+            if node["goal"] is not None else None
+        if node["goal"] is None:
+            c.error(node.where("goal"), "goal: is empty", "list the atoms that must hold at the end, e.g.\n        - fitted(shoe, right_foot)")
+    sensing = _sensing(node, predicates, objects, c)
+    limits = _limits(node, c)
+    scene = _scene(node, source, c)
+    c.raise_if_errors()
+    domain = SymbolicDomain(
+        name=name, source=source, types=tuple(types), objects=tuple(objects.items()),
+        predicates=tuple(predicates.items()), actions=tuple(actions), init=frozenset(init), goal=goal,
+        speed=speed, verbosity=verbosity, sensing=tuple(sensing), scene=scene, primitives=tuple(primitives),
+        description=description, **limits,
+    )
+    _warn_unreachable(domain, node, c)
+    if scene is not None:
+        sensed = {s.split("(")[0].strip() for s, _ in sensing}
+        for pred in predicates:
+            if pred not in sensed:
+                c.warning(node.where_key("predicates"), f"predicate '{pred}' has no sensing: test, so the sim world cannot observe it",
+                          f"add a test under sensing:, e.g. {pred}(x): distance(gripper, x) < 0.1")
+    for w in c.warnings:
+        log.debug("%s", w.format())
+    return domain, c.warnings
+
+
+def _types(node: YMap, c: Collector) -> list[str]:
+    if "types" not in node:
+        objs = node.get("objects")
+        return [str(k) for k in objs] if isinstance(objs, YMap) else []  # so objects are not all reported again
+    return [n for n, _ in name_list(node["types"], node.where("types"), c, "types:", "types: [shoe, foot]")]
+
+
+def _objects(node: YMap, types: list[str], c: Collector) -> dict[str, str]:
+    objects: dict[str, str] = {}
+    where: dict[str, Any] = {}
+    raw = want_map(node.get("objects"), node.where("objects"), c, "objects:", "{shoe: [shoe], foot: [right_foot]} (type: [names])") \
+        if "objects" in node else None
+    for typ, names in (raw or {}).items():
+        if typ not in types:
+            c.error(raw.where_key(typ), f"objects: uses the type '{typ}', which types: does not declare{did_you_mean(typ, types)}",
+                    f"add '{typ}' to types: or use one of: {', '.join(types) or '(none)'}")
+            continue
+        for obj, pos in name_list(names, raw.where(typ), c, f"the objects of type '{typ}'", f"{typ}: [name1, name2]"):
+            if obj in objects:
+                c.error(pos, f"object '{obj}' is declared twice (as a {objects[obj]} at line {where[obj][0] if where[obj] else '?'} "
+                             f"and as a {typ})", "give each object one name and one type")
+                continue
+            objects[obj], where[obj] = str(typ), pos
+    return objects
+
+
+def _predicates(node: YMap, types: list[str], c: Collector) -> dict[str, tuple[str, ...]]:
+    preds: dict[str, tuple[str, ...]] = {}
+    if "predicates" not in node:
+        return preds
+    raw = want_map(node["predicates"], node.where("predicates"), c, "predicates:", "{grasped: [shoe], fitted: [shoe, foot]}")
+    for key, args in (raw or {}).items():
+        pname = want_name(key, raw.where_key(key), c, "a predicate")
+        if args is None:
+            args_list: list[str] = []
+        else:
+            lst = want_list(args, raw.where(key), c, f"the argument types of predicate '{key}'", f"{key}: [type1, type2] ([] for none)")
+            if lst is None:
+                continue
+            args_list = []
+            for i, a in enumerate(lst):
+                t = want_name(a, lst.where(i), c, f"an argument type of predicate '{key}'")
+                if t is not None and t not in types:
+                    c.error(lst.where(i), f"predicate '{key}' uses the type '{t}', which types: does not declare{did_you_mean(t, types)}",
+                            f"add '{t}' to types: or use one of: {', '.join(types) or '(none)'}")
+                    t = None
+                if t is not None:
+                    args_list.append(t)
+            if len(args_list) != len(lst):
+                continue
+        if pname is not None:
+            preds[pname] = tuple(args_list)
+    return preds
+
+
+def _preferences(node: YMap, c: Collector) -> tuple[SpeedPreference, VerbosityPreference]:
+    speed, verbosity = SpeedPreference(), VerbosityPreference()
+    if "preferences" not in node:
+        return speed, verbosity
+    raw = want_map(node["preferences"], node.where("preferences"), c, "preferences:", "{speed: {...}, verbosity: {...}}")
+    if raw is None:
+        return speed, verbosity
+    check_keys(raw, ("speed", "verbosity"), c, "preferences:")
+    if "speed" in raw:
+        sp = want_map(raw["speed"], raw.where("speed"), c, "preferences: speed:", "{levels: [slow, medium, quick], penalty: 3}")
+        if sp is not None:
+            check_keys(sp, SPEED_KEYS, c, "preferences: speed:")
+            levels = _levels(sp, speed.levels, c, "speed")
+            penalty = _penalty(sp, speed.penalty, c, "speed")
+            factors = dict(speed.duration_factors)
+            if "duration_factors" in sp:
+                fm = want_map(sp["duration_factors"], sp.where("duration_factors"), c, "duration_factors:",
+                              "{slow: 1.6, medium: 1.0, quick: 0.6}")
+                factors = {}
+                for k, v in (fm or {}).items():
+                    if k not in levels:
+                        c.error(fm.where_key(k), f"duration_factors: names '{k}', which is not a speed level{did_you_mean(k, levels)}",
+                                f"use the levels {', '.join(levels)}")
+                        continue
+                    f = want_number(v, fm.where(k), c, f"the duration factor of '{k}'")
+                    if f is not None and f <= 0:
+                        c.error(fm.where(k), f"the duration factor of '{k}' is {v}; it must be positive", "use e.g. 1.0 for nominal timing")
+                    elif f is not None:
+                        factors[str(k)] = f
+            missing = [lv for lv in levels if lv not in factors]
+            if missing:
+                c.error(sp.where("duration_factors") if "duration_factors" in sp else sp.pos,
+                        f"duration_factors: has no factor for the speed level(s) {', '.join(missing)}",
+                        "give a factor (how much longer than nominal a motion takes) for every level, e.g. "
+                        "duration_factors: {slow: 1.6, medium: 1.0, quick: 0.6}")
+            speed = SpeedPreference(levels, penalty, tuple((lv, factors.get(lv, 1.0)) for lv in levels))
+    if "verbosity" in raw:
+        vb = want_map(raw["verbosity"], raw.where("verbosity"), c, "preferences: verbosity:", "{levels: [informative, quiet], penalty: 2}")
+        if vb is not None:
+            check_keys(vb, VERBOSITY_KEYS, c, "preferences: verbosity:")
+            levels = _levels(vb, verbosity.levels, c, "verbosity")
+            penalty = _penalty(vb, verbosity.penalty, c, "verbosity")
+            informs = verbosity.informs
+            if "informs" in vb:
+                informs = want_name(vb["informs"], vb.where("informs"), c, "informs:") or informs
+            if informs not in levels:
+                c.error(vb.where("informs"), f"informs: is '{informs}', which is not a verbosity level{did_you_mean(informs, levels)}",
+                        f"use one of: {', '.join(levels)}")
+            verbosity = VerbosityPreference(levels, penalty, informs)
+    return speed, verbosity
+
+
+def _levels(node: YMap, default: tuple[str, ...], c: Collector, what: str) -> tuple[str, ...]:
+    if "levels" not in node:
+        return default
+    levels = tuple(n for n, _ in name_list(node["levels"], node.where("levels"), c, f"{what} levels:", "[slow, medium, quick]"))
+    if not levels:
+        c.error(node.where("levels"), f"{what} levels: is empty", "give at least one level")
+        return default
+    return levels
+
+
+def _penalty(node: YMap, default: float, c: Collector, what: str) -> float:
+    if "penalty" not in node:
+        return default
+    v = want_number(node["penalty"], node.where("penalty"), c, f"the {what} penalty")
+    if v is not None and v < 0:
+        c.error(node.where("penalty"), f"the {what} penalty is {node['penalty']}; it must be >= 0 (it is subtracted from the reward)",
+                "write a non-negative number such as 3")
+    return v if v is not None and v >= 0 else default
+
+
+def _primitives(node: YMap, c: Collector) -> list[tuple[str, Any]]:
+    if "primitives" not in node:
+        return []
+    raw = want_map(node["primitives"], node.where("primitives"), c, "primitives:", "{approach_foot: {demos: demos/approach_foot, model: tp-hsmm, states: 6}}")
+    out = []
+    for key, spec in (raw or {}).items():
+        pname = want_name(key, raw.where_key(key), c, "a primitive name")
+        spec = want_map(spec, raw.where(key), c, f"the learning spec of primitive '{key}'", "{demos: demos/<name>, model: tp-hsmm, states: 6}") \
+            if spec is not None else YMap()
+        if pname is not None and spec is not None:
+            out.append((pname, freeze(spec)))
+    return out
+
+
+def _actions(node: YMap, ctx: Context, c: Collector) -> list:
+    if "actions" not in node:
+        return []
+    raw = want_map(node["actions"], node.where("actions"), c, "actions:", "a mapping from action names to actions")
+    if raw is not None and not raw:
+        c.error(node.where("actions"), "actions: is empty", "declare at least one action")
+    actions = []
+    for key, spec in (raw or {}).items():
+        aname = want_name(key, raw.where_key(key), c, "an action name")
+        act = read_action(aname or str(key), spec, raw.where(key), ctx, c)
+        if act is not None and aname is not None:
+            actions.append(act)
+    return actions
+
+
+def _sensing(node: YMap, predicates: dict, objects: dict, c: Collector) -> list[tuple[str, str]]:
+    if "sensing" not in node:
+        return []
+    raw = want_map(node["sensing"], node.where("sensing"), c, "sensing:", "{near(f): distance(gripper, f) < 0.10}")
+    scope = Scope(predicates, objects, {}, "sensing:", variables=True)
+    out = []
+    for key, test in (raw or {}).items():
+        atom = parse_atom(key, scope, c, pos=raw.where_key(key))
+        text = want_text(test, raw.where(key), c, f"the sensing test of '{key}'")
+        if text is not None and not text.strip():
+            c.error(raw.where(key), f"the sensing test of '{key}' is empty", "write a test such as distance(gripper, f) < 0.1")
+            continue
+        if atom is None or text is None:
+            continue
+        for var in atom.terms:
+            if var not in objects and var not in text:
+                c.warning(raw.where(key), f"the sensing test of '{key}' does not mention '{var}'", f"use {var} in the test")
+        out.append((str(atom), text.strip()))
+    return out
+
+
+def _limits(node: YMap, c: Collector) -> dict[str, Any]:
+    out: dict[str, Any] = {}
+    if "limits" not in node:
+        return out
+    raw = want_map(node["limits"], node.where("limits"), c, "limits:", "{max_steps: 60, max_replans: 20, dead_end_penalty: 1000}")
+    if raw is None:
+        return out
+    check_keys(raw, LIMIT_KEYS, c, "limits:")
+    if "max_steps" in raw:
+        out["max_steps"] = want_int(raw["max_steps"], raw.where("max_steps"), c, "max_steps:", 1)
+    if "max_replans" in raw:
+        out["max_replans"] = want_int(raw["max_replans"], raw.where("max_replans"), c, "max_replans:", 0)
+    if "dead_end_penalty" in raw:
+        v = want_number(raw["dead_end_penalty"], raw.where("dead_end_penalty"), c, "dead_end_penalty:")
+        if v is not None and v <= 0:
+            c.error(raw.where("dead_end_penalty"), f"dead_end_penalty: is {raw['dead_end_penalty']}; it must be positive",
+                    "write a positive number such as 1000 (the cost of giving up)")
+        out["dead_end_penalty"] = v
+    return {k: v for k, v in out.items() if v is not None}
+
+
+def _scene(node: YMap, source: Path, c: Collector) -> Path | None:
+    if "scene" not in node or node["scene"] is None:
+        return None
+    text = want_text(node["scene"], node.where("scene"), c, "scene:")
+    if text is None:
+        return None
+    path = source.parent / text
+    if not path.is_file():
+        c.warning(node.where("scene"), f"scene: names '{text}', which does not exist next to the domain file ({path})",
+                  "write the scene file, or fix the path (it is relative to the domain file)")
+    return path
+
+
+def _warn_unreachable(domain: SymbolicDomain, node: YMap, c: Collector) -> None:
+    missing = unreachable_goal_atoms(domain)
+    for atom in missing or []:
+        c.warning(node.where("goal"), f"the goal needs {atom}, but no action can ever make it true (it is not in init: "
+                                      "and no reachable outcome adds it, even ignoring deletes)",
+                  f"add an action outcome with add: [{atom.predicate}(...)], put it in init:, or fix the goal")
+
+
+def relpath_from(source: Path, path: Path) -> str:
+    """``path`` relative to the domain file's folder (how scene: is written)."""
+    return os.path.relpath(path, source.parent)

@@ -1,0 +1,122 @@
+"""Small readers shared by the symbolic loaders: typed values, known keys, names, frozen plain data."""
+
+from __future__ import annotations
+
+import types as _types
+from typing import Any, Iterable, Mapping
+
+from ..errors import Collector
+from ..kinds import did_you_mean
+from ..yamlsource import Pos, YList, YMap, position_of
+from .conditions_parse import NAME, _describe
+
+describe = _describe
+
+
+def pos_in(node: Any, key: Any = None) -> Pos | None:
+    """Position of ``node[key]`` (or of ``node``)."""
+    if isinstance(node, (YMap, YList)):
+        return node.where(key) if key is not None else node.pos
+    return position_of(node)
+
+
+def check_keys(node: YMap, known: Iterable[str], c: Collector, where: str) -> None:
+    known = list(known)
+    for key in node:
+        if key not in known:
+            c.error(node.where_key(key), f"unknown key '{key}' in {where}{did_you_mean(key, known)}",
+                    f"remove it or use one of: {', '.join(known)}")
+
+
+def want_map(value: Any, pos: Pos | None, c: Collector, what: str, example: str) -> YMap | None:
+    if isinstance(value, YMap):
+        return value
+    c.error(position_of(value) or pos, f"{what} must be a mapping, found {describe(value)}", f"write it as {example}")
+    return None
+
+
+def want_list(value: Any, pos: Pos | None, c: Collector, what: str, example: str) -> YList | None:
+    if isinstance(value, YList):
+        return value
+    c.error(position_of(value) or pos, f"{what} must be a list, found {describe(value)}", f"write it as {example}")
+    return None
+
+
+def want_name(value: Any, pos: Pos | None, c: Collector, what: str) -> str | None:
+    if isinstance(value, str) and NAME.match(str(value)):
+        return str(value)
+    if isinstance(value, str):
+        c.error(position_of(value) or pos, f"{what} '{value}' is not a valid name",
+                "use letters, digits, '_' and '-', starting with a letter or '_'")
+    else:
+        c.error(position_of(value) or pos, f"{what} must be a name, found {describe(value)}", "write a name such as my_name")
+    return None
+
+
+def want_text(value: Any, pos: Pos | None, c: Collector, what: str) -> str | None:
+    if isinstance(value, str):
+        return str(value)
+    c.error(position_of(value) or pos, f"{what} must be text, found {describe(value)}", "write it as a (quoted) string")
+    return None
+
+
+def want_number(value: Any, pos: Pos | None, c: Collector, what: str) -> float | None:
+    if isinstance(value, (int, float)) and not isinstance(value, bool):
+        return float(value)
+    c.error(position_of(value) or pos, f"{what} must be a number, found {describe(value)}", "write a number such as 3")
+    return None
+
+
+def want_int(value: Any, pos: Pos | None, c: Collector, what: str, minimum: int = 0) -> int | None:
+    if isinstance(value, int) and not isinstance(value, bool) and value >= minimum:
+        return int(value)
+    c.error(position_of(value) or pos, f"{what} must be a whole number >= {minimum}, found {describe(value)}",
+            f"write a whole number such as {max(minimum, 1) * 10}")
+    return None
+
+
+def want_bool(value: Any, pos: Pos | None, c: Collector, what: str) -> bool | None:
+    if isinstance(value, bool):
+        return value
+    c.error(position_of(value) or pos, f"{what} must be true or false, found {describe(value)}", "write true or false")
+    return None
+
+
+def name_list(value: Any, pos: Pos | None, c: Collector, what: str, example: str) -> list[tuple[str, Pos | None]]:
+    """A list of unique names with positions; problems reported."""
+    lst = want_list(value, pos, c, what, example)
+    out: list[tuple[str, Pos | None]] = []
+    seen: dict[str, Pos | None] = {}
+    for i, item in enumerate(lst or []):
+        name = want_name(item, lst.where(i), c, f"an entry of {what}")
+        if name is None:
+            continue
+        if name in seen:
+            line = seen[name][0] if seen[name] else "?"
+            c.error(lst.where(i), f"'{name}' appears twice in {what} (first at line {line})", "remove the repeated entry")
+            continue
+        seen[name] = lst.where(i)
+        out.append((name, lst.where(i)))
+    return out
+
+
+def freeze(value: Any) -> Any:
+    """Plain, read-only data: mappings -> MappingProxyType, lists -> tuples, YStr -> str."""
+    if isinstance(value, Mapping):
+        return _types.MappingProxyType({str(k): freeze(v) for k, v in value.items()})
+    if isinstance(value, (list, tuple)):
+        return tuple(freeze(v) for v in value)
+    if isinstance(value, str):
+        return str(value)
+    return value
+
+
+def thaw(value: Any) -> Any:
+    """The inverse of :func:`freeze`: plain dicts and lists for ``yaml.safe_dump``."""
+    if isinstance(value, Mapping):
+        return {str(k): thaw(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [thaw(v) for v in value]
+    if isinstance(value, str):
+        return str(value)
+    return value
