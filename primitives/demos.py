@@ -1,0 +1,403 @@
+"""Demonstration sets: time series of any dimension observed from P task frames.
+
+A demonstration set on disk is a folder with ``manifest.yaml`` (what the data is,
+who made it) and ``demos.npz`` (the arrays). Per demonstration ``i`` the NPZ holds
+
+- ``t_i``: (T,) time stamps in seconds, strictly increasing,
+- ``x_i``: (T, D) the state (position, then optionally velocity, orientation...),
+- ``A_i``: (P, D, D) or (P, T, D, D) frame rotations, constant or per step,
+- ``b_i``: (P, D) or (P, T, D) frame origins.
+
+The manifest names the blocks of the state (``fields``: ordered name -> size, e.g.
+``{position: 3, velocity: 3}``) and the frames (``frames: [start, target]``).
+
+A frame acts on the whole state vector: for position + velocity the rotation is
+block-diagonal ``diag(R, R)`` and the origin ``[o, 0]`` (velocities rotate but do
+not translate). :meth:`Frame.lifted` builds that from a position-only frame.
+"""
+
+from __future__ import annotations
+
+import logging
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Mapping, Sequence
+
+import numpy as np
+
+log = logging.getLogger(__name__)
+
+FORMAT = "tamp-demos"
+FORMAT_VERSION = 1
+MANIFEST = "manifest.yaml"
+DATA = "demos.npz"
+
+
+class DemoFileError(ValueError):
+    """A demonstration file cannot be used. ``key`` names the manifest key or NPZ array at fault."""
+
+    def __init__(self, file: str | Path, message: str, fix: str = "", key: str | None = None):
+        self.file = str(file)
+        self.message = message
+        self.fix = fix
+        self.key = key
+        text = f"{self.file}: {message}"
+        if fix:
+            text += f" (fix: {fix})"
+        super().__init__(text)
+
+
+@dataclass(frozen=True, eq=False)
+class Frame:
+    """A task frame: ``world = A @ local + b``; ``A`` (D, D) invertible, ``b`` (D,)."""
+
+    A: np.ndarray
+    b: np.ndarray
+
+    def __post_init__(self) -> None:
+        A = np.array(self.A, dtype=float)
+        b = np.array(self.b, dtype=float).reshape(-1)
+        if A.ndim != 2 or A.shape[0] != A.shape[1] or A.shape[0] != b.shape[0]:
+            raise ValueError(f"Frame needs A (D, D) and b (D,), got A {A.shape} and b {b.shape}")
+        A.setflags(write=False)
+        b.setflags(write=False)
+        object.__setattr__(self, "A", A)
+        object.__setattr__(self, "b", b)
+
+    @property
+    def dim(self) -> int:
+        return self.b.shape[0]
+
+    def lifted(self, dim: int) -> "Frame":
+        """This frame acting on a state of ``dim`` = k * own dim (position, velocity, ...).
+
+        Position gets the full transform; every further block is rotated only.
+        """
+        d = self.dim
+        if dim == d:
+            return self
+        if dim % d:
+            raise ValueError(f"cannot lift a {d}-D frame to a {dim}-D state (not a multiple)")
+        A = np.kron(np.eye(dim // d), self.A)
+        b = np.concatenate([self.b, np.zeros(dim - d)])
+        return Frame(A, b)
+
+    def to_local(self, x: np.ndarray) -> np.ndarray:
+        """Points (..., D) expressed in this frame."""
+        return np.linalg.solve(self.A, (np.asarray(x) - self.b).T).T
+
+    def to_world(self, x_local: np.ndarray) -> np.ndarray:
+        return np.asarray(x_local) @ self.A.T + self.b
+
+
+def yaw_frame(position: Sequence[float], yaw: float, dim: int | None = None) -> Frame:
+    """A frame rotated by ``yaw`` about the vertical axis at ``position`` (2-D or 3-D),
+    lifted to ``dim`` (e.g. 6 for 3-D position + velocity)."""
+    p = np.asarray(position, dtype=float)
+    c, s = np.cos(yaw), np.sin(yaw)
+    if p.shape[0] == 2:
+        R = np.array([[c, -s], [s, c]])
+    elif p.shape[0] == 3:
+        R = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+    else:
+        raise ValueError("yaw_frame needs a 2-D or 3-D position")
+    f = Frame(R, p)
+    return f.lifted(dim) if dim else f
+
+
+def _as_frame_arrays(frames: Any, T: int, D: int) -> tuple[np.ndarray, np.ndarray]:
+    """Normalise frames to arrays A (P, T, D, D), b (P, T, D)."""
+    if isinstance(frames, tuple) and len(frames) == 2 and isinstance(frames[0], np.ndarray) and frames[0].ndim in (3, 4):
+        A, b = (np.asarray(frames[0], float), np.asarray(frames[1], float))
+    else:
+        As, bs = [], []
+        for f in frames:
+            if isinstance(f, Frame):
+                f = f.lifted(D) if f.dim != D else f
+                As.append(np.broadcast_to(f.A, (T, D, D)))
+                bs.append(np.broadcast_to(f.b, (T, D)))
+            else:  # per-step (A (T, D, D), b (T, D))
+                a, bb = np.asarray(f[0], float), np.asarray(f[1], float)
+                if a.ndim == 3 and a.shape[1] != D:
+                    a = np.stack([Frame(ai, bi).lifted(D).A for ai, bi in zip(a, bb)])
+                    bb = np.concatenate([bb, np.zeros((bb.shape[0], D - bb.shape[1]))], axis=1)
+                As.append(a)
+                bs.append(bb)
+        A = np.stack(As) if As else np.zeros((0, T, D, D))
+        b = np.stack(bs) if bs else np.zeros((0, T, D))
+    if A.ndim == 3:  # constant: (P, D, D)
+        A = np.broadcast_to(A[:, None], (A.shape[0], T) + A.shape[1:])
+        b = np.broadcast_to(b[:, None], (b.shape[0], T) + b.shape[1:])
+    if A.shape[1:] != (T, D, D) or b.shape[1:] != (T, D) or A.shape[0] != b.shape[0]:
+        raise ValueError(f"frames must be A (P, T, {D}, {D}) / b (P, T, {D}); got A {A.shape}, b {b.shape}")
+    return np.ascontiguousarray(A), np.ascontiguousarray(b)
+
+
+@dataclass(frozen=True, eq=False)
+class Demonstration:
+    """One demonstration: ``t`` (T,), ``x`` (T, D) and P frames.
+
+    ``frames`` may be a list of :class:`Frame` (constant), a list of per-step
+    ``(A (T, D, D), b (T, D))`` pairs, or a pair of arrays ``(A, b)`` shaped
+    (P, [T,] D, D) / (P, [T,] D). Frames of the position size are lifted to D.
+    """
+
+    t: np.ndarray
+    x: np.ndarray
+    frames: Any = ()
+    A: np.ndarray = field(init=False, repr=False)
+    b: np.ndarray = field(init=False, repr=False)
+
+    def __post_init__(self) -> None:
+        t = np.asarray(self.t, dtype=float).reshape(-1)
+        x = np.asarray(self.x, dtype=float)
+        if x.ndim == 1:
+            x = x[:, None]
+        if x.ndim != 2 or x.shape[0] != t.shape[0]:
+            raise ValueError(f"x must be (T, D) with T = len(t) = {t.shape[0]}, got {x.shape}")
+        A, b = _as_frame_arrays(self.frames, x.shape[0], x.shape[1])
+        for name, arr in (("t", t), ("x", x), ("A", A), ("b", b)):
+            arr.setflags(write=False)
+            object.__setattr__(self, name, arr)
+        object.__setattr__(self, "frames", tuple(Frame(A[j, 0], b[j, 0]) for j in range(A.shape[0])))
+
+    @property
+    def n_steps(self) -> int:
+        return self.x.shape[0]
+
+    @property
+    def dim(self) -> int:
+        return self.x.shape[1]
+
+    @property
+    def n_frames(self) -> int:
+        return self.A.shape[0]
+
+    @property
+    def dt(self) -> float:
+        return float(np.median(np.diff(self.t))) if self.t.shape[0] > 1 else 0.0
+
+    @property
+    def frames_constant(self) -> bool:
+        return bool(np.allclose(self.A, self.A[:, :1]) and np.allclose(self.b, self.b[:, :1]))
+
+    def frames_at(self, step: int) -> list[Frame]:
+        return [Frame(self.A[j, step], self.b[j, step]) for j in range(self.n_frames)]
+
+    def local(self) -> np.ndarray:
+        """The data seen from every frame: (P, T, D), ``A_tj^-1 (x_t - b_tj)``."""
+        diff = self.x[None] - self.b
+        return np.linalg.solve(self.A, diff[..., None])[..., 0]
+
+
+@dataclass(frozen=True)
+class DemoSet:
+    """Demonstrations of one primitive, with the names of the state blocks and frames."""
+
+    demos: tuple[Demonstration, ...]
+    fields: tuple[tuple[str, int], ...] = ()
+    frame_names: tuple[str, ...] = ()
+    meta: Mapping[str, Any] = field(default_factory=dict)
+    source: str = "<memory>"
+
+    def __post_init__(self) -> None:
+        demos = tuple(self.demos)
+        object.__setattr__(self, "demos", demos)
+        if not demos:
+            raise ValueError("a DemoSet needs at least one demonstration")
+        D, P = demos[0].dim, demos[0].n_frames
+        for i, d in enumerate(demos):
+            if d.dim != D or d.n_frames != P:
+                raise ValueError(f"demonstration {i} has D={d.dim}, P={d.n_frames}; demonstration 0 has D={D}, P={P}")
+        fields = tuple((str(k), int(v)) for k, v in (self.fields or (("position", D),)))
+        if sum(v for _, v in fields) != D:
+            raise ValueError(f"fields {dict(fields)} add up to {sum(v for _, v in fields)}, the data has D={D}")
+        object.__setattr__(self, "fields", fields)
+        names = tuple(self.frame_names) or tuple(f"frame{j}" for j in range(P))
+        if len(names) != P:
+            raise ValueError(f"{len(names)} frame names for {P} frames")
+        object.__setattr__(self, "frame_names", names)
+
+    def __len__(self) -> int:
+        return len(self.demos)
+
+    def __iter__(self):
+        return iter(self.demos)
+
+    def __getitem__(self, i):
+        return self.demos[i]
+
+    @property
+    def dim(self) -> int:
+        return self.demos[0].dim
+
+    @property
+    def n_frames(self) -> int:
+        return self.demos[0].n_frames
+
+    def block(self, name: str) -> slice | None:
+        """Columns of the state block ``name`` (None when absent)."""
+        start = 0
+        for k, v in self.fields:
+            if k == name:
+                return slice(start, start + v)
+            start += v
+        return None
+
+    def without(self, index: int) -> "DemoSet":
+        """The set with demonstration ``index`` left out (leave-one-out)."""
+        rest = self.demos[:index] + self.demos[index + 1:]
+        return DemoSet(rest, self.fields, self.frame_names, self.meta, self.source)
+
+
+# ----------------------------------------------------------------------------- files
+
+def _read_manifest(path: Path) -> Mapping[str, Any]:
+    # pyyaml is a project dependency; imported here so the numeric core needs numpy/scipy only.
+    import yaml
+
+    try:
+        data = yaml.safe_load(path.read_text(encoding="utf-8"))
+    except FileNotFoundError:
+        raise DemoFileError(path, "manifest not found", f"create {MANIFEST} next to {DATA} (see primitives.demos)") from None
+    except yaml.YAMLError as exc:
+        raise DemoFileError(path, f"manifest is not valid YAML: {exc}", "fix the YAML syntax") from None
+    if not isinstance(data, Mapping):
+        raise DemoFileError(path, "manifest must be a mapping (key: value lines)", "see primitives.demos for the keys")
+    return data
+
+
+def _check_finite(file: Path, key: str, arr: np.ndarray) -> None:
+    if not np.all(np.isfinite(arr)):
+        bad = np.argwhere(~np.isfinite(arr))[0]
+        raise DemoFileError(file, f"{key} contains NaN or infinite values (first at index {tuple(int(i) for i in bad)})",
+                            "re-record or drop that demonstration, or interpolate the missing samples", key)
+
+
+def load_demos(path: str | Path, manifest: Mapping[str, Any] | None = None) -> DemoSet:
+    """Load and validate a demonstration folder (or its manifest file).
+
+    ``manifest`` may be passed already parsed (the tamp side does, to keep line numbers).
+    Raises :class:`DemoFileError` naming the file, the key and a fix.
+    """
+    path = Path(path)
+    folder = path.parent if path.suffix in (".yaml", ".yml") else path
+    mpath = path if path.suffix in (".yaml", ".yml") else folder / MANIFEST
+    if not folder.is_dir():
+        raise DemoFileError(folder, "demonstration folder not found", "check the demos: path in the domain")
+    man = dict(manifest) if manifest is not None else dict(_read_manifest(mpath))
+    if man.get("format", FORMAT) != FORMAT:
+        raise DemoFileError(mpath, f"format is {man.get('format')!r}, expected {FORMAT!r}", f"set format: {FORMAT}", "format")
+    version = man.get("format_version", FORMAT_VERSION)
+    if version != FORMAT_VERSION:
+        raise DemoFileError(mpath, f"format_version {version!r} is not supported (this reader knows {FORMAT_VERSION})",
+                            "regenerate the demonstrations with this version of primitives.teacher", "format_version")
+    n_demos = man.get("n_demos")
+    if not isinstance(n_demos, int) or isinstance(n_demos, bool) or n_demos < 1:
+        raise DemoFileError(mpath, f"n_demos must be a positive integer, got {n_demos!r}", "set n_demos: <count>", "n_demos")
+    fields_raw = man.get("fields")
+    if not isinstance(fields_raw, Mapping) or not fields_raw:
+        raise DemoFileError(mpath, "fields must map block names to sizes, e.g. {position: 3, velocity: 3}",
+                            "add fields: {position: 3, velocity: 3}", "fields")
+    fields = []
+    for k, v in fields_raw.items():
+        if not isinstance(v, int) or isinstance(v, bool) or v < 1:
+            raise DemoFileError(mpath, f"field {k!r} has size {v!r}; sizes are positive integers", "fix the size", "fields")
+        fields.append((str(k), v))
+    D = sum(v for _, v in fields)
+    frame_names = man.get("frames", [])
+    if not isinstance(frame_names, (list, tuple)) or not all(isinstance(n, str) for n in frame_names):
+        raise DemoFileError(mpath, "frames must be a list of frame names", "write frames: [start, target]", "frames")
+    P = len(frame_names)
+    dpath = folder / str(man.get("data", DATA))
+    try:
+        with np.load(dpath, allow_pickle=False) as npz:
+            arrays = {k: npz[k] for k in npz.files}
+    except FileNotFoundError:
+        raise DemoFileError(dpath, "demonstration data not found", "generate it (python -m primitives.teacher) or fix data:", "data") from None
+    except (ValueError, OSError) as exc:
+        raise DemoFileError(dpath, f"not a readable NPZ file ({exc})", "regenerate the file", "data") from None
+    found = sorted(int(k[2:]) for k in arrays if k.startswith("x_") and k[2:].isdigit())
+    if len(found) != n_demos or found != list(range(n_demos)):
+        raise DemoFileError(dpath, f"manifest says n_demos: {n_demos}, the data holds {len(found)} demonstrations "
+                            f"(x_0 ... x_{len(found) - 1})", "make n_demos match the data or regenerate it", "n_demos")
+    demos = []
+    for i in range(n_demos):
+        keys = {k: f"{k}_{i}" for k in ("t", "x", "A", "b")}
+        for k in ("t", "x") + (("A", "b") if P else ()):
+            if keys[k] not in arrays:
+                raise DemoFileError(dpath, f"array {keys[k]} is missing", "regenerate the file", keys[k])
+        t, x = arrays[keys["t"]].astype(float), arrays[keys["x"]].astype(float)
+        if x.ndim != 2 or x.shape[1] != D:
+            raise DemoFileError(dpath, f"{keys['x']} has shape {x.shape}, expected (T, {D}) from fields {dict(fields)}",
+                                "fix fields in the manifest or the data", keys["x"])
+        if t.shape != (x.shape[0],):
+            raise DemoFileError(dpath, f"{keys['t']} has shape {t.shape}, expected ({x.shape[0]},) like {keys['x']}",
+                                "store one time stamp per sample", keys["t"])
+        if x.shape[0] < 2:
+            raise DemoFileError(dpath, f"demonstration {i} has {x.shape[0]} samples", "record at least 2 samples", keys["x"])
+        for k, arr in (("t", t), ("x", x)):
+            _check_finite(dpath, keys[k], arr)
+        if np.any(np.diff(t) <= 0):
+            raise DemoFileError(dpath, f"{keys['t']} is not strictly increasing", "sort the samples by time", keys["t"])
+        if P:
+            A, b = arrays[keys["A"]].astype(float), arrays[keys["b"]].astype(float)
+            T = x.shape[0]
+            ok = (A.shape in ((P, D, D), (P, T, D, D)) and b.shape in ((P, D), (P, T, D)) and A.ndim == b.ndim + 1)
+            if not ok:
+                raise DemoFileError(dpath, f"{keys['A']} {A.shape} / {keys['b']} {b.shape} do not fit {P} frames "
+                                    f"({', '.join(frame_names)}) of a {D}-D state: expected ({P}, [T,] {D}, {D}) / ({P}, [T,] {D})",
+                                    "make frames in the manifest match the data", keys["A"])
+            _check_finite(dpath, keys["A"], A)
+            _check_finite(dpath, keys["b"], b)
+            if np.any(np.abs(np.linalg.det(A)) < 1e-9):
+                raise DemoFileError(dpath, f"{keys['A']} holds a singular frame rotation", "store rotation matrices", keys["A"])
+            frames = (A, b)
+        else:
+            frames = ()
+        demos.append(Demonstration(t, x, frames))
+    meta = {k: v for k, v in man.items() if k not in ("fields", "frames", "n_demos")}
+    return DemoSet(tuple(demos), tuple(fields), tuple(frame_names), meta, str(folder))
+
+
+def save_demos(demos: DemoSet, folder: str | Path, extra: Mapping[str, Any] | None = None) -> Path:
+    """Write ``manifest.yaml`` + ``demos.npz``; frames are stored constant when they are."""
+    folder = Path(folder)
+    folder.mkdir(parents=True, exist_ok=True)
+    arrays: dict[str, np.ndarray] = {}
+    for i, d in enumerate(demos):
+        arrays[f"t_{i}"] = d.t
+        arrays[f"x_{i}"] = d.x
+        if d.n_frames:
+            const = d.frames_constant
+            arrays[f"A_{i}"] = d.A[:, 0] if const else d.A
+            arrays[f"b_{i}"] = d.b[:, 0] if const else d.b
+    np.savez_compressed(folder / DATA, **arrays)
+    man: dict[str, Any] = {"format": FORMAT, "format_version": FORMAT_VERSION}
+    man.update({k: v for k, v in dict(demos.meta).items() if k not in ("format", "format_version", "data")})
+    man.update(dict(extra or {}))
+    man.update({"n_demos": len(demos), "fields": dict(demos.fields), "frames": list(demos.frame_names), "data": DATA})
+    (folder / MANIFEST).write_text(_dump_manifest(man), encoding="utf-8")
+    return folder
+
+
+def _scalar(v: Any) -> str:
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, (int, float)):
+        return repr(v)
+    text = str(v)
+    return '"' + text.replace("\\", "\\\\").replace('"', '\\"') + '"'
+
+
+def _dump_manifest(man: Mapping[str, Any]) -> str:
+    """A small, human-readable YAML writer for flat manifests (no pyyaml needed to write)."""
+    lines = ["# Demonstration set (see primitives/demos.py for the format)"]
+    for k, v in man.items():
+        if isinstance(v, Mapping):
+            lines.append(f"{k}: {{" + ", ".join(f"{a}: {_scalar(b)}" for a, b in v.items()) + "}")
+        elif isinstance(v, (list, tuple)):
+            lines.append(f"{k}: [" + ", ".join(_scalar(a) for a in v) + "]")
+        else:
+            lines.append(f"{k}: {_scalar(v)}")
+    return "\n".join(lines) + "\n"

@@ -1,0 +1,111 @@
+"""Linear-quadratic tracking (seed 002, eq. 3) of a stepwise reference.
+
+System: ``n_pos`` double integrators (position, velocity; control = acceleration) plus
+``n_extra`` single integrators (e.g. quaternion components; control = rate). The cost
+``sum_t (y_t - mu_t)' Q_t (y_t - mu_t) + u_t' R u_t`` with ``y_t`` the modelled part of
+the state is minimised by a backward Riccati pass (:func:`lqt_riccati`); the batch
+least-squares solution (:func:`lqt_batch`) is kept as the reference the tests check against.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+
+@dataclass(frozen=True, eq=False)
+class Integrator:
+    """Discrete dynamics ``x' = A x + B u`` and the map ``C`` from state to modelled output."""
+
+    A: np.ndarray
+    B: np.ndarray
+    C: np.ndarray  # (D_model, n_state)
+    n_pos: int
+    n_extra: int
+
+
+def integrator(n_pos: int, dt: float, model_has_velocity: bool, n_extra: int = 0) -> Integrator:
+    """Double integrator for position (+ single integrators for ``n_extra`` dims).
+
+    State: [pos (n_pos), vel (n_pos), extra (n_extra)]; model output: [pos, (vel), extra].
+    """
+    I = np.eye(n_pos)
+    n = 2 * n_pos + n_extra
+    A = np.eye(n)
+    A[:n_pos, n_pos:2 * n_pos] = dt * I
+    B = np.zeros((n, n_pos + n_extra))
+    B[:n_pos, :n_pos] = 0.5 * dt * dt * I
+    B[n_pos:2 * n_pos, :n_pos] = dt * I
+    B[2 * n_pos:, n_pos:] = dt * np.eye(n_extra)
+    rows = list(range(n_pos)) + (list(range(n_pos, 2 * n_pos)) if model_has_velocity else [])
+    rows += list(range(2 * n_pos, n))
+    C = np.eye(n)[rows]
+    return Integrator(A, B, C, n_pos, n_extra)
+
+
+def lqt_riccati(sys: Integrator, mu: np.ndarray, Q: np.ndarray, r: float, x0: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Finite-horizon tracking by Riccati recursion.
+
+    mu (T, Dm) references, Q (T, Dm, Dm) precisions on the model output, r control weight,
+    x0 (n,) the initial state. Returns states (T, n) and controls (T-1, m).
+    The value function is ``x' P_t x - 2 p_t' x + c``.
+    """
+    A, B, C = sys.A, sys.B, sys.C
+    T = mu.shape[0]
+    n, m = B.shape
+    R = r * np.eye(m)
+    Qx = np.einsum("di,tde,ej->tij", C, Q, C)  # (T, n, n)
+    qx = np.einsum("di,tde,te->ti", C, Q, mu)  # (T, n)
+    Ks = np.empty((T - 1, m, n))
+    ks = np.empty((T - 1, m))
+    P, p = Qx[-1], qx[-1]
+    At, Bt = A.T, B.T
+    for t in range(T - 2, -1, -1):
+        PB = P @ B
+        G = np.linalg.inv(R + Bt @ PB)
+        K = G @ (PB.T @ A)
+        Ks[t] = K
+        ks[t] = G @ (Bt @ p)
+        Acl = A - B @ K
+        P = Qx[t] + At @ P @ Acl
+        P = 0.5 * (P + P.T)
+        p = qx[t] + Acl.T @ p
+    xs = np.empty((T, n))
+    us = np.empty((T - 1, m))
+    x = np.asarray(x0, dtype=float)
+    for t in range(T - 1):
+        xs[t] = x
+        u = ks[t] - Ks[t] @ x
+        us[t] = u
+        x = A @ x + B @ u
+    xs[-1] = x
+    return xs, us
+
+
+def lqt_batch(sys: Integrator, mu: np.ndarray, Q: np.ndarray, r: float, x0: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The same problem solved as one least-squares system over all controls (O((Tm)^3))."""
+    A, B, C = sys.A, sys.B, sys.C
+    T = mu.shape[0]
+    n, m = B.shape
+    Sx = np.empty((T * n, n))
+    Su = np.zeros((T * n, (T - 1) * m))
+    Ak = np.eye(n)
+    powers = [np.eye(n)]
+    for _ in range(T):
+        powers.append(A @ powers[-1])
+    for t in range(T):
+        Sx[t * n:(t + 1) * n] = powers[t]
+        for s in range(t):
+            Su[t * n:(t + 1) * n, s * m:(s + 1) * m] = powers[t - 1 - s] @ B
+    del Ak
+    Cb = np.kron(np.eye(T), C)
+    Qb = np.zeros((T * C.shape[0],) * 2)
+    Dm = C.shape[0]
+    for t in range(T):
+        Qb[t * Dm:(t + 1) * Dm, t * Dm:(t + 1) * Dm] = Q[t]
+    M = Cb @ Su
+    rhs = mu.reshape(-1) - Cb @ Sx @ x0
+    u = np.linalg.solve(M.T @ Qb @ M + r * np.eye(M.shape[1]), M.T @ Qb @ rhs)
+    xs = (Sx @ x0 + Su @ u).reshape(T, n)
+    return xs, u.reshape(T - 1, m)

@@ -1,0 +1,113 @@
+"""Save and load fitted primitives as NPZ with a format version.
+
+Every file holds ``format_version``, ``kind`` (``tp-hsmm``, ``promp``, ``interaction-promp``),
+a JSON ``meta`` string (hyperparameters, names, and whatever the caller adds, e.g. the
+demonstration hash the learning cache checks) and the model's arrays. No pickles.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Any, Mapping
+
+import numpy as np
+
+from .hsmm import DurationModel
+from .promp import InteractionProMP, ProMP
+from .tphsmm import TPHSMM, Layout
+from .tpgmm import TPGMMParams
+
+FORMAT_VERSION = 1
+
+
+class ModelFormatError(ValueError):
+    """A model file that this version cannot read (unknown version or kind, missing arrays)."""
+
+
+Model = TPHSMM | ProMP | InteractionProMP
+
+
+def _promp_arrays(p: ProMP, prefix: str = "") -> dict[str, np.ndarray]:
+    return {prefix + "mean_w": p.mean_w, prefix + "cov_w": p.cov_w}
+
+
+def _promp_meta(p: ProMP) -> dict:
+    return {"n_basis": p.n_basis, "dim": p.dim, "noise": p.noise, "duration": p.duration, "n_steps": p.n_steps,
+            "dim_names": list(p.dim_names)}
+
+
+def save_model(model: Model, path: str | Path, extra: Mapping[str, Any] | None = None) -> Path:
+    """Write ``model`` to ``path`` (.npz). ``extra`` is stored in the JSON meta."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    meta: dict[str, Any] = {"extra": dict(extra or {})}
+    if isinstance(model, TPHSMM):
+        model._check_fitted()
+        p, d = model.params, model.durations
+        arrays = {"priors": p.priors, "mu": p.mu, "sigma": p.sigma, "history": p.history, "loglik": p.loglik,
+                  "dur_mean": d.mean, "dur_std": d.std, "trans": d.trans, "init": d.init}
+        lay = model.layout
+        meta.update(hyper=model.hyper(), dt=model.dt, frame_names=list(model.frame_names),
+                    layout=[lay.n_pos, lay.has_velocity, lay.n_extra])
+    elif isinstance(model, InteractionProMP):
+        arrays = _promp_arrays(model.promp)
+        meta.update(promp=_promp_meta(model.promp), observed=list(model.observed), controlled=list(model.controlled))
+    elif isinstance(model, ProMP):
+        arrays = _promp_arrays(model)
+        meta.update(promp=_promp_meta(model))
+    else:
+        raise TypeError(f"cannot save a {type(model).__name__}")
+    tmp = path.with_name(path.name + ".tmp.npz")
+    np.savez_compressed(tmp, format_version=np.array(FORMAT_VERSION), kind=np.array(model.kind),
+                        meta=np.array(json.dumps(meta)), **arrays)
+    tmp.replace(path)  # never leave a half-written model behind
+    return path
+
+
+def read_meta(path: str | Path) -> tuple[int, str, dict]:
+    """(format_version, kind, meta) without building the model."""
+    try:
+        with np.load(Path(path), allow_pickle=False) as z:
+            if "format_version" not in z.files or "kind" not in z.files:
+                raise ModelFormatError(f"{path}: not a primitive model file (no format_version / kind)")
+            return int(z["format_version"]), str(z["kind"]), json.loads(str(z["meta"]))
+    except (OSError, ValueError) as exc:
+        if isinstance(exc, ModelFormatError):
+            raise
+        raise ModelFormatError(f"{path}: cannot read model file ({exc})") from None
+
+
+def load_model(path: str | Path) -> Model:
+    """Read a model written by :func:`save_model`; a file of another format version is an error."""
+    version, kind, meta = read_meta(path)
+    if version != FORMAT_VERSION:
+        raise ModelFormatError(f"{path}: model format_version {version} is not supported (this code reads "
+                               f"{FORMAT_VERSION}); refit it (tamp learn --force)")
+    with np.load(Path(path), allow_pickle=False) as z:
+        a = {k: z[k] for k in z.files}
+    try:
+        if kind == "tp-hsmm":
+            h = meta["hyper"]
+            m = TPHSMM(**h)
+            m.params = TPGMMParams(a["priors"], a["mu"], a["sigma"], a["history"], a["loglik"])
+            m.durations = DurationModel(a["dur_mean"], a["dur_std"], a["trans"], a["init"])
+            m.layout = Layout(int(meta["layout"][0]), bool(meta["layout"][1]), int(meta["layout"][2]))
+            m.dt = float(meta["dt"])
+            m.frame_names = tuple(meta["frame_names"])
+            return m
+        if kind in ("promp", "interaction-promp"):
+            pm = meta["promp"]
+            p = ProMP(a["mean_w"], a["cov_w"], int(pm["n_basis"]), int(pm["dim"]), float(pm["noise"]),
+                      float(pm["duration"]), int(pm["n_steps"]), tuple(pm["dim_names"]))
+            if kind == "promp":
+                return p
+            return InteractionProMP(p, tuple(meta["observed"]), tuple(meta["controlled"]))
+    except KeyError as exc:
+        raise ModelFormatError(f"{path}: {kind} model lacks {exc}; refit it") from None
+    raise ModelFormatError(f"{path}: unknown model kind {kind!r}")
+
+
+def model_extra(path: str | Path) -> dict:
+    """The ``extra`` mapping stored with the model (e.g. the demonstration hash)."""
+    return dict(read_meta(path)[2].get("extra", {}))

@@ -1,0 +1,227 @@
+"""TP-HSMM motion primitive: TP-GMM states + HSMM timing + LQT synthesis (seed 002, sec. IV)."""
+
+from __future__ import annotations
+
+import logging
+from dataclasses import dataclass
+from typing import Sequence
+
+import numpy as np
+from scipy.special import logsumexp
+
+from .demos import DemoSet, Demonstration, Frame
+from .hsmm import DurationModel, learn_durations, state_sequence, forward_variable
+from .lqt import integrator, lqt_riccati
+from .tpgmm import TPGMMParams, combine_frames, fit_tpgmm, _state_logpdf
+
+log = logging.getLogger(__name__)
+
+
+@dataclass(frozen=True, eq=False)
+class Trajectory:
+    """A generated motion: time (T,), position (T, n), velocity (T, n), extra dims (T, e) e.g. quaternion."""
+
+    t: np.ndarray
+    x: np.ndarray
+    dx: np.ndarray
+    q: np.ndarray | None = None
+    states: np.ndarray | None = None  # HSMM state per step
+
+    @property
+    def duration(self) -> float:
+        return float(self.t[-1] - self.t[0])
+
+
+@dataclass(frozen=True)
+class Layout:
+    """How the D model dimensions split: [position n_pos, (velocity n_pos), extra n_extra]."""
+
+    n_pos: int
+    has_velocity: bool
+    n_extra: int = 0
+
+    @property
+    def dim(self) -> int:
+        return self.n_pos * (2 if self.has_velocity else 1) + self.n_extra
+
+
+def layout_of(demos: DemoSet | Sequence[Demonstration], n_pos: int | None = None) -> Layout:
+    """Layout from the DemoSet's fields, else ``n_pos``, else a guess (velocity = derivative of position)."""
+    D = demos[0].dim
+    if isinstance(demos, DemoSet) and demos.block("position") is not None:
+        pos, vel = demos.block("position"), demos.block("velocity")
+        if pos.start != 0 or (vel is not None and (vel.start != pos.stop or vel.stop - vel.start != pos.stop)):
+            raise ValueError("fields must start with position, then velocity of the same size, then other blocks")
+        n = pos.stop
+        return Layout(n, vel is not None, D - n * (2 if vel is not None else 1))
+    if n_pos is not None:
+        has_vel = 2 * n_pos <= D and n_pos != D
+        return Layout(n_pos, has_vel, D - n_pos * (2 if has_vel else 1))
+    if D % 2 == 0:  # guess: is the second half the time derivative of the first?
+        d = demos[0]
+        h = D // 2
+        grad = np.gradient(d.x[:, :h], d.t, axis=0)
+        num = np.sum(grad * d.x[:, h:])
+        den = np.linalg.norm(grad) * np.linalg.norm(d.x[:, h:]) + 1e-12
+        if num / den > 0.9:
+            return Layout(h, True)
+    return Layout(D, False)
+
+
+class TPHSMM:
+    """Task-parameterised hidden semi-Markov model with LQT reproduction.
+
+    ``fit(demos)`` runs EM over all frames jointly, decodes each demonstration's state
+    sequence and learns the duration model. ``generate(frames, start)`` combines the frames
+    by a product of Gaussians, draws the state sequence from the durations (scaled by
+    ``duration_scale`` for speed) and tracks it with LQT.
+    """
+
+    kind = "tp-hsmm"
+
+    def __init__(self, n_states: int = 6, reg: float = 1e-5, init: str = "time", control_weight: float = 1e-3,
+                 max_iter: int = 200, tol: float = 1e-4, n_pos: int | None = None, seed: int = 0):
+        if n_states < 1:
+            raise ValueError("n_states must be >= 1")
+        self.n_states, self.reg, self.init, self.control_weight = int(n_states), float(reg), init, float(control_weight)
+        self.max_iter, self.tol, self.n_pos, self.seed = int(max_iter), float(tol), n_pos, int(seed)
+        self.params: TPGMMParams | None = None
+        self.durations: DurationModel | None = None
+        self.layout: Layout | None = None
+        self.dt: float = 0.01
+        self.frame_names: tuple[str, ...] = ()
+
+    def hyper(self) -> dict:
+        return {"n_states": self.n_states, "reg": self.reg, "init": self.init, "control_weight": self.control_weight,
+                "max_iter": self.max_iter, "tol": self.tol, "n_pos": self.n_pos, "seed": self.seed}
+
+    # ------------------------------------------------------------------ learning
+    def fit(self, demos: DemoSet | Sequence[Demonstration]) -> "TPHSMM":
+        if len(demos) == 0:
+            raise ValueError("no demonstrations to fit")
+        self.layout = layout_of(demos, self.n_pos)
+        if isinstance(demos, DemoSet):
+            self.frame_names = demos.frame_names
+        P = demos[0].n_frames
+        if P == 0:
+            raise ValueError("a TP-HSMM needs at least one task frame per demonstration")
+        views = [d.local() for d in demos]  # each (P, T, D)
+        starts = np.cumsum([0] + [v.shape[1] for v in views[:-1]])
+        Xl = np.concatenate(views, axis=1)
+        self.dt = float(np.median([d.dt for d in demos]))
+        self.params = fit_tpgmm(Xl, starts, self.n_states, self.reg, self.init, self.max_iter, self.tol,
+                                np.random.default_rng(self.seed))
+        seqs = self._decode(views)
+        self.durations = learn_durations(seqs, self.n_states)
+        return self
+
+    def _decode(self, views: list[np.ndarray]) -> list[np.ndarray]:
+        """Viterbi state sequence per demonstration under an HMM whose transitions come from the
+        responsibilities (so a one-sample flicker does not count as a state visit)."""
+        K = self.n_states
+        logb = [_state_logpdf(v, self.params.mu, self.params.sigma) for v in views]  # (K, T)
+        hard = [np.argmax(lb, axis=0) for lb in logb]
+        counts = np.full((K, K), 1e-3)
+        for h in hard:
+            np.add.at(counts, (h[:-1], h[1:]), 1.0)
+        logA = np.log(counts / counts.sum(axis=1, keepdims=True))
+        out = []
+        for lb in logb:
+            T = lb.shape[1]
+            delta = np.log(np.full(K, 1.0 / K)) + lb[:, 0]
+            back = np.zeros((T, K), dtype=int)
+            for t in range(1, T):
+                cand = delta[:, None] + logA
+                back[t] = np.argmax(cand, axis=0)
+                delta = cand[back[t], np.arange(K)] + lb[:, t]
+            seq = np.empty(T, dtype=int)
+            seq[-1] = int(np.argmax(delta))
+            for t in range(T - 1, 0, -1):
+                seq[t - 1] = back[t, seq[t]]
+            out.append(seq)
+        return out
+
+    # ------------------------------------------------------------------ synthesis
+    def _check_fitted(self) -> None:
+        if self.params is None or self.durations is None:
+            raise RuntimeError("TPHSMM is not fitted: call fit(demos) or load_model(path)")
+
+    def state_gaussians(self, frames: Sequence[Frame], duration_scale: float = 1.0) -> tuple[np.ndarray, np.ndarray]:
+        """Per-state world Gaussians for these frames; velocities scaled by 1 / duration_scale so
+        the slower motion follows the same path."""
+        self._check_fitted()
+        mean, cov = combine_frames(self.params, frames)
+        lay = self.layout
+        if lay.has_velocity and duration_scale != 1.0:
+            v = slice(lay.n_pos, 2 * lay.n_pos)
+            s = np.ones(lay.dim)
+            s[v] = 1.0 / duration_scale
+            mean = mean * s
+            cov = cov * np.outer(s, s)
+        return mean, cov
+
+    def _timing(self, duration_scale: float, dt: float | None) -> tuple[DurationModel, float]:
+        dt = self.dt if dt is None else float(dt)
+        return self.durations.scaled(duration_scale * self.dt / dt), dt
+
+    def _initial_state(self, start: np.ndarray) -> np.ndarray:
+        lay = self.layout
+        start = np.asarray(start, dtype=float).reshape(-1)
+        x0 = np.zeros(2 * lay.n_pos + lay.n_extra)
+        if start.shape[0] == lay.n_pos:
+            x0[:lay.n_pos] = start
+        elif start.shape[0] == 2 * lay.n_pos + lay.n_extra or start.shape[0] == lay.dim:
+            if lay.has_velocity or start.shape[0] == 2 * lay.n_pos + lay.n_extra:
+                x0[:2 * lay.n_pos] = start[:2 * lay.n_pos]
+                x0[2 * lay.n_pos:] = start[2 * lay.n_pos:]
+            else:
+                x0[:lay.n_pos] = start[:lay.n_pos]
+                x0[2 * lay.n_pos:] = start[lay.n_pos:]
+        else:
+            raise ValueError(f"start must be the position ({lay.n_pos},) or the state ({lay.dim},), got {start.shape}")
+        return x0
+
+    def _track(self, seq: np.ndarray, mean: np.ndarray, cov: np.ndarray, x0: np.ndarray, dt: float,
+               t0: float = 0.0) -> Trajectory:
+        lay = self.layout
+        sys = integrator(lay.n_pos, dt, lay.has_velocity, lay.n_extra)
+        prec = np.linalg.inv(cov)
+        xs, _ = lqt_riccati(sys, mean[seq], prec[seq], self.control_weight, x0)
+        n = lay.n_pos
+        q = xs[:, 2 * n:] if lay.n_extra else None
+        t = t0 + dt * np.arange(seq.shape[0])
+        return Trajectory(t, xs[:, :n].copy(), xs[:, n:2 * n].copy(), q, seq)
+
+    def generate(self, frames: Sequence[Frame], start: np.ndarray, duration_scale: float = 1.0,
+                 n_steps: int | None = None, dt: float | None = None) -> Trajectory:
+        """A motion for new task frames from ``start`` (position or full state).
+
+        ``duration_scale`` multiplies the duration means and stds (speed level); ``n_steps``
+        defaults to the expected duration of the most likely state path.
+        """
+        self._check_fitted()
+        dm, dt = self._timing(duration_scale, dt)
+        T = int(n_steps) if n_steps else dm.expected_steps()
+        seq = state_sequence(dm, T)
+        mean, cov = self.state_gaussians(frames, duration_scale)
+        return self._track(seq, mean, cov, self._initial_state(start), dt)
+
+    def generate_online(self, frames: Sequence[Frame], current: np.ndarray, elapsed: float,
+                        duration_scale: float = 1.0, n_steps: int | None = None, dt: float | None = None) -> Trajectory:
+        """The rest of a motion that started ``elapsed`` seconds ago, from the current state,
+        for the (possibly moved) frames: the forward variable is re-evaluated over the whole
+        horizon and the state sequence taken from the elapsed step on."""
+        self._check_fitted()
+        dm, dt = self._timing(duration_scale, dt)
+        total = int(n_steps) if n_steps else dm.expected_steps()
+        k = int(round(elapsed / dt))
+        if k >= total - 1:
+            k = total - 2  # past the nominal end: hold the final state for a short tail
+        seq = np.argmax(forward_variable(dm, total), axis=1)[k:]
+        mean, cov = self.state_gaussians(frames, duration_scale)
+        return self._track(seq, mean, cov, self._initial_state(current), dt, t0=k * dt)
+
+    def log_likelihood(self, demo: Demonstration) -> float:
+        self._check_fitted()
+        logp = _state_logpdf(demo.local(), self.params.mu, self.params.sigma) + np.log(self.params.priors)[:, None]
+        return float(logsumexp(logp, axis=0).sum())
