@@ -1,0 +1,233 @@
+"""A pybullet session holding one scene: robot, person, objects; kinematic stepping and snapshots.
+
+Motion is kinematic (joint states are set each control tick, no dynamics), which
+makes an episode deterministic and much faster than real time; collision queries
+use pybullet's exact narrow phase. Held objects follow the tool point rigidly.
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from .description import RobotDescription
+from .person import PersonBody
+from .png import write_png
+from .scene import ObjectSpec, SceneSpec
+
+log = logging.getLogger(__name__)
+
+
+def quat_yaw(yaw: float) -> list[float]:
+    return [0.0, 0.0, math.sin(yaw / 2), math.cos(yaw / 2)]
+
+
+def pose_matrix(pos, quat) -> np.ndarray:
+    import pybullet as p
+
+    out = np.eye(4)
+    out[:3, :3] = np.array(p.getMatrixFromQuaternion(quat)).reshape(3, 3)
+    out[:3, 3] = pos
+    return out
+
+
+def matrix_quat(m: np.ndarray) -> list[float]:
+    """Quaternion (x, y, z, w) of a rotation matrix (Shepperd's method)."""
+    r = m[:3, :3]
+    tr = r[0, 0] + r[1, 1] + r[2, 2]
+    if tr > 0:
+        s = math.sqrt(tr + 1.0) * 2
+        q = [(r[2, 1] - r[1, 2]) / s, (r[0, 2] - r[2, 0]) / s, (r[1, 0] - r[0, 1]) / s, 0.25 * s]
+    elif r[0, 0] > r[1, 1] and r[0, 0] > r[2, 2]:
+        s = math.sqrt(1.0 + r[0, 0] - r[1, 1] - r[2, 2]) * 2
+        q = [0.25 * s, (r[0, 1] + r[1, 0]) / s, (r[0, 2] + r[2, 0]) / s, (r[2, 1] - r[1, 2]) / s]
+    elif r[1, 1] > r[2, 2]:
+        s = math.sqrt(1.0 + r[1, 1] - r[0, 0] - r[2, 2]) * 2
+        q = [(r[0, 1] + r[1, 0]) / s, 0.25 * s, (r[1, 2] + r[2, 1]) / s, (r[0, 2] - r[2, 0]) / s]
+    else:
+        s = math.sqrt(1.0 + r[2, 2] - r[0, 0] - r[1, 1]) * 2
+        q = [(r[0, 2] + r[2, 0]) / s, (r[1, 2] + r[2, 1]) / s, 0.25 * s, (r[1, 0] - r[0, 1]) / s]
+    return q
+
+
+@dataclass
+class RobotInstance:
+    """A robot loaded in a session: body id, arm joint indices, end-effector link, gripper joints."""
+
+    client: int
+    body: int
+    desc: RobotDescription
+    joints: tuple[int, ...]
+    ee_link: int
+    finger_joints: tuple[int, ...]
+    link_names: dict[int, str]
+
+    def set_q(self, q) -> None:
+        import pybullet as p
+
+        for j, v in zip(self.joints, q):
+            p.resetJointState(self.body, j, float(v), physicsClientId=self.client)
+
+    def q(self) -> np.ndarray:
+        import pybullet as p
+
+        return np.array([s[0] for s in p.getJointStates(self.body, self.joints, physicsClientId=self.client)])
+
+    def set_gripper(self, opening: float) -> None:
+        import pybullet as p
+
+        for j in self.finger_joints:
+            p.resetJointState(self.body, j, float(opening), physicsClientId=self.client)
+
+    def tool_pose(self) -> np.ndarray:
+        """World 4x4 of the tool centre point (end-effector link + tool offset)."""
+        import pybullet as p
+
+        st = p.getLinkState(self.body, self.ee_link, computeForwardKinematics=True, physicsClientId=self.client)
+        m = pose_matrix(st[4], st[5])
+        m[:3, 3] += m[:3, :3] @ np.asarray(self.desc.tool_offset)
+        return m
+
+
+def load_robot_into(client: int, desc: RobotDescription, base_xyz, base_yaw: float) -> RobotInstance:
+    import pybullet as p
+
+    body = p.loadURDF(str(desc.urdf), basePosition=list(base_xyz), baseOrientation=quat_yaw(base_yaw),
+                      useFixedBase=True, flags=p.URDF_USE_SELF_COLLISION_EXCLUDE_PARENT, physicsClientId=client)
+    by_joint, link_names = {}, {-1: desc.base_link}
+    for j in range(p.getNumJoints(body, physicsClientId=client)):
+        info = p.getJointInfo(body, j, physicsClientId=client)
+        by_joint[info[1].decode()] = j
+        link_names[j] = info[12].decode()
+    ee = next(j for j, n in link_names.items() if n == desc.end_effector)
+    robot = RobotInstance(client, body, desc, tuple(by_joint[n] for n in desc.joints), ee,
+                          tuple(by_joint[n] for n in desc.gripper.joints), link_names)
+    robot.set_q(desc.home)
+    robot.set_gripper(desc.gripper.open)
+    return robot
+
+
+def _load_object(client: int, spec: ObjectSpec) -> int:
+    import pybullet as p
+
+    pos, quat = list(spec.pose.xyz), quat_yaw(spec.pose.yaw)
+    if spec.urdf is not None:
+        return p.loadURDF(str(spec.urdf), pos, quat, useFixedBase=True, globalScaling=spec.scale, physicsClientId=client)
+    if spec.shape == "box":
+        half = [s / 2 for s in spec.size]
+        col = p.createCollisionShape(p.GEOM_BOX, halfExtents=half, physicsClientId=client)
+        vis = p.createVisualShape(p.GEOM_BOX, halfExtents=half, rgbaColor=spec.color, physicsClientId=client)
+    elif spec.shape == "cylinder":
+        col = p.createCollisionShape(p.GEOM_CYLINDER, radius=spec.size[0], height=spec.size[1], physicsClientId=client)
+        vis = p.createVisualShape(p.GEOM_CYLINDER, radius=spec.size[0], length=spec.size[1], rgbaColor=spec.color, physicsClientId=client)
+    else:
+        col = p.createCollisionShape(p.GEOM_SPHERE, radius=spec.size[0], physicsClientId=client)
+        vis = p.createVisualShape(p.GEOM_SPHERE, radius=spec.size[0], rgbaColor=spec.color, physicsClientId=client)
+    return p.createMultiBody(0, col, vis, pos, quat, physicsClientId=client)
+
+
+class SimSession:
+    """One pybullet client with a loaded scene. Use as a context manager or call :meth:`close`."""
+
+    def __init__(self, scene: SceneSpec, gui: bool = False, dt: float = 0.01):
+        import pybullet as p
+
+        self.scene = scene
+        self.dt = dt
+        self.client = p.connect(p.GUI if gui else p.DIRECT)
+        p.setTimeStep(dt, physicsClientId=self.client)
+        p.setGravity(0, 0, -9.81, physicsClientId=self.client)
+        self.time = 0.0
+        self.robot = load_robot_into(self.client, scene.robot, scene.robot_base.xyz, scene.robot_base.yaw)
+        self.objects: dict[str, int] = {o.name: _load_object(self.client, o) for o in scene.objects}
+        self.person: PersonBody | None = None
+        if scene.person is not None:
+            ps = scene.person
+            self.person = PersonBody(self.client, ps.pose.xyz, ps.pose.yaw, ps.posture, ps.seat_height)
+        self.held: dict[str, np.ndarray] = {}  # object -> pose in the tool frame
+        self.carried_by_person: dict[str, tuple[str, np.ndarray]] = {}  # object -> (person frame, relative pose)
+
+    # ------------------------------------------------------------------ objects
+    def object_pose(self, name: str) -> np.ndarray:
+        import pybullet as p
+
+        pos, quat = p.getBasePositionAndOrientation(self.objects[name], physicsClientId=self.client)
+        return pose_matrix(pos, quat)
+
+    def set_object_pose(self, name: str, m: np.ndarray) -> None:
+        import pybullet as p
+
+        p.resetBasePositionAndOrientation(self.objects[name], m[:3, 3].tolist(), matrix_quat(m), physicsClientId=self.client)
+
+    def attach(self, name: str) -> None:
+        """Hold ``name`` rigidly at its current pose relative to the tool (kinematic grasp)."""
+        self.carried_by_person.pop(name, None)
+        self.held[name] = np.linalg.inv(self.robot.tool_pose()) @ self.object_pose(name)
+        if self.scene.robot.gripper.kind == "fingers":
+            self.robot.set_gripper(self.scene.robot.gripper.closed + 0.015)
+
+    def detach(self, name: str, onto_person_frame: str | None = None) -> None:
+        """Let go of ``name``; with ``onto_person_frame`` it then moves with that body point (a fitted shoe)."""
+        self.held.pop(name, None)
+        if self.scene.robot.gripper.kind == "fingers":
+            self.robot.set_gripper(self.scene.robot.gripper.open)
+        if onto_person_frame and self.person is not None:
+            frame = self.person.frames[onto_person_frame]
+            self.carried_by_person[name] = (onto_person_frame, np.linalg.inv(frame) @ self.object_pose(name))
+
+    def release_from_person(self, name: str, drop_to: np.ndarray | None = None) -> None:
+        self.carried_by_person.pop(name, None)
+        if drop_to is not None:
+            self.set_object_pose(name, drop_to)
+
+    def sync(self) -> None:
+        """Move held and person-carried objects with the tool and the body points."""
+        if self.held:
+            tool = self.robot.tool_pose()
+            for name, rel in self.held.items():
+                self.set_object_pose(name, tool @ rel)
+        if self.carried_by_person and self.person is not None:
+            for name, (frame, rel) in self.carried_by_person.items():
+                self.set_object_pose(name, self.person.frames[frame] @ rel)
+
+    def advance(self, dt: float | None = None) -> None:
+        self.time += self.dt if dt is None else dt
+
+    # ------------------------------------------------------------------ frames and pictures
+    def frames(self) -> dict[str, np.ndarray]:
+        out: dict[str, np.ndarray] = {"robot_base": pose_matrix(self.scene.robot_base.xyz, quat_yaw(self.scene.robot_base.yaw)),
+                                      "gripper": self.robot.tool_pose()}
+        for name in self.objects:
+            out[name] = self.object_pose(name)
+        if self.person is not None:
+            out.update(self.person.frames)
+        return out
+
+    def snapshot(self, path: str | Path) -> Path:
+        """Render the scene with pybullet's TinyRenderer and write a PNG."""
+        import pybullet as p
+
+        cam = self.scene.camera
+        view = p.computeViewMatrixFromYawPitchRoll(cam.target, cam.distance, cam.yaw, cam.pitch, 0, 2)
+        proj = p.computeProjectionMatrixFOV(60, cam.width / cam.height, 0.05, 10)
+        _, _, rgba, _, _ = p.getCameraImage(cam.width, cam.height, view, proj, renderer=p.ER_TINY_RENDERER,
+                                            physicsClientId=self.client)
+        img = np.reshape(np.asarray(rgba, dtype=np.uint8), (cam.height, cam.width, 4))
+        return write_png(path, img[:, :, :3])
+
+    def close(self) -> None:
+        import pybullet as p
+
+        if self.client is not None and self.client >= 0:
+            p.disconnect(physicsClientId=self.client)
+            self.client = -1
+
+    def __enter__(self) -> "SimSession":
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
