@@ -42,7 +42,7 @@ class ProMP:
     kind = "promp"
 
     @classmethod
-    def fit(cls, trajectories: Sequence[np.ndarray], n_basis: int = 15, ridge: float = 1e-6, reg: float = 1e-8,
+    def fit(cls, trajectories: Sequence[np.ndarray], n_basis: int = 15, ridge: float = 1e-6, reg: float = 1e-6,
             durations: Sequence[float] | None = None, dim_names: Sequence[str] = ()) -> "ProMP":
         """Trajectories (T_i, D), each mapped onto phase [0, 1]."""
         if len(trajectories) < 2:
