@@ -1,0 +1,110 @@
+"""Bellman backups, deterministic greedy choice and Markov-chain statistics of a policy.
+
+Shared by value iteration and heuristic search so both break ties the same way:
+the first choice (file order of actions, then speed order, then verbosity order)
+whose Q value is within ``TIE`` of the best; giving up (None) only when no choice
+beats ``-penalty``.
+"""
+
+from __future__ import annotations
+
+from typing import Callable, Sequence
+
+import numpy as np
+
+from .mdp import Choice, GroundMDP
+
+TIE = 1e-8
+
+Expansion = Sequence[tuple[Choice, Sequence[tuple[float, int]]]]
+
+
+def backup(expansion: Expansion, value: Callable[[int], float], penalty: float) -> tuple[float, Choice | None]:
+    """max(-penalty, max_c Q(c)) and the tie-broken greedy choice (None: give up)."""
+    best_q, best_c = -np.inf, None
+    for c, trans in expansion:
+        q = c.reward
+        for p, s in trans:
+            q += p * value(s)
+        if best_c is None or q > best_q + TIE * max(1.0, abs(best_q)):
+            best_q, best_c = q, c
+    if best_c is None or best_q <= -penalty + TIE * max(1.0, penalty):
+        return -penalty, None
+    return best_q, best_c
+
+
+def chain_stats(start: int, step: Callable[[int], Sequence[tuple[float, int]] | None],
+                is_goal: Callable[[int], bool]) -> tuple[list[int], np.ndarray, np.ndarray]:
+    """States reachable from ``start`` under a policy and, per state, the absorption probability
+    into the goal and the expected number of steps until absorption (goal or giving up).
+
+    ``step(s)`` gives the policy's transitions at s, or None where it gives up.
+    """
+    order, index, trans = [start], {start: 0}, []
+    k = 0
+    while k < len(order):
+        s = order[k]
+        t = None if is_goal(s) else step(s)
+        trans.append(t)
+        for _, n in t or ():
+            if n not in index:
+                index[n] = len(order)
+                order.append(n)
+        k += 1
+    n = len(order)
+    goal = np.array([is_goal(s) for s in order], dtype=bool)
+    rows, cols, vals = [], [], []
+    for i, t in enumerate(trans):
+        for p, s in t or ():
+            rows.append(i)
+            cols.append(index[s])
+            vals.append(p)
+    b_goal = np.zeros(n)
+    if n <= 1500:
+        m = np.eye(n)
+        np.add.at(m, (np.array(rows, dtype=int), np.array(cols, dtype=int)), -np.array(vals))
+        rhs = np.column_stack([b_goal, np.ones(n)])
+        # goal rows are absorbing with goal probability 1 and 0 steps
+        m[goal] = 0.0
+        m[goal, goal] = 1.0
+        rhs[goal, 0], rhs[goal, 1] = 1.0, 0.0
+        absorbing = np.array([t is None and not g for t, g in zip(trans, goal)])
+        rhs[absorbing, 1] = 0.0
+        try:
+            sol = np.linalg.solve(m, rhs)
+            return order, sol[:, 0], sol[:, 1]
+        except np.linalg.LinAlgError:
+            pass
+    return order, *_iterate(n, rows, cols, vals, goal, [t is None for t in trans])
+
+
+def _iterate(n: int, rows: list[int], cols: list[int], vals: list[float], goal: np.ndarray,
+             absorbing: list[bool]) -> tuple[np.ndarray, np.ndarray]:
+    """Large or improper chains: sparse solve, falling back to fixed-point iteration."""
+    import scipy.sparse as sp
+    import scipy.sparse.linalg as spl
+
+    t = sp.csr_matrix((vals, (rows, cols)), shape=(n, n))
+    transient = ~goal & ~np.array(absorbing)
+    tt = t[transient][:, transient]
+    to_goal = np.asarray(t[transient][:, goal].sum(axis=1)).ravel()
+    a = sp.identity(tt.shape[0], format="csc") - tt.tocsc()
+    g = np.zeros(n)
+    steps = np.zeros(n)
+    g[goal] = 1.0
+    try:
+        g[transient] = spl.spsolve(a, to_goal)
+        steps[transient] = spl.spsolve(a, np.ones(tt.shape[0]))
+        if np.all(np.isfinite(g)) and np.all(np.isfinite(steps)):
+            return g, steps
+    except RuntimeError:
+        pass
+    gt, st = np.zeros(tt.shape[0]), np.zeros(tt.shape[0])
+    for _ in range(100_000):  # improper parts keep growing expected steps; cap them
+        ng, ns = tt @ gt + to_goal, tt @ st + 1.0
+        done = np.max(np.abs(ng - gt), initial=0.0) < 1e-12 and np.max(np.abs(ns - st), initial=0.0) < 1e-9
+        gt, st = ng, ns
+        if done:
+            break
+    g[transient], steps[transient] = gt, st
+    return g, steps

@@ -1,0 +1,254 @@
+"""Grounding a symbolic domain: typed instantiation with a relaxed reachability fixpoint.
+
+Only ground actions and atoms reachable from the seed state under the delete-free
+relaxation exist afterwards. Predicates that no action adds or deletes are static:
+their atoms are folded into the conditions at grounding time and never appear in a
+state's bitmask. A state is a Python ``int``: bit ``i`` set means ``atoms[i]`` holds.
+Conditions (with or / not / eq) are compiled once into a DNF of ``(pos_mask, neg_mask)``
+clauses, so an applicability test is a few integer operations.
+"""
+
+from __future__ import annotations
+
+import itertools
+import logging
+from dataclasses import dataclass
+from typing import Iterable, Mapping
+
+from .model import Action, And, Atom, Condition, Eq, Lit, Not, Or, Prob, SymbolicDomain
+
+log = logging.getLogger(__name__)
+
+# A lifted DNF clause before indexing: (positive atoms, negative atoms).
+_Clause = tuple[frozenset[Atom], frozenset[Atom]]
+_TRUE: list[_Clause] = [(frozenset(), frozenset())]
+
+
+@dataclass(frozen=True)
+class GroundOutcome:
+    name: str
+    prob: Prob
+    add: int
+    delete: int
+    why: str = ""
+
+
+@dataclass(frozen=True)
+class GroundAction:
+    """One reachable instantiation of a lifted action; ``index`` is its place in the fixed order."""
+
+    index: int
+    action: Action
+    args: tuple[str, ...]
+    pre: tuple[tuple[int, int], ...]  # DNF: applicable when some (pos, neg) clause holds
+    outcomes: tuple[GroundOutcome, ...]
+
+    @property
+    def name(self) -> str:
+        return self.action.name
+
+    @property
+    def is_motion(self) -> bool:
+        return self.action.is_motion
+
+    def applicable(self, state: int) -> bool:
+        return any((state & pos) == pos and not state & neg for pos, neg in self.pre)
+
+    def binding(self) -> dict[str, str]:
+        return {p: a for (p, _), a in zip(self.action.params, self.args)}
+
+    def label(self) -> str:
+        return f"{self.action.name}({', '.join(self.args)})"
+
+
+def _substitute(atom: Atom, binding: Mapping[str, str]) -> Atom:
+    return Atom(atom.predicate, tuple(binding.get(t, t) for t in atom.terms))
+
+
+def _and(a: list[_Clause], b: list[_Clause]) -> list[_Clause]:
+    out: list[_Clause] = []
+    for pa, na in a:
+        for pb, nb in b:
+            pos, neg = pa | pb, na | nb
+            if not pos & neg and (pos, neg) not in out:
+                out.append((pos, neg))
+    return out
+
+
+def compile_dnf(cond: Condition, binding: Mapping[str, str], static_preds: frozenset[str],
+                static_true: frozenset[Atom], positive: bool = True) -> list[_Clause]:
+    """The ground DNF of ``cond`` (negated when not ``positive``) with static atoms and equalities folded."""
+    if isinstance(cond, Lit):
+        atom = _substitute(cond.atom, binding)
+        want = cond.positive == positive
+        if atom.predicate in static_preds:
+            return _TRUE if (atom in static_true) == want else []
+        return [(frozenset([atom]), frozenset())] if want else [(frozenset(), frozenset([atom]))]
+    if isinstance(cond, Eq):
+        same = binding.get(cond.left, cond.left) == binding.get(cond.right, cond.right)
+        return _TRUE if (same == cond.positive) == positive else []
+    if isinstance(cond, Not):
+        return compile_dnf(cond.part, binding, static_preds, static_true, not positive)
+    if isinstance(cond, (And, Or)):
+        conj = isinstance(cond, And) == positive  # De Morgan: a negated Or is a conjunction
+        parts = [compile_dnf(p, binding, static_preds, static_true, positive) for p in cond.parts]
+        if conj:
+            result = _TRUE
+            for part in parts:
+                result = _and(result, part)
+                if not result:
+                    break
+            return result
+        result = []
+        for part in parts:
+            for clause in part:
+                if clause not in result:
+                    result.append(clause)
+        return result
+    raise TypeError(f"unknown condition {cond!r}")
+
+
+def static_predicates(domain: SymbolicDomain) -> frozenset[str]:
+    """Predicates no outcome of any action adds or deletes."""
+    changed = {a.predicate for act in domain.actions for o in act.outcomes for a in (*o.add, *o.delete)}
+    return frozenset(name for name, _ in domain.predicates if name not in changed)
+
+
+def _may_happen(prob: Prob) -> bool:
+    if prob.mode == "rest":
+        return True
+    if prob.mode == "const":
+        return prob.value > 0.0
+    return any(v > 0.0 for _, v in prob.table)
+
+
+class Grounding:
+    """Reachable ground atoms and actions of a domain, and the bitmask state encoding."""
+
+    def __init__(self, domain: SymbolicDomain, atoms: tuple[Atom, ...], static: frozenset[Atom],
+                 static_preds: frozenset[str], actions: tuple[GroundAction, ...], goal: tuple[tuple[int, int], ...]):
+        self.domain = domain
+        self.atoms = atoms
+        self.index = {a: i for i, a in enumerate(atoms)}
+        self.static = static
+        self.static_preds = static_preds
+        self.actions = actions
+        self.goal = goal
+        self._by_label = {(g.name, g.args): g for g in actions}
+
+    # -- state encoding
+    def try_mask(self, state: Iterable[Atom]) -> int | None:
+        """The bitmask of ``state``, or None when it has a fluent atom this grounding does not know
+        or its static atoms differ from the grounding's."""
+        mask = 0
+        statics = set()
+        index = self.index
+        for atom in state:
+            i = index.get(atom)
+            if i is not None:
+                mask |= 1 << i
+            elif atom.predicate in self.static_preds:
+                statics.add(atom)
+            else:
+                return None
+        return mask if statics == self.static else None
+
+    def mask(self, state: Iterable[Atom]) -> int:
+        m = self.try_mask(state)
+        if m is None:
+            raise KeyError("state has atoms outside this grounding")
+        return m
+
+    def atoms_of(self, mask: int) -> frozenset[Atom]:
+        """The full state (fluent atoms of ``mask`` plus the static atoms)."""
+        out = set(self.static)
+        atoms = self.atoms
+        while mask:
+            low = mask & -mask
+            out.add(atoms[low.bit_length() - 1])
+            mask ^= low
+        return frozenset(out)
+
+    # -- queries
+    def holds(self, dnf: tuple[tuple[int, int], ...], state: int) -> bool:
+        return any((state & pos) == pos and not state & neg for pos, neg in dnf)
+
+    def is_goal(self, state: int) -> bool:
+        return self.holds(self.goal, state)
+
+    def applicable(self, state: int) -> list[GroundAction]:
+        return [g for g in self.actions if g.applicable(state)]
+
+    def find(self, action: str, args: tuple[str, ...]) -> GroundAction | None:
+        return self._by_label.get((action, tuple(args)))
+
+
+def _bindings(act: Action, domain: SymbolicDomain) -> Iterable[dict[str, str]]:
+    names = [p for p, _ in act.params]
+    pools = [domain.objects_of(t) for _, t in act.params]
+    for combo in itertools.product(*pools):
+        yield dict(zip(names, combo))
+
+
+def ground(domain: SymbolicDomain, seed: frozenset[Atom] | None = None) -> Grounding:
+    """Ground ``domain`` reachably from ``seed`` (default ``domain.init``).
+
+    The seed's static atoms fix the static predicates; its fluent atoms start the
+    delete-free fixpoint, so every atom reachable from the seed is indexed.
+    """
+    seed = domain.init if seed is None else frozenset(seed)
+    static_preds = static_predicates(domain)
+    static = frozenset(a for a in seed if a.predicate in static_preds)
+    # Candidate ground actions: typed bindings whose precondition survives static folding.
+    cands = []
+    for act in domain.actions:
+        for binding in _bindings(act, domain):
+            pre = compile_dnf(act.pre, binding, static_preds, static)
+            if pre:
+                cands.append((act, binding, pre))
+    reached = {a for a in seed if a.predicate not in static_preds}
+    enabled = [False] * len(cands)
+    changed = True
+    while changed:  # delete-free fixpoint: negative literals are ignored (an over-approximation)
+        changed = False
+        for k, (act, binding, pre) in enumerate(cands):
+            if enabled[k] or not any(pos <= reached for pos, _ in pre):
+                continue
+            enabled[k] = changed = True
+            for o in act.outcomes:
+                if _may_happen(o.prob):
+                    reached.update(_substitute(a, binding) for a in o.add)
+    goal_dnf = compile_dnf(domain.goal, {}, static_preds, static)
+    atoms = tuple(sorted(reached))
+    index = {a: i for i, a in enumerate(atoms)}
+
+    def masks(dnf: list[_Clause]) -> tuple[tuple[int, int], ...]:
+        out = []
+        for pos, neg in dnf:
+            if not pos <= reached:
+                continue  # needs an unreachable atom: never holds
+            pm = sum(1 << index[a] for a in pos)
+            nm = sum(1 << index[a] for a in neg if a in index)  # unreachable atoms are always false
+            if (pm, nm) not in out:
+                out.append((pm, nm))
+        return tuple(out)
+
+    ground_actions = []
+    for k, (act, binding, pre) in enumerate(cands):
+        if not enabled[k]:
+            continue
+        outs = []
+        for o in act.outcomes:
+            add = sum(1 << index[_substitute(a, binding)] for a in o.add)
+            dele = 0
+            for a in o.delete:
+                ga = _substitute(a, binding)
+                if ga in index:
+                    dele |= 1 << index[ga]
+            dele &= ~add  # PDDL semantics: delete first, then add
+            outs.append(GroundOutcome(o.name, o.prob, add, dele, o.why))
+        args = tuple(binding[p] for p, _ in act.params)
+        ground_actions.append(GroundAction(len(ground_actions), act, args, masks(pre), tuple(outs)))
+    log.debug("grounded %s: %d atoms, %d actions (of %d candidates)", domain.name, len(atoms),
+              len(ground_actions), len(cands))
+    return Grounding(domain, atoms, static, static_preds, tuple(ground_actions), masks(goal_dnf))

@@ -1,0 +1,120 @@
+"""The preference-aware probabilistic planner of ``kind: symbolic`` (paper 002, section III).
+
+``SymbolicPlanner(domain, user).solve(state)`` returns a :class:`SymbolicPolicy` that maximises
+the expected total reward of eq. (1) until the goal, with ``domain.dead_end_penalty`` for not
+reaching it (see :mod:`tamp.symbolic.mdp` for the exact objective).
+
+Method choice (``method="auto"``): enumerate the reachable MDP from the state; if it has at most
+``AUTO_VI_MAX_STATES`` states solve it exactly by value iteration, otherwise run ILAO* with the
+admissible h_max heuristic (which only touches the states the optimal policy can reach, and
+states it must rule out). Grounding happens once per planner (again only when a state brings
+static atoms or atoms the grounding has never seen); value tables and search graphs persist
+across solves, so a replan reuses everything computed before.
+"""
+
+from __future__ import annotations
+
+import logging
+import time
+from dataclasses import dataclass, field
+
+from ..contracts import Budget, PlanStats
+from .grounding import Grounding, ground, static_predicates
+from .heuristic import HMax
+from .mdp import GroundMDP
+from .model import Atom, SymbolicDomain, UserModel
+from .policy import SymbolicPolicy
+from .search import SearchGraph
+from .vi import StateLimit, ValueTable, enumerate_space, value_iteration
+
+log = logging.getLogger(__name__)
+
+AUTO_VI_MAX_STATES = 5_000
+METHODS = ("auto", "vi", "search")
+
+
+class PlanningBudgetExceeded(RuntimeError):
+    """A solve ran out of time or states before converging."""
+
+
+def auto_method(reachable_states: int | None) -> str:
+    """The rule of ``method="auto"``: VI when the enumerated reachable space is at most
+    ``AUTO_VI_MAX_STATES`` states, heuristic search when it is larger (None: enumeration stopped at the cap)."""
+    return "vi" if reachable_states is not None and reachable_states <= AUTO_VI_MAX_STATES else "search"
+
+
+@dataclass
+class _Context:
+    """Everything computed for one grounding (one set of static atoms)."""
+
+    grounding: Grounding
+    mdp: GroundMDP
+    tables: list[ValueTable] = field(default_factory=list)
+    graph: SearchGraph | None = None
+
+    def search_graph(self) -> SearchGraph:
+        if self.graph is None:
+            self.graph = SearchGraph(self.mdp, HMax(self.mdp))
+        return self.graph
+
+
+class SymbolicPlanner:
+    """Plans for one domain and one user model; implements ``tamp.contracts.Planner``."""
+
+    def __init__(self, domain: SymbolicDomain, user: UserModel, method: str = "auto"):
+        if method not in METHODS:
+            raise ValueError(f"unknown method '{method}': use one of {', '.join(METHODS)}")
+        self.domain, self.user, self.method = domain, user, method
+        self._contexts: list[_Context] = []
+        self._context_for(domain.init)
+
+    def _context_for(self, state: frozenset[Atom]) -> tuple[_Context, int]:
+        for ctx in self._contexts:
+            mask = ctx.grounding.try_mask(state)
+            if mask is not None:
+                return ctx, mask
+        static_preds = static_predicates(self.domain)
+        # seeding with the initial fluents too keeps one grounding valid for states of either origin
+        seed = frozenset(state) | {a for a in self.domain.init if a.predicate not in static_preds}
+        g = ground(self.domain, seed)
+        ctx = _Context(g, GroundMDP(g, self.user))
+        self._contexts.append(ctx)
+        log.debug("grounded for a new state: %d atoms, %d actions", len(g.atoms), len(g.actions))
+        return ctx, g.mask(state)
+
+    def solve(self, state: frozenset[Atom], budget: Budget | None = None) -> SymbolicPolicy:
+        t0 = time.perf_counter()
+        budget = budget or Budget()
+        deadline = t0 + budget.seconds
+        ctx, mask = self._context_for(frozenset(state))
+        method = self.method
+        try:
+            if method == "vi" or method == "auto":
+                table = next((t for t in ctx.tables if t.covers(mask)), None)
+                new = 0
+                if table is None:
+                    cap = budget.max_states if method == "vi" else min(budget.max_states, AUTO_VI_MAX_STATES)
+                    try:
+                        space = enumerate_space(ctx.mdp, mask, cap, deadline)
+                    except StateLimit:
+                        if method == "vi":
+                            raise
+                        space = None
+                    if space is not None:
+                        values, _ = value_iteration(space, ctx.mdp.penalty, deadline=deadline)
+                        table = ValueTable(ctx.mdp, space, values)
+                        ctx.tables.append(table)
+                        new = len(space.states)
+                if table is not None:
+                    method = "vi"
+                    policy = SymbolicPolicy(ctx.grounding, ctx.mdp, mask, table.greedy, table.value, table.covers)
+                    return policy.finish(t0, new, method)
+                method = auto_method(None)
+            graph = ctx.search_graph()
+            before = graph.expanded
+            graph.solve(mask, deadline=deadline)
+            # values are exact on the greedy solution graph only, so that is what the policy covers
+            policy = SymbolicPolicy(ctx.grounding, ctx.mdp, mask, graph.greedy, graph.value, None)
+            return policy.finish(t0, graph.expanded - before, "search")
+        except (StateLimit, TimeoutError) as exc:
+            raise PlanningBudgetExceeded(f"{self.domain.name}: {exc} (budget {budget})") from exc

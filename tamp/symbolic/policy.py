@@ -1,0 +1,156 @@
+"""The policy a :class:`~tamp.symbolic.planner.SymbolicPlanner` returns (implements ``tamp.contracts.Policy``)."""
+
+from __future__ import annotations
+
+import time
+from typing import Any, Callable
+
+from ..contracts import Expected, PlanStats, Step
+from .bellman import chain_stats
+from .grounding import Grounding
+from .mdp import Choice, GroundMDP
+from .model import Atom
+
+Greedy = Callable[[int], tuple[Choice | None, list]]
+
+
+class _Keep(dict):
+    def __missing__(self, key: str) -> str:
+        return "{" + key + "}"
+
+
+def _fill(template: str, binding: dict[str, str]) -> str:
+    try:
+        return template.format_map(_Keep(binding))
+    except (ValueError, IndexError, AttributeError):
+        return template  # braces that are not placeholders: say it as written
+
+
+class SymbolicPolicy:
+    """A solved policy from one state: decisions, modelled outcomes, values and goal probabilities.
+
+    Covered states: for value iteration every state of the enumerated reachable space; for
+    heuristic search the states the policy reaches from the solve state (where values are exact).
+    """
+
+    stats: PlanStats
+
+    def __init__(self, grounding: Grounding, mdp: GroundMDP, start: int, greedy: Greedy,
+                 value: Callable[[int], float], covers: Callable[[int], bool] | None):
+        self.grounding, self.mdp, self.start = grounding, mdp, start
+        self._greedy_fn, self._value_fn, self._covers_fn = greedy, value, covers
+        self._snap: dict[int, tuple[Choice | None, list]] = {}
+        self._chains: dict[int, dict[int, tuple[float, float]]] = {}
+        self._steps: dict[int, Step | None] = {}
+
+    # -- construction
+    def _greedy(self, s: int) -> tuple[Choice | None, list]:
+        hit = self._snap.get(s)
+        if hit is None:
+            hit = self._snap[s] = self._greedy_fn(s)
+        return hit
+
+    def _chain(self, s: int) -> dict[int, tuple[float, float]]:
+        hit = self._chains.get(s)
+        if hit is None:
+            order, goal, steps = chain_stats(s, lambda x: self._greedy(x)[1] or None, self.mdp.is_goal)
+            hit = self._chains[s] = {x: (float(g), float(n)) for x, g, n in zip(order, goal, steps)}
+        return hit
+
+    def finish(self, t0: float, expanded: int, method: str) -> "SymbolicPolicy":
+        root = self._chain(self.start)
+        self.reachable = frozenset(root)
+        self._values = {x: self._value_fn(x) for x in root}
+        g, n = root[self.start]
+        self.stats = PlanStats(seconds=time.perf_counter() - t0, states_expanded=expanded,
+                               value=self._values[self.start], goal_probability=g, expected_steps=n, method=method)
+        return self
+
+    # -- contracts.Policy
+    def _mask(self, state: Any) -> int | None:
+        if isinstance(state, int):
+            return state
+        m = self.grounding.try_mask(state)
+        if m is None or not self._covers(m):
+            return None
+        return m
+
+    def _covers(self, m: int) -> bool:
+        return m in self.reachable or (self._covers_fn is not None and self._covers_fn(m))
+
+    def covers(self, state: frozenset[Atom]) -> bool:
+        return self._mask(state) is not None
+
+    def decide(self, state: frozenset[Atom]) -> Step | None:
+        """The step in ``state``; None when the goal holds, the state is not covered, or it is a dead end."""
+        m = self._mask(state)
+        if m is None:
+            return None
+        if m in self._steps:
+            return self._steps[m]
+        c, _ = (None, None) if self.mdp.is_goal(m) else self._greedy(m)
+        step = None if c is None else self._step(c)
+        self._steps[m] = step
+        return step
+
+    def _step(self, c: Choice) -> Step:
+        act = c.action.action
+        binding = c.action.binding()
+        utter = None
+        if act.speech and not act.is_motion:
+            utter = _fill(act.speech, binding)
+        elif act.inform and c.verbosity is not None and c.verbosity == self.mdp.domain.verbosity.informs:
+            utter = _fill(act.inform, binding)
+        return Step(act.name, c.action.args, c.speed, c.verbosity, utter)
+
+    def expected(self, state: frozenset[Atom], step: Step) -> list[Expected]:
+        """Modelled outcomes of ``step`` in ``state`` (any applicable step, not only the policy's)."""
+        m = self.grounding.try_mask(state) if not isinstance(state, int) else state
+        if m is None:
+            return []
+        ga = self.grounding.find(step.action, tuple(step.args))
+        if ga is None or not ga.applicable(m):
+            return []
+        c = self.mdp.choice(ga, step.speed, step.verbosity)
+        if c is None:
+            return []
+        return [Expected(p, self.mdp.outcome_label(c, ks), self.grounding.atoms_of(n))
+                for p, n, ks in self.mdp.successors(m, c)]
+
+    def value(self, state: frozenset[Atom]) -> float:
+        m = self._mask(state)
+        if m is None:
+            raise KeyError("state not covered by this policy")
+        v = self._values.get(m)
+        return self._value_fn(m) if v is None else v
+
+    def goal_probability(self, state: frozenset[Atom]) -> float:
+        m = self._mask(state)
+        if m is None:
+            raise KeyError("state not covered by this policy")
+        return self._stats_of(m)[0]
+
+    def expected_steps(self, state: frozenset[Atom]) -> float:
+        m = self._mask(state)
+        if m is None:
+            raise KeyError("state not covered by this policy")
+        return self._stats_of(m)[1]
+
+    def _stats_of(self, m: int) -> tuple[float, float]:
+        root = self._chains[self.start]  # states on the solve state's chain share its statistics
+        return root[m] if m in root else self._chain(m)[m]
+
+    def table(self) -> list[dict]:
+        """The policy from the solve state for people and JSON, in breadth-first order."""
+        root = self._chains[self.start]
+        rows = []
+        for m, (g, n) in root.items():
+            step = self.decide(m)
+            outs = []
+            if step is not None:
+                outs = [{"probability": e.probability, "why": e.why, "state": sorted(map(str, e.state))}
+                        for e in self.expected(m, step)]
+            rows.append({"state": sorted(map(str, self.grounding.atoms_of(m))), "goal": self.mdp.is_goal(m),
+                         "step": None if step is None else step.to_json(), "value": self._values[m],
+                         "goal_probability": g, "expected_steps": n, "outcomes": outs})
+        return rows

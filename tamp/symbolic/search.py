@@ -1,0 +1,181 @@
+"""ILAO* (Hansen & Zilberstein 2001) with an admissible heuristic and a final convergence check.
+
+Each pass walks the greedy partial solution graph depth-first from the start, expands the
+unexpanded tips it meets, and backs up every visited state in post-order. When a pass
+expands nothing, Gauss-Seidel sweeps over the solution graph drive its Bellman residual
+below ``tol``; the search stops only when a further pass finds no tip and the residual is
+still below ``tol``. Values start at an upper bound (``HMax``), so the converged solution
+graph is optimal. The graph (values, expansions) persists across solves, so a replan from a
+nearby state reuses everything already computed.
+"""
+
+from __future__ import annotations
+
+import logging
+import time
+from typing import Callable
+
+import numpy as np
+
+from .bellman import backup
+from .mdp import Choice, GroundMDP
+
+log = logging.getLogger(__name__)
+
+
+class SearchGraph:
+    """The explicit graph of heuristic search over a :class:`GroundMDP`."""
+
+    def __init__(self, mdp: GroundMDP, heuristic: Callable[[int], float]):
+        self.mdp = mdp
+        self.h = heuristic
+        self.v: dict[int, float] = {}
+        self.exp: dict[int, list] = {}
+        self.pol: dict[int, Choice | None] = {}
+        self.terminal: set[int] = set()  # goals and relaxed dead ends: exact without expansion
+
+    @property
+    def expanded(self) -> int:
+        return len(self.exp)
+
+    def value(self, s: int) -> float:
+        v = self.v.get(s)
+        if v is None:
+            if self.mdp.is_goal(s):
+                v = 0.0
+                self.terminal.add(s)
+            else:
+                v = self.h(s)
+                if v <= -self.mdp.penalty:
+                    self.terminal.add(s)
+            self.v[s] = v
+        return v
+
+    def _backup(self, s: int, watch: bool = False) -> float:
+        """Bellman backup of s; the residual, or inf when ``watch`` and the greedy choice changed."""
+        new, c = backup(self.exp[s], self.value, self.mdp.penalty)
+        res = abs(new - self.v[s])
+        if watch and self.pol.get(s, c) is not c:
+            res = float("inf")
+        self.v[s], self.pol[s] = new, c
+        return res
+
+    def _children(self, s: int) -> list[int]:
+        c = self.pol.get(s)
+        if c is None:
+            return []
+        for cc, trans in self.exp[s]:
+            if cc is c:
+                return [n for _, n in trans]
+        return []
+
+    def _pass(self, start: int, deadline: float | None) -> tuple[list[int], int, float]:
+        """One ILAO* pass: (post-order of the visited greedy graph, tips expanded, max residual)."""
+        post: list[int] = []
+        seen = {start}
+        expanded = 0
+        res = 0.0
+        stack = [(start, None)]
+        while stack:
+            s, it = stack[-1]
+            if it is None:
+                self.value(s)
+                if s in self.terminal:
+                    stack.pop()
+                    continue
+                if s not in self.exp:
+                    self.exp[s] = self.mdp.expand(s)
+                    for _, trans in self.exp[s]:
+                        for _, n in trans:
+                            self.value(n)
+                    expanded += 1
+                    self._backup(s)
+                    stack.pop()
+                    post.append(s)
+                    if deadline is not None and not expanded % 256 and time.perf_counter() > deadline:
+                        raise TimeoutError("heuristic search exceeded the time budget")
+                    continue
+                it = iter(self._children(s))
+                stack[-1] = (s, it)
+            for n in it:
+                if n not in seen:
+                    seen.add(n)
+                    stack.append((n, None))
+                    break
+            else:
+                stack.pop()
+                res = max(res, self._backup(s, watch=True))
+                post.append(s)
+        return post, expanded, res
+
+    def solve(self, start: int, tol: float = 1e-10, deadline: float | None = None,
+              max_sweeps: int = 1_000_000) -> list[int]:
+        """Run ILAO* from ``start``; the states of the converged greedy solution graph."""
+        passes = 0
+        while True:
+            passes += 1
+            post, expanded, res = self._pass(start, deadline)
+            if expanded:
+                continue
+            if res < tol:  # no tip, no change of the greedy choices, residual below tol: converged
+                log.debug("ILAO* converged after %d passes, %d expanded", passes, self.expanded)
+                return post
+            # converge every expanded state, not only the solution graph: otherwise optimistic loops
+            # hand the greedy choice back and forth between passes and values fall one step per pass
+            seen = set(post)
+            self._converge(post + [s for s in self.exp if s not in seen], tol, deadline, max_sweeps)
+
+    def _converge(self, post: list[int], tol: float, deadline: float | None, max_sweeps: int) -> None:
+        """Drive the solution graph's residual below ``tol``: policy iteration (exact evaluation of
+        the greedy policy, then improvement) while it makes progress, Gauss-Seidel sweeps otherwise.
+        Slow self-loops (p(stay) near 1) make sweeps alone take thousands of rounds."""
+        for _ in range(50):
+            if not self._evaluate(post):
+                break
+            res = max((self._backup(s, watch=True) for s in post), default=0.0)
+            if res < tol:
+                return
+        for _ in range(max_sweeps):
+            res = max((self._backup(s) for s in post), default=0.0)
+            if res < tol:
+                return
+            if deadline is not None and time.perf_counter() > deadline:
+                raise TimeoutError("heuristic search exceeded the time budget")
+
+    def _evaluate(self, post: list[int]) -> bool:
+        """Set V to the exact value of the greedy policy on ``post`` (others held fixed); False if singular."""
+        index = {s: i for i, s in enumerate(post)}
+        n = len(post)
+        if n == 0 or n > 3000:
+            return False
+        a = np.eye(n)
+        b = np.zeros(n)
+        for i, s in enumerate(post):
+            c = self.pol.get(s)
+            if c is None:
+                b[i] = -self.mdp.penalty
+                continue
+            b[i] = c.reward
+            for p, nxt in next(t for cc, t in self.exp[s] if cc is c):
+                j = index.get(nxt)
+                if j is None:
+                    b[i] += p * self.value(nxt)
+                else:
+                    a[i, j] -= p
+        try:
+            v = np.linalg.solve(a, b)
+        except np.linalg.LinAlgError:
+            return False
+        # an improper greedy policy (a loop that never ends) gives a singular or ill-conditioned system
+        if not np.all(np.isfinite(v)) or np.any(v > 1e-9) or np.any(v < -1e3 * self.mdp.penalty - 1e6) \
+                or not np.allclose(a @ v, b, rtol=0.0, atol=1e-8):
+            return False
+        for s, x in zip(post, v):
+            self.v[s] = max(float(x), -self.mdp.penalty)
+        return True
+
+    def greedy(self, s: int) -> tuple[Choice | None, list]:
+        c = self.pol.get(s)
+        if c is None:
+            return None, []
+        return c, next(t for cc, t in self.exp[s] if cc is c)
