@@ -23,12 +23,21 @@ PRIMITIVE_KEYS = ("name", "frames")
 class Context:
     """What an action may refer to (from the domain's other sections)."""
 
-    types: tuple[str, ...]
+    types: tuple[str, ...] | None  # None: the types: section is broken (already reported), not checked
     predicates: Mapping[str, tuple[str, ...]]
     objects: Mapping[str, str]
     speed_levels: tuple[str, ...]
     verbosity_levels: tuple[str, ...]
     primitives: tuple[str, ...] | None  # None: no primitives: section, names are not checked
+    broken_predicates: frozenset[str] = frozenset()
+    broken_terms: frozenset[str] = frozenset()
+    any_predicate: bool = False
+    any_term: bool = False
+
+    def scope(self, params: Mapping[str, str], broken_params: set[str], what: str) -> Scope:
+        return Scope(self.predicates, self.objects, dict(params), what, False, self.broken_predicates,
+                     self.broken_terms | frozenset(broken_params), self.any_predicate,
+                     self.any_term or "*" in broken_params)
 
 
 def read_action(name: str, node: Any, pos: Pos | None, ctx: Context, c: Collector) -> Action | None:
@@ -39,22 +48,22 @@ def read_action(name: str, node: Any, pos: Pos | None, ctx: Context, c: Collecto
         return None
     before = len(c.errors)
     check_keys(node, ACTION_KEYS, c, what)
-    params = _params(node, ctx, c, what)
-    scope = Scope(ctx.predicates, ctx.objects, params, what)
+    params, broken = _params(node, ctx, c, what)
+    scope = ctx.scope(params, broken, what)
     pre = TRUE
     if node.get("pre") is not None:
         pre = parse_condition(node["pre"], scope, c, what=f"pre: of {what}", pos=node.where("pre"))
     outcomes = _outcomes(node, scope, ctx, c, what)
     reward = -1.0
     if "reward" in node:
-        reward = want_number(node["reward"], node.where("reward"), c, f"reward: of {what}")
+        reward = want_number(node["reward"], node.where("reward"), c, f"reward: of {what}", "-1")
         if reward is not None and reward >= 0:
             c.error(node.where("reward"), f"reward: of {what} is {node['reward']}, but it must be negative (it is the action's cost)",
                     f"write a negative number such as reward: -{reward if reward > 0 else 1:g}; "
                     "the planner subtracts the preference penalties from it")
-    primitive = _primitive(node, params, ctx, c, what) if "primitive" in node else None
-    speech = _template(node, "speech", params, c, what)
-    inform = _template(node, "inform", params, c, what)
+    primitive = _primitive(node, params, scope, ctx, c, what) if "primitive" in node else None
+    speech = _template(node, "speech", params, scope, c, what)
+    inform = _template(node, "inform", params, scope, c, what)
     if "primitive" in node and "speech" in node:
         c.error(node.where_key("speech"), f"{what} has both primitive: and speech:; a motion speaks through inform:",
                 "rename speech: to inform: (said before the motion when the user likes to be informed), or split the action")
@@ -72,29 +81,36 @@ def read_action(name: str, node: Any, pos: Pos | None, ctx: Context, c: Collecto
                   primitive, speech, inform)
 
 
-def _params(node: YMap, ctx: Context, c: Collector, what: str) -> dict[str, str]:
+def _params(node: YMap, ctx: Context, c: Collector, what: str) -> tuple[dict[str, str], set[str]]:
+    """The parameters (name -> type) and the names whose declaration is broken (reported)."""
     params: dict[str, str] = {}
+    broken: set[str] = set()
     if "params" not in node or node["params"] is None:
-        return params
+        return params, broken
     raw = want_map(node["params"], node.where("params"), c, f"params: of {what}", "{s: shoe, f: foot} (parameter: type)")
     for key, typ in (raw or {}).items():
         pname = want_name(key, raw.where_key(key), c, f"a parameter of {what}")
         tname = want_name(typ, raw.where(key), c, f"the type of parameter '{key}' of {what}")
         if pname is None or tname is None:
+            broken.add(str(key))
             continue
-        if tname not in ctx.types:
+        if ctx.types is not None and tname not in ctx.types:
+            broken.add(pname)
             c.error(raw.where(key), f"parameter '{pname}' of {what} has unknown type '{tname}'{did_you_mean(tname, ctx.types)}",
                     f"use one of the declared types: {', '.join(ctx.types) or '(none)'}")
             continue
         if pname in ctx.objects:
+            broken.add(pname)
             c.error(raw.where_key(key), f"parameter '{pname}' of {what} has the same name as an object, so its atoms would be ambiguous",
                     f"rename the parameter (e.g. '{pname[0]}' or '{pname}_')")
             continue
         params[pname] = tname
-    return params
+    if raw is None:
+        broken.add("*")
+    return params, broken
 
 
-def _outcome_items(node: YMap, c: Collector, what: str) -> list[tuple[str | None, Any, Pos | None]]:
+def _outcome_items(node: YMap, c: Collector, what: str) -> list[tuple[str | None, Any, Pos | None]] | None:
     """Outcomes as (name from a mapping key or None, spec, position); list or mapping form."""
     raw = node["outcomes"]
     if isinstance(raw, YList):
@@ -103,7 +119,7 @@ def _outcome_items(node: YMap, c: Collector, what: str) -> list[tuple[str | None
         return [(k, v, raw.where_key(k)) for k, v in raw.items()]
     c.error(position_of(raw) or node.where("outcomes"), f"outcomes: of {what} must be a list, found {describe(raw)}",
             "write outcomes as a block list:\n        - {name: done, p: 0.9, add: [pred(x)]}\n        - {name: failed, p: rest}")
-    return []
+    return None
 
 
 def _outcomes(node: YMap, scope: Scope, ctx: Context, c: Collector, what: str) -> list[Outcome] | None:
@@ -111,7 +127,9 @@ def _outcomes(node: YMap, scope: Scope, ctx: Context, c: Collector, what: str) -
         c.error(node.pos, f"{what} has no outcomes:", "add outcomes:, e.g.\n        - {name: done, p: 1, add: [pred(x)]}")
         return None
     items = _outcome_items(node, c, what)
-    if isinstance(node["outcomes"], (YList, YMap)) and not items:
+    if items is None:
+        return None
+    if not items:
         c.error(node.where("outcomes"), f"outcomes: of {what} is empty", "give at least one outcome with p: 1")
         return None
     outcomes, seen, ok = [], {}, True
@@ -165,7 +183,8 @@ def _outcome(index: int, key_name: str | None, spec: Any, pos: Pos | None, scope
     return Outcome(name, prob, tuple(add), tuple(a for a in delete if a not in both), why, person)
 
 
-def _primitive(node: YMap, params: dict[str, str], ctx: Context, c: Collector, what: str) -> PrimitiveBinding | None:
+def _primitive(node: YMap, params: dict[str, str], scope: Scope, ctx: Context, c: Collector,
+               what: str) -> PrimitiveBinding | None:
     raw, pos = node["primitive"], node.where("primitive")
     if isinstance(raw, str):  # shorthand: primitive: approach_foot
         raw_map = YMap(name=raw)
@@ -191,7 +210,7 @@ def _primitive(node: YMap, params: dict[str, str], ctx: Context, c: Collector, w
         for role, ref in (fr or {}).items():
             rname = want_name(role, fr.where_key(role), c, f"a frame role of {what}")
             ref_name = want_name(ref, fr.where(role), c, f"frame '{role}' of {what}")
-            if rname is None or ref_name is None:
+            if rname is None or ref_name is None or ref_name in scope.broken_terms:
                 continue
             if ref_name not in params and ref_name not in ctx.objects:
                 c.error(fr.where(role), f"frame '{rname}' of {what} names '{ref_name}', which is neither a parameter nor an object"
@@ -202,7 +221,7 @@ def _primitive(node: YMap, params: dict[str, str], ctx: Context, c: Collector, w
     return PrimitiveBinding(pname, tuple(frames)) if pname is not None else None
 
 
-def _template(node: YMap, key: str, params: dict[str, str], c: Collector, what: str) -> str | None:
+def _template(node: YMap, key: str, params: dict[str, str], scope: Scope, c: Collector, what: str) -> str | None:
     if key not in node:
         return None
     text = want_text(node[key], node.where(key), c, f"{key}: of {what}")
@@ -218,7 +237,7 @@ def _template(node: YMap, key: str, params: dict[str, str], c: Collector, what: 
                 "write placeholders as {param}; write {{ and }} for literal braces")
         return None
     for f in fields:
-        if f not in params:
+        if f not in params and f not in scope.broken_terms:
             hint = did_you_mean(f, params)
             c.error(node.where(key), f"{key}: of {what} uses the placeholder {{{f}}}, which is not a parameter{hint}",
                     f"use one of the parameters: {', '.join('{' + p + '}' for p in params) or '(the action has none)'}")

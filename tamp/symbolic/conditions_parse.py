@@ -31,6 +31,12 @@ class Scope:
     params: Mapping[str, str] = field(default_factory=dict)
     what: str = ""  # e.g. "action 'approach_foot'" for messages
     variables: bool = False  # sensing patterns: unknown terms are variables typed by the predicate
+    # Names whose declaration was already reported as broken: uses of them are not reported again,
+    # so one mistake gives one message (the domain is not built either way).
+    broken_predicates: frozenset[str] = frozenset()
+    broken_terms: frozenset[str] = frozenset()
+    any_predicate: bool = False  # the predicates: section itself is broken
+    any_term: bool = False  # the objects: section itself is broken
 
     @classmethod
     def of(cls, domain: Any, params: Mapping[str, str] | None = None, what: str = "") -> "Scope":
@@ -56,11 +62,15 @@ def _check_term(term: str, expected: str | None, scope: Scope, pos: Pos | None, 
     if not NAME.match(term):
         c.error(pos, f"'{term}' in '{atom_text}' is not a valid name", "use letters, digits and '_' (a name starts with a letter)")
         return False
+    if term in scope.broken_terms:
+        return False
     actual = scope.type_of(term)
     if actual is None:
         if scope.variables:
             return True
-        kind = "a parameter or an object" if scope.params else "an object"
+        if scope.any_term:
+            return False
+        kind = "a parameter or an object" if scope.params or scope.what.startswith("action") else "an object"
         c.error(pos, f"'{term}' in '{atom_text}' is not {kind}{_where(scope)}{did_you_mean(term, list(scope.params) + list(scope.objects))}",
                 f"use one of: {_names_hint(scope)}; or declare it under {'params:' if scope.params else 'objects:'}")
         return False
@@ -117,6 +127,8 @@ def _parse_atom(text: Any, scope: Scope | None, c: Collector, pos: Pos | None) -
             c.error(pos, f"'{bad[0]}' in '{s}' is not a valid name", "use letters, digits and '_'")
             return None
         return Atom(name, terms)
+    if name not in scope.predicates and (name in scope.broken_predicates or scope.any_predicate):
+        return None
     if name not in scope.predicates:
         c.error(pos, f"unknown predicate '{name}' in '{s}'{_where(scope)}{did_you_mean(name, scope.predicates)}",
                 f"declare it under predicates: or use one of: {', '.join(scope.predicates) or '(none declared)'}")
@@ -226,7 +238,7 @@ def parse_atom_list(node: Any, scope: Scope, c: Collector, what: str, pos: Pos |
         if isinstance(item, str):
             s, positive = _strip_not(str(item).strip())
             if not positive and not allow_negative:
-                c.error(ipos, f"'{item}' in {what} is negative; {what} lists atoms that become true",
+                c.error(ipos, f"'{item}' in {what} is negative, but add: lists atoms that become true",
                         "put the atom (without 'not') under del: to make it false")
                 continue
             atom = _parse_atom(s, scope, c, ipos)

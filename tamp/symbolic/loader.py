@@ -33,8 +33,8 @@ REQUIRED = {
     "types": "types: [shoe, foot]",
     "objects": "objects: {shoe: [shoe], foot: [right_foot]}",
     "predicates": "predicates: {grasped: [shoe], near: [foot]}",
-    "actions": "actions:\n        grasp_shoe: {params: {s: shoe}, primitive: {name: grasp_shoe, frames: {target: s}}, ...}",
-    "goal": "goal:\n        - fitted(shoe, right_foot)",
+    "actions": "actions:\n          grasp_shoe: {params: {s: shoe}, primitive: {name: grasp_shoe, frames: {target: s}}, ...}",
+    "goal": "goal:\n          - fitted(shoe, right_foot)",
 }
 SPEED_KEYS = ("levels", "penalty", "duration_factors")
 VERBOSITY_KEYS = ("levels", "penalty", "informs")
@@ -60,14 +60,15 @@ def load_symbolic(node: Any, source: Path) -> tuple[SymbolicDomain, list[Problem
         c.error(node.where("kind"), f"kind: is '{node['kind']}', but this loader reads symbolic domains", "write kind: symbolic")
     description = want_text(node.get("description", ""), node.where("description"), c, "description:") or ""
     types = _types(node, c)
-    objects = _objects(node, types, c)
-    predicates = _predicates(node, types, c)
+    objects, broken_objects, objects_broken = _objects(node, types, c)
+    predicates, broken_preds, preds_broken = _predicates(node, types, c)
     speed, verbosity = _preferences(node, c)
     primitives = _primitives(node, c)
-    ctx = Context(tuple(types), predicates, objects, speed.levels, verbosity.levels,
-                  tuple(n for n, _ in primitives) if "primitives" in node else None)
+    ctx = Context(tuple(types) if types is not None else None, predicates, objects, speed.levels, verbosity.levels,
+                  tuple(n for n, _ in primitives) if "primitives" in node else None,
+                  frozenset(broken_preds), frozenset(broken_objects), preds_broken, objects_broken)
     actions = _actions(node, ctx, c)
-    scope = Scope(predicates, objects, {}, "the domain's objects")
+    scope = ctx.scope({}, set(), "the domain's objects")
     init = [a for a in parse_atom_list(node.get("init"), scope, c, "init:", node.where("init"))]
     for atom in {a for a in init if init.count(a) > 1}:
         c.warning(node.where("init"), f"init: lists {atom} more than once", "list each atom once")
@@ -77,12 +78,12 @@ def load_symbolic(node: Any, source: Path) -> tuple[SymbolicDomain, list[Problem
             if node["goal"] is not None else None
         if node["goal"] is None:
             c.error(node.where("goal"), "goal: is empty", "list the atoms that must hold at the end, e.g.\n        - fitted(shoe, right_foot)")
-    sensing = _sensing(node, predicates, objects, c)
+    sensing = _sensing(node, ctx, c)
     limits = _limits(node, c)
     scene = _scene(node, source, c)
     c.raise_if_errors()
     domain = SymbolicDomain(
-        name=name, source=source, types=tuple(types), objects=tuple(objects.items()),
+        name=name, source=source, types=tuple(types or ()), objects=tuple(objects.items()),
         predicates=tuple(predicates.items()), actions=tuple(actions), init=frozenset(init), goal=goal,
         speed=speed, verbosity=verbosity, sensing=tuple(sensing), scene=scene, primitives=tuple(primitives),
         description=description, **limits,
@@ -99,59 +100,78 @@ def load_symbolic(node: Any, source: Path) -> tuple[SymbolicDomain, list[Problem
     return domain, c.warnings
 
 
-def _types(node: YMap, c: Collector) -> list[str]:
+def _types(node: YMap, c: Collector) -> list[str] | None:
+    """The declared types; None when the section is missing or broken (reported), so uses are not checked."""
     if "types" not in node:
-        objs = node.get("objects")
-        return [str(k) for k in objs] if isinstance(objs, YMap) else []  # so objects are not all reported again
+        return None
+    if not isinstance(node["types"], list):
+        name_list(node["types"], node.where("types"), c, "types:", "types: [shoe, foot]")
+        return None
     return [n for n, _ in name_list(node["types"], node.where("types"), c, "types:", "types: [shoe, foot]")]
 
 
-def _objects(node: YMap, types: list[str], c: Collector) -> dict[str, str]:
+def _objects(node: YMap, types: list[str] | None, c: Collector) -> tuple[dict[str, str], set[str], bool]:
+    """Objects (name -> type), the names of objects with a broken declaration, and whether the section is broken."""
     objects: dict[str, str] = {}
     where: dict[str, Any] = {}
-    raw = want_map(node.get("objects"), node.where("objects"), c, "objects:", "{shoe: [shoe], foot: [right_foot]} (type: [names])") \
-        if "objects" in node else None
-    for typ, names in (raw or {}).items():
-        if typ not in types:
+    broken: set[str] = set()
+    if "objects" not in node:
+        return objects, broken, True
+    raw = want_map(node.get("objects"), node.where("objects"), c, "objects:", "{shoe: [shoe], foot: [right_foot]} (type: [names])")
+    if raw is None:
+        return objects, broken, True
+    for typ, names in raw.items():
+        if types is not None and typ not in types:
             c.error(raw.where_key(typ), f"objects: uses the type '{typ}', which types: does not declare{did_you_mean(typ, types)}",
                     f"add '{typ}' to types: or use one of: {', '.join(types) or '(none)'}")
+            if isinstance(names, list):
+                broken.update(str(n) for n in names)
             continue
+        if not isinstance(names, list):
+            if isinstance(names, str):
+                broken.add(str(names))
         for obj, pos in name_list(names, raw.where(typ), c, f"the objects of type '{typ}'", f"{typ}: [name1, name2]"):
             if obj in objects:
                 c.error(pos, f"object '{obj}' is declared twice (as a {objects[obj]} at line {where[obj][0] if where[obj] else '?'} "
                              f"and as a {typ})", "give each object one name and one type")
                 continue
             objects[obj], where[obj] = str(typ), pos
-    return objects
+    return objects, broken, False
 
 
-def _predicates(node: YMap, types: list[str], c: Collector) -> dict[str, tuple[str, ...]]:
+def _predicates(node: YMap, types: list[str] | None, c: Collector) -> tuple[dict[str, tuple[str, ...]], set[str], bool]:
+    """Predicates (name -> argument types), names with a broken declaration, and whether the section is broken."""
     preds: dict[str, tuple[str, ...]] = {}
+    broken: set[str] = set()
     if "predicates" not in node:
-        return preds
+        return preds, broken, True
     raw = want_map(node["predicates"], node.where("predicates"), c, "predicates:", "{grasped: [shoe], fitted: [shoe, foot]}")
-    for key, args in (raw or {}).items():
+    if raw is None:
+        return preds, broken, True
+    for key, args in raw.items():
         pname = want_name(key, raw.where_key(key), c, "a predicate")
         if args is None:
             args_list: list[str] = []
         else:
             lst = want_list(args, raw.where(key), c, f"the argument types of predicate '{key}'", f"{key}: [type1, type2] ([] for none)")
             if lst is None:
+                broken.add(str(key))
                 continue
             args_list = []
             for i, a in enumerate(lst):
                 t = want_name(a, lst.where(i), c, f"an argument type of predicate '{key}'")
-                if t is not None and t not in types:
+                if t is not None and types is not None and t not in types:
                     c.error(lst.where(i), f"predicate '{key}' uses the type '{t}', which types: does not declare{did_you_mean(t, types)}",
                             f"add '{t}' to types: or use one of: {', '.join(types) or '(none)'}")
                     t = None
                 if t is not None:
                     args_list.append(t)
             if len(args_list) != len(lst):
+                broken.add(str(key))
                 continue
         if pname is not None:
             preds[pname] = tuple(args_list)
-    return preds
+    return preds, broken, False
 
 
 def _preferences(node: YMap, c: Collector) -> tuple[SpeedPreference, VerbosityPreference]:
@@ -255,11 +275,13 @@ def _actions(node: YMap, ctx: Context, c: Collector) -> list:
     return actions
 
 
-def _sensing(node: YMap, predicates: dict, objects: dict, c: Collector) -> list[tuple[str, str]]:
+def _sensing(node: YMap, ctx: Context, c: Collector) -> list[tuple[str, str]]:
     if "sensing" not in node:
         return []
     raw = want_map(node["sensing"], node.where("sensing"), c, "sensing:", "{near(f): distance(gripper, f) < 0.10}")
-    scope = Scope(predicates, objects, {}, "sensing:", variables=True)
+    objects = ctx.objects
+    scope = Scope(ctx.predicates, objects, {}, "sensing:", True, ctx.broken_predicates, ctx.broken_terms,
+                  ctx.any_predicate, ctx.any_term)
     out = []
     for key, test in (raw or {}).items():
         atom = parse_atom(key, scope, c, pos=raw.where_key(key))

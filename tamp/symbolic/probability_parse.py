@@ -119,11 +119,11 @@ def check_distribution(outcomes: Sequence[tuple[str, Prob, Pos | None]], speed_l
         total = sum(p.resolve(speed, verb, user, tuple(speed_levels)) for _, p, _ in outcomes if p.mode != "rest")
         context = _context(outcomes, speed, verb, user_speed, who)
         if rests and total > 1.0 + TOLERANCE:
-            c.error(pos, f"in {what} the outcome '{rests[0][0]}' (p: rest) would get 1 - {total:.6g} = {1 - total:.6g} < 0 {context}",
+            c.error(pos, f"in {what} the outcome '{rests[0][0]}' (p: rest) would get 1 - {total:.6g} = {1 - total:.6g} < 0{context}",
                     "lower the other outcomes' probabilities so that they sum to at most 1")
             return False
         if not rests and abs(total - 1.0) > TOLERANCE:
-            c.error(pos, f"the outcome probabilities of {what} sum to {total:.6g}, not 1 {context}",
+            c.error(pos, f"the outcome probabilities of {what} sum to {total:.6g}, not 1{context}",
                     "make them sum to 1, or give one outcome p: rest to take what is left")
             return False
     return True
@@ -138,7 +138,7 @@ def _context(outcomes, speed: str, verb: str, user_speed: str, who: str) -> str:
         bits.append(f"{who or 'a user'} preferring {user_speed}")
     if "verbosity" in modes:
         bits.append(f"verbosity {verb}")
-    return f"(at {', '.join(bits)})" if bits else ""
+    return f" (at {', '.join(bits)})" if bits else ""
 
 
 def format_prob(prob: Prob) -> Any:

@@ -20,11 +20,20 @@ def pos_in(node: Any, key: Any = None) -> Pos | None:
     return position_of(node)
 
 
+# Words from PDDL and other planners that authors reach for, and what this format calls them.
+ALIASES = {"precondition": "pre", "preconditions": "pre", "precond": "pre", "effects": "outcomes",
+           "effect": "outcomes", "delete": "del", "remove": "del", "parameters": "params", "prob": "p",
+           "probability": "p", "cost": "reward", "say": "speech", "utterance": "speech", "state": "init",
+           "initial": "init", "goals": "goal", "name": "domain"}
+
+
 def check_keys(node: YMap, known: Iterable[str], c: Collector, where: str) -> None:
     known = list(known)
     for key in node:
         if key not in known:
-            c.error(node.where_key(key), f"unknown key '{key}' in {where}{did_you_mean(key, known)}",
+            alias = ALIASES.get(str(key))
+            hint = f" (did you mean '{alias}'?)" if alias in known else did_you_mean(key, known)
+            c.error(node.where_key(key), f"unknown key '{key}' in {where}{hint}",
                     f"remove it or use one of: {', '.join(known)}")
 
 
@@ -60,10 +69,10 @@ def want_text(value: Any, pos: Pos | None, c: Collector, what: str) -> str | Non
     return None
 
 
-def want_number(value: Any, pos: Pos | None, c: Collector, what: str) -> float | None:
+def want_number(value: Any, pos: Pos | None, c: Collector, what: str, example: str = "3") -> float | None:
     if isinstance(value, (int, float)) and not isinstance(value, bool):
         return float(value)
-    c.error(position_of(value) or pos, f"{what} must be a number, found {describe(value)}", "write a number such as 3")
+    c.error(position_of(value) or pos, f"{what} must be a number, found {describe(value)}", f"write a number such as {example}")
     return None
 
 
