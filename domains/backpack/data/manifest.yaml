@@ -1,0 +1,26 @@
+generated_by: python -m tamp.request_mdp.datagen backpack --seed 0
+seed: 0
+generated_at: '2026-12-14T17:04:34Z'
+responses:
+  file: responses.csv
+  people:
+  - broken_arm
+  - cooperative
+  - noisy
+  - reluctant
+  per_request: 50
+  rows: 1000
+  protocol: fresh random start pose, one request, the response recorded
+demos:
+  file: demos.npz
+  count: 23
+  poses_tried: 89
+  teacher: IK search along the strap path from a few fixed starts (stands in for kinesthetic
+    teaching)
+poses:
+  file: poses.csv
+  count: 48
+  positive: 28
+  negative: 20
+  label: ProMP-conditioned strap motion is IK-feasible, collision-free and reaches
+    the shoulder

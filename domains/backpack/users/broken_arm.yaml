@@ -1,0 +1,12 @@
+person: broken_arm
+description: Cannot raise the right arm (the paper's broken-arm case); otherwise cooperative.
+compliance: 0.95
+sway: 0.01
+max_elevation: 20        # degrees: the arm stays down whatever is asked
+start: {x: [0.2, 0.75], y: [-0.2, 0.75], raised: 0.0}
+requests:
+  move_forward: {step: 0.12, noise: 0.03}
+  move_backward: {step: 0.12, noise: 0.03}
+  move_left: {step: 0.12, noise: 0.03}
+  move_right: {step: 0.12, noise: 0.03}
+  raise_right_arm: {step: 85, noise: 6}

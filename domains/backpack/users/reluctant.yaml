@@ -1,0 +1,11 @@
+person: reluctant
+description: Often ignores requests and takes small steps.
+compliance: 0.6
+sway: 0.01
+start: {x: [0.2, 0.75], y: [-0.2, 0.75], raised: 0.3}
+requests:
+  move_forward: {step: 0.08, noise: 0.03}
+  move_backward: {step: 0.08, noise: 0.03}
+  move_left: {step: 0.08, noise: 0.03}
+  move_right: {step: 0.08, noise: 0.03}
+  raise_right_arm: {step: 80, noise: 8}

@@ -1,0 +1,133 @@
+"""Record the data the backpack domain learns from, with the simulated people and the pybullet check.
+
+    python -m tamp.request_mdp.datagen domains/backpack [--seed 0]
+
+writes into the domain's data/ folder:
+- responses.csv: for every simulated person and request, ``per_request`` recorded responses
+  (pose before, request, pose after), each from a fresh random start pose;
+- demos.npz: ``demos`` strap demonstrations (the person's pose and the joint path the teacher, an IK
+  search along the strap path, found) and the cooperative ProMP fitted on them;
+- poses.csv: ``labelled`` poses with a feasibility label: the demonstrations' poses (successful by
+  construction) and random start poses, labelled by running the ProMP-conditioned strap motion in
+  the sim check (IK-feasible, collision-free, reaches the shoulder);
+- manifest.yaml: how and when the files were made.
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import logging
+import math
+from datetime import datetime, timezone
+from pathlib import Path
+
+import numpy as np
+import yaml
+
+from .person import Body, Person
+from .promp import InteractionProMP
+from .spec import Spec
+
+log = logging.getLogger(__name__)
+POSE_COLUMNS = [f"{j}_{a}" for j in ("shoulder", "elbow", "hand") for a in "xyz"]
+
+
+def load_people(spec: Spec) -> dict[str, Person]:
+    from .users import load_person
+
+    names = tuple(r.name for r in spec.requests)
+    return {p.stem: load_person(p, names) for p in sorted(spec.users.glob("*.yaml"))}
+
+
+def record_responses(people: dict[str, Person], requests: tuple[str, ...], per_request: int,
+                     rng: np.random.Generator) -> list[dict]:
+    rows = []
+    for name, person in people.items():
+        for req in requests:
+            for _ in range(per_request):
+                body = person.random_body(rng)
+                after, _what = person.respond(body, req, rng)
+                rows.append({"person": name, "request": req, "before": body.pose(), "after": after.pose()})
+    return rows
+
+
+def primitive_check(scene, promp: InteractionProMP, pose: np.ndarray):
+    """The strap motion as executed: the ProMP conditioned on the pose seeds IK at every waypoint."""
+    mean, _cov = promp.condition(pose)
+    return scene.check(pose, seeds=mean)
+
+
+def generate(spec: Spec, seed: int = 0) -> dict:
+    from .feasibility import StrapScene
+
+    rng = np.random.default_rng(seed)
+    data_dir = spec.data.responses.parent
+    data_dir.mkdir(parents=True, exist_ok=True)
+    people = load_people(spec)
+    requests = tuple(r.name for r in spec.requests)
+    rows = record_responses(people, requests, spec.data.per_request, rng)
+    with spec.data.responses.open("w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(["person", "request"] + [f"before_{c}" for c in POSE_COLUMNS] + [f"after_{c}" for c in POSE_COLUMNS])
+        for r in rows:
+            w.writerow([r["person"], r["request"]] + [f"{v:.5f}" for v in r["before"] + r["after"]])
+    teacher = people[spec.data.people[0]]
+    scene = StrapScene()
+    try:
+        demo_poses, demo_paths, tried = [], [], 0
+        while len(demo_poses) < spec.data.demos:
+            tried += 1
+            pose = np.array(teacher.random_body(rng).pose())
+            verdict = scene.check(pose)  # the teacher's search, standing in for kinesthetic teaching
+            if verdict.feasible:
+                demo_poses.append(pose)
+                demo_paths.append(np.array(verdict.joints))
+        promp = InteractionProMP.fit(np.array(demo_poses), np.array(demo_paths))
+        np.savez(spec.execute.demos, poses=np.array(demo_poses), trajectories=np.array(demo_paths), **promp.to_arrays())
+        labelled = [(p, True, "demonstration", "demonstrated") for p in demo_poses]
+        while len(labelled) < spec.data.labelled:
+            pose = np.array(teacher.random_body(rng).pose())
+            v = primitive_check(scene, promp, pose)
+            labelled.append((pose, v.feasible, "random", v.reason))
+    finally:
+        scene.close()
+    with spec.data.poses.open("w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(POSE_COLUMNS + ["feasible", "source", "reason"])
+        for pose, ok, src, why in labelled:
+            w.writerow([f"{v:.5f}" for v in pose] + [int(ok), src, why])
+    positives = sum(1 for x in labelled if x[1])
+    manifest = {
+        "generated_by": f"python -m tamp.request_mdp.datagen {spec.root.name if spec.root.name else spec.root} --seed {seed}",
+        "seed": seed,
+        "generated_at": datetime.now(timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ"),
+        "responses": {"file": spec.data.responses.name, "people": sorted(people), "per_request": spec.data.per_request,
+                      "rows": len(rows), "protocol": "fresh random start pose, one request, the response recorded"},
+        "demos": {"file": spec.execute.demos.name, "count": len(demo_poses), "poses_tried": tried,
+                  "teacher": "IK search along the strap path from a few fixed starts (stands in for kinesthetic teaching)"},
+        "poses": {"file": spec.data.poses.name, "count": len(labelled), "positive": positives,
+                  "negative": len(labelled) - positives,
+                  "label": "ProMP-conditioned strap motion is IK-feasible, collision-free and reaches the shoulder"},
+    }
+    (data_dir / "manifest.yaml").write_text(yaml.safe_dump(manifest, sort_keys=False))
+    log.info("wrote %d responses, %d demos, %d labelled poses (%d feasible)", len(rows), len(demo_poses),
+             len(labelled), positives)
+    return manifest
+
+
+def main(argv: list[str] | None = None) -> int:
+    from ..kinds import load_domain
+
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("domain", type=Path)
+    ap.add_argument("--seed", type=int, default=0)
+    args = ap.parse_args(argv)
+    logging.basicConfig(level=logging.INFO, format="%(message)s")
+    domain = load_domain(args.domain)
+    generate(domain.spec, args.seed)
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

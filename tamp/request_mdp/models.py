@@ -1,0 +1,184 @@
+"""Stage 1 models fitted with scikit-learn, exported as plain arrays for fast vectorised use.
+
+- Displacement model p_d(.|a) per request: Gaussian KDE on the recorded displacements (pose after
+  minus pose before), bandwidth by 5-fold cross-validated grid search. Sampling a Gaussian KDE is
+  picking a recorded displacement and adding N(0, h^2 I) noise, which is what ``sample`` does.
+- Success classifier: SVM with an RBF kernel on standardised poses, C and gamma by cross-validated
+  grid search, probabilities calibrated by Platt scaling on cross-validated decision values
+  (CalibratedClassifierCV, sigmoid, ensemble=False); ``probability``
+  evaluates the fitted decision function and sigmoid in numpy (checked against sklearn in tests).
+- Random Fourier features approximating an RBF kernel (sklearn's RBFSampler) on standardised poses.
+"""
+
+from __future__ import annotations
+
+import csv
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from .spec import Spec
+
+# Standardising divides by each coordinate's spread; the shoulder height barely varies in the data, and
+# dividing by its tiny spread would turn centimetres of noise into huge feature changes.
+MIN_SCALE = 0.05
+
+
+@dataclass(frozen=True)
+class Recordings:
+    person: np.ndarray  # (n,) names
+    request: np.ndarray  # (n,) names
+    before: np.ndarray  # (n, 9)
+    after: np.ndarray  # (n, 9)
+
+
+def read_responses(path: Path) -> Recordings:
+    with Path(path).open() as f:
+        rows = list(csv.reader(f))[1:]
+    arr = np.array([[float(v) for v in r[2:]] for r in rows])
+    return Recordings(np.array([r[0] for r in rows]), np.array([r[1] for r in rows]), arr[:, :9], arr[:, 9:])
+
+
+def read_poses(path: Path) -> tuple[np.ndarray, np.ndarray]:
+    with Path(path).open() as f:
+        rows = list(csv.reader(f))[1:]
+    return np.array([[float(v) for v in r[:9]] for r in rows]), np.array([int(r[9]) for r in rows])
+
+
+@dataclass(frozen=True)
+class DisplacementModel:
+    """Per request: recorded displacements and the KDE bandwidth chosen by cross-validation."""
+
+    requests: tuple[str, ...]
+    samples: tuple[np.ndarray, ...]  # per request (n_a, 9)
+    bandwidths: tuple[float, ...]
+
+    def sample(self, a: int, n: int, rng: np.random.Generator) -> np.ndarray:
+        s = self.samples[a]
+        return s[rng.integers(0, len(s), n)] + rng.normal(0.0, self.bandwidths[a], (n, s.shape[1]))
+
+    def with_samples(self, a: int, extra: np.ndarray, weight: float) -> "DisplacementModel":
+        """The model with ``extra`` displacements for request ``a`` making up ``weight`` of its mass."""
+        base = self.samples[a]
+        if len(extra) == 0 or weight <= 0:
+            return self
+        reps = max(1, int(round(weight / max(1e-9, 1 - weight) * len(base) / len(extra))))
+        mixed = np.concatenate([base, np.repeat(extra, reps, axis=0)])
+        samples = tuple(mixed if i == a else s for i, s in enumerate(self.samples))
+        return DisplacementModel(self.requests, samples, self.bandwidths)
+
+
+def fit_displacements(rec: Recordings, requests: tuple[str, ...], people: tuple[str, ...], bandwidths: tuple[float, ...],
+                      folds: int, seed: int) -> DisplacementModel:
+    from sklearn.model_selection import GridSearchCV, KFold
+    from sklearn.neighbors import KernelDensity
+
+    samples, chosen = [], []
+    keep = np.isin(rec.person, people)
+    for i, req in enumerate(requests):
+        d = (rec.after - rec.before)[keep & (rec.request == req)]
+        if len(d) < folds:
+            raise ValueError(f"only {len(d)} recorded responses to {req}; need at least {folds}")
+        grid = GridSearchCV(KernelDensity(kernel="gaussian"), {"bandwidth": list(bandwidths)},
+                            cv=KFold(folds, shuffle=True, random_state=seed + i))
+        grid.fit(d)
+        samples.append(d)
+        chosen.append(float(grid.best_params_["bandwidth"]))
+    return DisplacementModel(requests, tuple(samples), tuple(chosen))
+
+
+@dataclass(frozen=True)
+class SuccessClassifier:
+    """An RBF SVM with Platt scaling, as arrays: p(success | pose)."""
+
+    mean: np.ndarray
+    scale: np.ndarray
+    support: np.ndarray
+    dual: np.ndarray
+    intercept: float
+    gamma: float
+    prob_a: float
+    prob_b: float
+    C: float
+    cv_accuracy: float
+
+    def decision(self, poses: np.ndarray) -> np.ndarray:
+        z = (np.atleast_2d(poses) - self.mean) / self.scale
+        d2 = (z * z).sum(1)[:, None] + (self.support * self.support).sum(1)[None, :] - 2 * z @ self.support.T
+        return np.exp(-self.gamma * np.maximum(d2, 0.0)) @ self.dual + self.intercept
+
+    def probability(self, poses: np.ndarray) -> np.ndarray:
+        """Calibrated p(success): the Platt sigmoid fitted on cross-validated decision values."""
+        return 1.0 / (1.0 + np.exp(self.prob_a * self.decision(poses) + self.prob_b))
+
+    def predict(self, poses: np.ndarray) -> np.ndarray:
+        """The classifier's decision: will the strap motion succeed here?"""
+        return self.probability(poses) >= 0.5
+
+
+def fit_classifier(poses: np.ndarray, labels: np.ndarray, Cs: tuple[float, ...], gammas: tuple[float, ...],
+                   folds: int, seed: int) -> SuccessClassifier:
+    from sklearn.calibration import CalibratedClassifierCV
+    from sklearn.model_selection import GridSearchCV, StratifiedKFold
+    from sklearn.svm import SVC
+
+    mean, scale = poses.mean(0), np.maximum(poses.std(0), MIN_SCALE)
+    z = (poses - mean) / scale
+    grid = GridSearchCV(SVC(kernel="rbf"), {"C": list(Cs), "gamma": list(gammas)},
+                        cv=StratifiedKFold(folds, shuffle=True, random_state=seed))
+    grid.fit(z, labels)
+    best = grid.best_params_
+    cal = CalibratedClassifierCV(SVC(kernel="rbf", C=best["C"], gamma=best["gamma"]), method="sigmoid",
+                                 cv=StratifiedKFold(folds, shuffle=True, random_state=seed), ensemble=False)
+    cal.fit(z, labels)
+    svc = cal.calibrated_classifiers_[0].estimator
+    sig = cal.calibrated_classifiers_[0].calibrators[0]
+    return SuccessClassifier(mean, scale, svc.support_vectors_.copy(), svc.dual_coef_[0].copy(),
+                             float(svc.intercept_[0]), float(best["gamma"]), float(sig.a_), float(sig.b_),
+                             float(best["C"]), float(grid.best_score_))
+
+
+@dataclass(frozen=True)
+class FourierFeatures:
+    """phi(x) = sqrt(2/p) cos(((x - mean) / scale) W + b): random kitchen sinks for an RBF kernel."""
+
+    mean: np.ndarray
+    scale: np.ndarray
+    weights: np.ndarray  # (9, p)
+    offset: np.ndarray  # (p,)
+
+    @property
+    def p(self) -> int:
+        return len(self.offset)
+
+    def __call__(self, x: np.ndarray) -> np.ndarray:
+        z = (x - self.mean) / self.scale
+        return np.sqrt(2.0 / self.p) * np.cos(z @ self.weights + self.offset)
+
+
+def fourier_features(states: np.ndarray, p: int, gamma: float, seed: int) -> FourierFeatures:
+    from sklearn.kernel_approximation import RBFSampler
+
+    mean, scale = states.mean(0), np.maximum(states.std(0), MIN_SCALE)
+    sampler = RBFSampler(gamma=gamma, n_components=p, random_state=seed).fit((states - mean) / scale)
+    return FourierFeatures(mean, scale, sampler.random_weights_.copy(), sampler.random_offset_.copy())
+
+
+@dataclass(frozen=True)
+class Stage1:
+    """Everything stage 1 learned from the data: P (displacements, start poses) and c (classifier)."""
+
+    displacements: DisplacementModel
+    classifier: SuccessClassifier
+    starts: np.ndarray  # recorded start poses of the training people
+
+
+def fit_stage1(spec: Spec, seed: int) -> Stage1:
+    rec = read_responses(spec.data.responses)
+    requests = tuple(r.name for r in spec.requests)
+    disp = fit_displacements(rec, requests, spec.data.people, spec.models.kde_bandwidths, spec.models.kde_folds, seed)
+    poses, labels = read_poses(spec.data.poses)
+    clf = fit_classifier(poses, labels, spec.models.svm_C, spec.models.svm_gamma, spec.models.svm_folds, seed)
+    starts = rec.before[np.isin(rec.person, spec.data.people)]
+    return Stage1(disp, clf, starts)

@@ -1,0 +1,161 @@
+"""Dyna-Q with linear function approximation (stages 2 and 3 of the paper), vectorised with numpy.
+
+Q(x, a) = phi(x)^T theta_a over random Fourier features; the update is the paper's eq. (2):
+theta_a += alpha * phi(x) * (c + gamma * min_a' Q(x', a') - Q(x, a)). Costs are minimised.
+EXECUTE ends an episode; its cost comes from the success classifier's decision at the pose (5C if
+it predicts failure, -C if success), as the paper's simulation does. The classifier's calibrated
+probability at the executed poses is reported alongside. An episode that reaches ``max_steps`` is cut off
+(bootstrapped in learning, counted as a failure in evaluation).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .models import DisplacementModel, FourierFeatures, Stage1, SuccessClassifier
+from .spec import Spec
+
+
+@dataclass(frozen=True)
+class CostModel:
+    C: float
+    failed: float
+    request: float
+    success: float
+    discount: float
+
+    @classmethod
+    def of(cls, spec: Spec) -> "CostModel":
+        c = spec.cost
+        return cls(c.C, c.failed * c.C, c.request * c.C, c.success * c.C, spec.discount)
+
+
+@dataclass
+class QFunction:
+    features: FourierFeatures
+    theta: np.ndarray  # (n_actions, p); the last action is EXECUTE
+
+    def values(self, x: np.ndarray) -> np.ndarray:
+        return self.features(np.atleast_2d(x)) @ self.theta.T
+
+    def greedy(self, x: np.ndarray) -> np.ndarray:
+        return np.argmin(self.values(x), axis=1)
+
+
+@dataclass(frozen=True)
+class Simulator:
+    """The stage-1 simulation model: start poses, x' = x + d(a) with d ~ KDE, classifier outcome."""
+
+    displacements: DisplacementModel
+    classifier: SuccessClassifier
+    starts: np.ndarray
+
+    @classmethod
+    def of(cls, s1: Stage1) -> "Simulator":
+        return cls(s1.displacements, s1.classifier, s1.starts)
+
+    def start(self, n: int, rng: np.random.Generator) -> np.ndarray:
+        return self.starts[rng.integers(0, len(self.starts), n)]
+
+
+def train(q: QFunction, sim: Simulator, costs: CostModel, iterations: int, step_size: float, exploration: float,
+          max_steps: int, rng: np.random.Generator, callback=None, every: int = 2500) -> QFunction:
+    """Stage 2: Q-learning on simulated experience; ``callback(iteration, q)`` every ``every`` iterations."""
+    n_actions = q.theta.shape[0]
+    ex = n_actions - 1
+    w, b, mean, scale = q.features.weights, q.features.offset, q.features.mean, q.features.scale
+    norm = np.sqrt(2.0 / q.features.p)
+    theta = q.theta
+    # all randomness drawn up front: exploration, random actions, KDE picks and noise, restarts
+    explore = rng.random(iterations) < exploration
+    random_a = rng.integers(0, n_actions, iterations)
+    picks = [rng.integers(0, len(s), iterations) for s in sim.displacements.samples]
+    noise = rng.normal(0.0, 1.0, (iterations, w.shape[0]))
+    restarts = sim.start(iterations + 1, rng)
+    bw = np.array(sim.displacements.bandwidths)
+    samples = sim.displacements.samples
+    success = sim.classifier
+    # a step-size sequence alpha_t = alpha / (1 + 4 t / T): large early, small at the end for convergence
+    decay = 1.0 / (1.0 + 4.0 * np.arange(iterations) / iterations)
+    x = restarts[0]
+    phi = norm * np.cos(((x - mean) / scale) @ w + b)
+    t_ep, n_start = 0, 1
+    for it in range(iterations):
+        qx = theta @ phi
+        a = int(random_a[it]) if explore[it] else int(np.argmin(qx))
+        if a == ex:
+            ok = bool(success.predict(x[None])[0])
+            target = costs.success if ok else costs.failed
+            done = True
+        else:
+            x2 = x + samples[a][picks[a][it]] + bw[a] * noise[it]
+            phi2 = norm * np.cos(((x2 - mean) / scale) @ w + b)
+            target = costs.request + costs.discount * float(np.min(theta @ phi2))
+            done = False
+        theta[a] += step_size * decay[it] * (target - qx[a]) * phi
+        t_ep += 1
+        if done or t_ep >= max_steps:
+            x = restarts[n_start]
+            n_start += 1
+            phi = norm * np.cos(((x - mean) / scale) @ w + b)
+            t_ep = 0
+        else:
+            x, phi = x2, phi2
+        if callback is not None and (it + 1) % every == 0:
+            callback(it + 1, q)
+    return q
+
+
+@dataclass
+class EvalResult:
+    reward: np.ndarray  # (episodes,) undiscounted sum of -cost, in units of C
+    actions: np.ndarray  # (episodes,) requests + EXECUTE
+    success: np.ndarray  # (episodes,) bool
+    requests: np.ndarray  # (episodes, n_requests) counts per request
+    extra: dict = field(default_factory=dict)
+
+    def summary(self) -> dict:
+        n = len(self.reward)
+        return {"episodes": n, "reward": float(self.reward.mean()), "reward_se": float(self.reward.std(ddof=1) / np.sqrt(n)),
+                "actions": float(self.actions.mean()), "actions_se": float(self.actions.std(ddof=1) / np.sqrt(n)),
+                "success": float(self.success.mean()),
+                "timeouts": int(((self.actions >= self.actions.max()) & ~self.success).sum()) if n else 0}
+
+
+def evaluate_model(q: QFunction, sim: Simulator, costs: CostModel, episodes: int, max_steps: int,
+                   rng: np.random.Generator) -> EvalResult:
+    """Greedy episodes in the simulation model, all at once."""
+    n_actions = q.theta.shape[0]
+    ex = n_actions - 1
+    x = sim.start(episodes, rng)
+    active = np.ones(episodes, bool)
+    cost = np.zeros(episodes)
+    actions = np.zeros(episodes, int)
+    success = np.zeros(episodes, bool)
+    requests = np.zeros((episodes, ex), int)
+    p_exec = np.zeros(episodes)
+    for _ in range(max_steps):
+        idx = np.flatnonzero(active)
+        if len(idx) == 0:
+            break
+        a = q.greedy(x[idx])
+        actions[idx] += 1
+        run = idx[a == ex]
+        ok = sim.classifier.predict(x[run])
+        cost[run] += np.where(ok, costs.success, costs.failed)
+        success[run] = ok
+        p_exec[run] = sim.classifier.probability(x[run])
+        active[run] = False
+        for r in range(ex):
+            sel = idx[a == r]
+            if len(sel):
+                x[sel] = x[sel] + sim.displacements.sample(r, len(sel), rng)
+                cost[sel] += costs.request
+                requests[sel, r] += 1
+    return EvalResult(-cost / costs.C, actions, success, requests, {"p_success": p_exec})
+
+
+def new_q(features: FourierFeatures, n_actions: int) -> QFunction:
+    return QFunction(features, np.zeros((n_actions, features.p)))
