@@ -125,7 +125,7 @@ class InteractionProMP:
 
     @classmethod
     def fit(cls, trajectories: Sequence[np.ndarray], observed: Sequence[int], n_basis: int = 15, ridge: float = 1e-6,
-            reg: float = 1e-8, durations: Sequence[float] | None = None, dim_names: Sequence[str] = ()) -> "InteractionProMP":
+            reg: float = 1e-6, durations: Sequence[float] | None = None, dim_names: Sequence[str] = ()) -> "InteractionProMP":
         D = trajectories[0].shape[1]
         obs = tuple(int(i) for i in observed)
         ctrl = tuple(i for i in range(D) if i not in obs)

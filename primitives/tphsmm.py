@@ -79,7 +79,7 @@ class TPHSMM:
 
     kind = "tp-hsmm"
 
-    def __init__(self, n_states: int = 6, reg: float = 1e-5, init: str = "time", control_weight: float = 1e-3,
+    def __init__(self, n_states: int = 6, reg: float = 1e-5, init: str = "time", control_weight: float = 1.0,
                  max_iter: int = 200, tol: float = 1e-4, n_pos: int | None = None, seed: int = 0):
         if n_states < 1:
             raise ValueError("n_states must be >= 1")
@@ -182,11 +182,13 @@ class TPHSMM:
         return x0
 
     def _track(self, seq: np.ndarray, mean: np.ndarray, cov: np.ndarray, x0: np.ndarray, dt: float,
-               t0: float = 0.0) -> Trajectory:
+               t0: float = 0.0, duration_scale: float = 1.0) -> Trajectory:
         lay = self.layout
         sys = integrator(lay.n_pos, dt, lay.has_velocity, lay.n_extra)
         prec = np.linalg.inv(cov)
-        xs, _ = lqt_riccati(sys, mean[seq], prec[seq], self.control_weight, x0)
+        # accelerations scale with 1 / duration_scale^2: weighting them by duration_scale^4 keeps the
+        # tracking / effort trade-off, hence the path, the same at every speed
+        xs, _ = lqt_riccati(sys, mean[seq], prec[seq], self.control_weight * duration_scale ** 4, x0)
         n = lay.n_pos
         q = xs[:, 2 * n:] if lay.n_extra else None
         t = t0 + dt * np.arange(seq.shape[0])
@@ -204,7 +206,7 @@ class TPHSMM:
         T = int(n_steps) if n_steps else dm.expected_steps()
         seq = state_sequence(dm, T)
         mean, cov = self.state_gaussians(frames, duration_scale)
-        return self._track(seq, mean, cov, self._initial_state(start), dt)
+        return self._track(seq, mean, cov, self._initial_state(start), dt, duration_scale=duration_scale)
 
     def generate_online(self, frames: Sequence[Frame], current: np.ndarray, elapsed: float,
                         duration_scale: float = 1.0, n_steps: int | None = None, dt: float | None = None) -> Trajectory:
@@ -219,7 +221,7 @@ class TPHSMM:
             k = total - 2  # past the nominal end: hold the final state for a short tail
         seq = np.argmax(forward_variable(dm, total), axis=1)[k:]
         mean, cov = self.state_gaussians(frames, duration_scale)
-        return self._track(seq, mean, cov, self._initial_state(current), dt, t0=k * dt)
+        return self._track(seq, mean, cov, self._initial_state(current), dt, t0=k * dt, duration_scale=duration_scale)
 
     def log_likelihood(self, demo: Demonstration) -> float:
         self._check_fitted()

@@ -1,0 +1,180 @@
+"""`tamp learn`: fit every primitive a domain names from its demonstrations, with a cache.
+
+A domain's ``primitives:`` section maps a primitive name to its spec::
+
+    primitives:
+      insert_shoe: {demos: demos/insert_shoe, model: tp-hsmm, states: 6}
+      strap: {demos: demos/strap, model: promp, observed: [shoulder, elbow, hand], basis: 15}
+
+Fitted models go to ``<domain>/cache/<primitive>.npz`` together with a hash of the
+demonstration files and the spec, so a second run refits only what changed.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import logging
+import time
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Callable, Mapping
+
+from primitives import DemoFileError, DemoSet, InteractionProMP, ModelFormatError, TPHSMM, load_demos, load_model, save_model
+from primitives.demos import MANIFEST
+from primitives.persistence import FORMAT_VERSION, model_extra
+
+from .errors import InputError, Problem
+from .yamlsource import YMap, load_file
+
+log = logging.getLogger(__name__)
+
+MODELS = ("tp-hsmm", "promp")
+SPEC_KEYS = {"demos", "model", "states", "reg", "control_weight", "init", "basis", "observed", "seed"}
+
+
+@dataclass(frozen=True)
+class LearnResult:
+    name: str
+    model: str
+    cache: Path
+    refit: bool  # False: the cached model was still valid
+    seconds: float
+    n_demos: int
+    demo_hash: str
+    plots: tuple[Path, ...] = ()
+
+
+def _spec_error(domain_dir: Path, spec: Mapping, key: str | None, message: str, fix: str) -> InputError:
+    pos = spec.where(key) if isinstance(spec, YMap) else None
+    return InputError.at(domain_dir / "domain.yaml", pos[0] if pos else None, pos[1] if pos else None, message, fix)
+
+
+def _demo_dir(domain_dir: Path, name: str, spec: Mapping) -> Path:
+    if not isinstance(spec, Mapping):
+        raise InputError.at(domain_dir / "domain.yaml", None, None, f"primitive {name}: spec must be a mapping",
+                            "write e.g. {demos: demos/NAME, model: tp-hsmm, states: 6}")
+    unknown = sorted(set(spec) - SPEC_KEYS)
+    if unknown:
+        raise _spec_error(domain_dir, spec, unknown[0], f"primitive {name}: unknown key {unknown[0]!r}",
+                          f"use only {', '.join(sorted(SPEC_KEYS))}")
+    if "demos" not in spec:
+        raise _spec_error(domain_dir, spec, None, f"primitive {name}: no demos: path", f"add demos: demos/{name}")
+    model = spec.get("model", "tp-hsmm")
+    if model not in MODELS:
+        raise _spec_error(domain_dir, spec, "model", f"primitive {name}: unknown model {model!r}",
+                          f"use one of {', '.join(MODELS)}")
+    return (domain_dir / str(spec["demos"])).resolve()
+
+
+def _load(demo_dir: Path) -> DemoSet:
+    """Load demonstrations, turning file problems into InputErrors with manifest line numbers."""
+    mpath = demo_dir / MANIFEST
+    manifest = load_file(mpath, "demonstration manifest") if mpath.exists() else None
+    try:
+        return load_demos(demo_dir, manifest)
+    except DemoFileError as exc:
+        pos = manifest.where(exc.key) if isinstance(manifest, YMap) and exc.key in manifest else None
+        raise InputError(Problem(exc.file, pos[0] if pos else None, pos[1] if pos else None, exc.message, exc.fix)) from None
+
+
+def demo_hash(demo_dir: Path, spec: Mapping) -> str:
+    """Hash of the demonstration files, the spec and the model format: any change means refit."""
+    h = hashlib.sha256()
+    for f in sorted(p for p in demo_dir.iterdir() if p.is_file() and p.suffix in (".yaml", ".npz")):
+        h.update(f.name.encode())
+        h.update(f.read_bytes())
+    h.update(json.dumps({str(k): _plain(v) for k, v in spec.items()}, sort_keys=True).encode())
+    h.update(str(FORMAT_VERSION).encode())
+    return h.hexdigest()[:16]
+
+
+def _plain(v: Any) -> Any:
+    if isinstance(v, Mapping):
+        return {str(k): _plain(x) for k, x in v.items()}
+    if isinstance(v, (list, tuple)):
+        return [_plain(x) for x in v]
+    return v if isinstance(v, (int, float, bool)) or v is None else str(v)
+
+
+def fit_spec(demos: DemoSet, spec: Mapping, name: str = "?", domain_dir: Path = Path(".")):
+    """Fit the model a spec asks for."""
+    model = spec.get("model", "tp-hsmm")
+    if model == "tp-hsmm":
+        if demos.n_frames == 0:
+            raise _spec_error(domain_dir, spec, "model", f"primitive {name}: a tp-hsmm needs task frames, the demos have none",
+                              "use model: promp, or record frames with the demonstrations")
+        return TPHSMM(n_states=int(spec.get("states", 6)), reg=float(spec.get("reg", 1e-5)),
+                      init=str(spec.get("init", "time")), control_weight=float(spec.get("control_weight", 1.0)),
+                      seed=int(spec.get("seed", 0))).fit(demos)
+    names = [k for k, _ in demos.fields]
+    observed = [str(o) for o in spec.get("observed", [k for k in names if k != "position"])]
+    missing = [o for o in observed if demos.block(o) is None]
+    if missing:
+        raise _spec_error(domain_dir, spec, "observed", f"primitive {name}: observed field {missing[0]!r} is not in the demos",
+                          f"use fields of the demos: {', '.join(names)}")
+    dims = [i for o in observed for i in range(demos.block(o).start, demos.block(o).stop)]
+    return InteractionProMP.fit([d.x for d in demos], dims, n_basis=int(spec.get("basis", 15)),
+                                durations=[d.t[-1] - d.t[0] for d in demos],
+                                dim_names=tuple(f"{k}{i}" for k, n in demos.fields for i in range(n)))
+
+
+def _cached(cache: Path, digest: str):
+    if not cache.exists():
+        return None
+    try:
+        if model_extra(cache).get("demo_hash") != digest:
+            return None
+        return load_model(cache)
+    except ModelFormatError as exc:
+        log.info("refitting: %s", exc)
+        return None
+
+
+def load_primitive(domain_dir: Path, name: str, spec: Mapping):
+    """The fitted model of primitive ``name``, from the cache when it is current, else fitted and cached."""
+    domain_dir = Path(domain_dir)
+    demo_dir = _demo_dir(domain_dir, name, spec)
+    cache = domain_dir / "cache" / f"{name}.npz"
+    digest = demo_hash(demo_dir, spec) if demo_dir.is_dir() else ""
+    model = _cached(cache, digest) if digest else None
+    if model is None:
+        demos = _load(demo_dir)
+        model = fit_spec(demos, spec, name, domain_dir)
+        save_model(model, cache, {"demo_hash": digest, "primitive": name, "n_demos": len(demos)})
+    return model
+
+
+def learn_domain(domain_dir: Path, specs: Mapping[str, Mapping], plot: bool = False, force: bool = False,
+                 progress: Callable[[str], None] | None = None) -> list[LearnResult]:
+    """Fit (or reuse) every primitive in ``specs``; optionally write PNGs to ``cache/plots``."""
+    domain_dir = Path(domain_dir)
+    say = progress or (lambda _msg: None)
+    results = []
+    for name, spec in specs.items():
+        demo_dir = _demo_dir(domain_dir, str(name), spec)
+        if not demo_dir.is_dir():
+            raise _spec_error(domain_dir, spec, "demos", f"primitive {name}: demonstration folder {demo_dir} not found",
+                              f"generate it (python -m primitives.teacher) or fix demos: {spec['demos']}")
+        cache = domain_dir / "cache" / f"{name}.npz"
+        digest = demo_hash(demo_dir, spec)
+        t0 = time.perf_counter()
+        model = None if force else _cached(cache, digest)
+        refit = model is None
+        demos = _load(demo_dir) if refit or plot else None
+        if refit:
+            say(f"fitting {name} ({len(demos)} demonstrations)")
+            model = fit_spec(demos, spec, str(name), domain_dir)
+            save_model(model, cache, {"demo_hash": digest, "primitive": str(name), "n_demos": len(demos)})
+        else:
+            say(f"{name}: cached model is current")
+        seconds = time.perf_counter() - t0
+        plots: tuple[Path, ...] = ()
+        if plot:
+            from primitives.plots import plot_primitive  # matplotlib only when asked for
+
+            say(f"plotting {name}")
+            plots = tuple(plot_primitive(model, demos, domain_dir / "cache" / "plots", str(name)))
+        n = len(demos) if demos is not None else int(model_extra(cache).get("n_demos", 0) or 0)
+        results.append(LearnResult(str(name), str(spec.get("model", "tp-hsmm")), cache, refit, seconds, n, digest, plots))
+    return results
