@@ -105,7 +105,7 @@ def check_distribution(outcomes: Sequence[tuple[str, Prob, Pos | None]], speed_l
     """Check that the outcomes form a distribution for every speed, verbosity and user speed.
 
     With a ``rest`` outcome the others must not exceed 1; without one they must sum to 1.
-    Reports the first combination that fails (one problem per action).
+    Reports the combination that fails worst (one problem per action).
     """
     rests = [(n, p) for n, p, _ in outcomes if p.mode == "rest"]
     if len(rests) > 1:
@@ -114,19 +114,24 @@ def check_distribution(outcomes: Sequence[tuple[str, Prob, Pos | None]], speed_l
                 "give all but one of them an explicit probability")
         return False
     users = list(user_speeds) if user_speeds is not None else list(speed_levels)
+    worst: tuple[float, tuple[str, str, str], float] | None = None  # (violation, combination, total)
     for speed, verb, user_speed in _combos(speed_levels, verbosity_levels, users):
         user = UserModel("_check", user_speed, verb)
         total = sum(p.resolve(speed, verb, user, tuple(speed_levels)) for _, p, _ in outcomes if p.mode != "rest")
-        context = _context(outcomes, speed, verb, user_speed, who)
-        if rests and total > 1.0 + TOLERANCE:
-            c.error(pos, f"in {what} the outcome '{rests[0][0]}' (p: rest) would get 1 - {total:.6g} = {1 - total:.6g} < 0{context}",
-                    "lower the other outcomes' probabilities so that they sum to at most 1")
-            return False
-        if not rests and abs(total - 1.0) > TOLERANCE:
-            c.error(pos, f"the outcome probabilities of {what} sum to {total:.6g}, not 1{context}",
-                    "make them sum to 1, or give one outcome p: rest to take what is left")
-            return False
-    return True
+        violation = total - 1.0 if rests else abs(total - 1.0)
+        if violation > TOLERANCE and (worst is None or violation > worst[0]):
+            worst = (violation, (speed, verb, user_speed), total)
+    if worst is None:
+        return True
+    _, (speed, verb, user_speed), total = worst
+    context = _context(outcomes, speed, verb, user_speed, who)
+    if rests:  # report the worst combination: fixing it fixes the others
+        c.error(pos, f"in {what} the outcome '{rests[0][0]}' (p: rest) would get 1 - {total:.6g} = {1 - total:.6g} < 0{context}",
+                "lower the other outcomes' probabilities so that they sum to at most 1")
+    else:
+        c.error(pos, f"the outcome probabilities of {what} sum to {total:.6g}, not 1{context}",
+                "make them sum to 1, or give one outcome p: rest to take what is left")
+    return False
 
 
 def _context(outcomes, speed: str, verb: str, user_speed: str, who: str) -> str:
