@@ -1,0 +1,200 @@
+"""The loaded backpack-style request-MDP domain, its state, policy (with stage-3 refinement) and planner."""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from ..contracts import Budget, Expected, PlanStats, Step, WorldConfig
+from ..errors import Collector, InputError
+from ..kinds import did_you_mean
+from ..yamlsource import YList, YMap
+from .person import Person
+from .spec import Spec
+
+BODY_FIELDS = ("x", "y", "elevation", "swing", "flexion")
+
+
+@dataclass(frozen=True)
+class PoseState:
+    """The person's right shoulder, elbow and hand (9 floats) and how the strap motion went."""
+
+    pose: tuple[float, ...]
+    executed: bool = False
+    succeeded: bool = False
+    steps: int = 0
+
+
+@dataclass(frozen=True)
+class Event:
+    """A scripted change of the person's posture after an action (``after: start`` sets the start)."""
+
+    after: str
+    set: tuple[tuple[str, float], ...]
+
+
+@dataclass
+class RequestPolicy:
+    """Greedy in Q; with ``refine`` it keeps learning from what the person did (stage 3, eq. (2))."""
+
+    spec: Spec
+    q: Any  # QFunction (theta is copied: refinement never touches the cache)
+    classifier: Any
+    stats: PlanStats
+    refine: bool = False
+    _last: tuple[np.ndarray, int] | None = field(default=None, repr=False)
+
+    def _learn(self, state: PoseState) -> None:
+        if not self.refine or self._last is None:
+            return
+        x, a = self._last
+        phi = self.q.features(x[None])[0]
+        c = self.spec.cost
+        if state.executed:
+            target = (c.success if state.succeeded else c.failed) * c.C
+        else:
+            target = c.request * c.C + self.spec.discount * float(np.min(self.q.values(np.array(state.pose))[0]))
+        self.q.theta[a] += self.spec.learning.online_step_size * (target - float(phi @ self.q.theta[a])) * phi
+        self._last = None
+
+    def decide(self, state: PoseState) -> Step | None:
+        self._learn(state)
+        if state.executed or state.steps >= self.spec.learning.max_steps:
+            return None
+        x = np.array(state.pose)
+        a = int(np.argmin(self.q.values(x)[0]))
+        self._last = (x, a)
+        if a == len(self.spec.requests):
+            return Step(action=self.spec.execute.name, utterance=self.spec.execute.speech)
+        r = self.spec.requests[a]
+        return Step(action=r.name, utterance=r.speech)
+
+    def covers(self, state: Any) -> bool:
+        return isinstance(state, PoseState)
+
+    def expected(self, state: Any, step: Step) -> list[Expected]:
+        return []  # continuous responses: no discrete outcome model to compare with
+
+    def q_values(self, state: PoseState) -> dict[str, float]:
+        return dict(zip(self.spec.actions, (float(v) for v in self.q.values(np.array(state.pose))[0])))
+
+
+class RequestPlanner:
+    def __init__(self, domain: "RequestMdpDomain", user: Any):
+        self.domain, self.user = domain, user
+
+    def solve(self, state: PoseState, budget: Budget | None = None) -> RequestPolicy:
+        from .learn import load_or_train
+        from .qlearn import QFunction
+
+        t0 = time.perf_counter()
+        q, s1 = load_or_train(self.domain.spec)
+        q = QFunction(q.features, q.theta.copy())
+        values = q.values(np.array(state.pose))[0]
+        p = float(s1.classifier.probability(np.array(state.pose)[None])[0])
+        stats = PlanStats(time.perf_counter() - t0, 0, float(values.min()), p, float("nan"), "dyna-q, random Fourier features")
+        return RequestPolicy(self.domain.spec, q, s1.classifier, stats, refine=self.domain.spec.learning.online_step_size > 0)
+
+
+@dataclass(frozen=True)
+class RequestMdpDomain:
+    spec: Spec
+    kind: str = "request-mdp"
+
+    @property
+    def name(self) -> str:
+        return self.spec.name
+
+    @property
+    def source(self) -> Path:
+        return self.spec.source
+
+    def planner(self, user: Any) -> RequestPlanner:
+        return RequestPlanner(self, user)
+
+    def learn(self, progress=None, force: bool = False) -> dict:
+        from .learn import learn
+
+        return learn(self, progress=progress, force=force)
+
+    def is_goal(self, state: PoseState) -> bool:
+        return state.executed and state.succeeded
+
+    def same_state(self, a: PoseState, b: PoseState) -> bool:
+        return (a.executed, a.succeeded) == (b.executed, b.succeeded) and np.allclose(a.pose, b.pose, atol=1e-3)
+
+    def describe_state(self, state: PoseState) -> dict:
+        p = state.pose
+        return {"shoulder": [round(v, 3) for v in p[0:3]], "elbow": [round(v, 3) for v in p[3:6]],
+                "hand": [round(v, 3) for v in p[6:9]], "executed": state.executed, "succeeded": state.succeeded,
+                "steps": state.steps}
+
+    def why_stopped(self, state: PoseState) -> str:
+        if state.executed and not state.succeeded:
+            return "the strap motion failed at this pose"
+        if state.steps >= self.spec.learning.max_steps:
+            return f"no successful execution within {self.spec.learning.max_steps} actions"
+        return "the policy has nothing left to do"
+
+    def load_user(self, path: Path) -> Person:
+        from .users import load_person
+
+        return load_person(Path(path), tuple(r.name for r in self.spec.requests))
+
+    def default_user(self) -> Person:
+        return self.load_user(self.spec.users / f"{self.spec.default_user}.yaml")
+
+    def load_events(self, node: Any, source: Path) -> tuple[Event, ...]:
+        c = Collector(source)
+        if node is None:
+            return ()
+        if not isinstance(node, YList):
+            raise InputError.at(source, *(getattr(node, "pos", None) or (None, None)), "events: must be a list",
+                                "write events: [{after: start, set: {x: 0.5, y: 0.3, elevation: 80}}]")
+        names = ("start",) + self.spec.actions
+        events = []
+        for i, ev in enumerate(node):
+            if not isinstance(ev, YMap):
+                c.error(node.where(i), "an event must be a mapping with after: and set:", "write {after: start, set: {x: 0.5}}")
+                continue
+            for key in ev:
+                if key not in ("after", "set"):
+                    c.error(ev.where_key(key), f"unknown key '{key}' in an event{did_you_mean(key, ('after', 'set'))}",
+                            "an event has after: and set:")
+            after = ev.get("after")
+            if after not in names:
+                c.error(ev.where("after"), f"after: '{after}' is not an action{did_you_mean(after, names)}",
+                        f"use one of: {', '.join(names)}")
+            sets = ev.get("set")
+            pairs = []
+            if not isinstance(sets, YMap) or not sets:
+                c.error(ev.where("set") if "set" in ev else ev.where(), "set: must map body fields to numbers",
+                        f"fields: {', '.join(BODY_FIELDS)} (metres; angles in degrees)")
+            else:
+                for k, v in sets.items():
+                    if k not in BODY_FIELDS:
+                        c.error(sets.where_key(k), f"unknown body field '{k}'{did_you_mean(k, BODY_FIELDS)}",
+                                f"fields: {', '.join(BODY_FIELDS)}")
+                    elif isinstance(v, bool) or not isinstance(v, (int, float)):
+                        c.error(sets.where(k), f"{k}: must be a number", "write e.g. elevation: 80")
+                    else:
+                        pairs.append((str(k), math.radians(v) if k in ("elevation", "swing", "flexion") else float(v)))
+            events.append(Event(str(after), tuple(pairs)))
+        c.raise_if_errors()
+        return tuple(events)
+
+    def worlds(self) -> tuple[str, ...]:
+        return ("sim", "symbolic")
+
+    def make_world(self, config: WorldConfig):
+        from .worlds import make_world
+
+        return make_world(self, config)
+
+    def adapter(self, user: Any) -> None:
+        return None  # stage-3 refinement happens inside the policy (it changes Q, not the user model)

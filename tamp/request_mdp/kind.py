@@ -1,0 +1,23 @@
+"""The ``request-mdp`` domain kind: a learned request policy for moving a person into a good pose."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from ..errors import Collector, InputError
+from ..yamlsource import YMap
+from .domain import RequestMdpDomain
+from .spec import parse_spec
+
+
+class RequestMdpKind:
+    name = "request-mdp"
+
+    def load(self, node: YMap, source: Path) -> RequestMdpDomain:
+        source = Path(source).resolve()
+        if not isinstance(node, YMap):
+            raise InputError.at(source, 1, 1, "a domain file must be a mapping", "start with 'domain: <name>'")
+        c = Collector(source)
+        spec = parse_spec(node, source, c)
+        c.raise_if_errors()
+        return RequestMdpDomain(spec)
