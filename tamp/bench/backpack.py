@@ -1,0 +1,136 @@
+"""Backpack request MDP: the paper's Fig. 4 (reward and actions vs iterations for several p), the
+headline figures at p = 150, the broken-arm adaptation, and a pybullet check of the classifier.
+
+The baseline is the policy that executes at once (no requests), measured in the same process.
+"""
+
+from __future__ import annotations
+
+import time
+from pathlib import Path
+
+import numpy as np
+
+DOMAIN = Path(__file__).resolve().parents[2] / "domains" / "backpack" / "domain.yaml"
+
+
+def run(quick: bool = False, plot: bool = False, out: Path | None = None) -> dict:
+    from ..kinds import load_domain
+    from ..request_mdp.adaptation import person_episodes
+    from ..request_mdp.learn import train_policy
+    from ..request_mdp.models import fit_stage1
+    from ..request_mdp.qlearn import CostModel, Simulator, evaluate_model
+
+    domain = load_domain(DOMAIN)
+    spec = domain.spec
+    ps = (10, 150) if quick else (10, 50, 100, 150)
+    seeds = range(2) if quick else range(10)
+    iterations = 5000 if quick else spec.learning.iterations
+    every = 2500
+    episodes = 300 if quick else 2500
+    costs = CostModel.of(spec)
+    curves: dict[int, list[list[dict]]] = {p: [] for p in ps}
+    finals, train_seconds, stage1s, baselines = [], [], {}, []
+    for seed in seeds:
+        s1 = fit_stage1(spec, int(np.random.default_rng(seed).integers(2 ** 31)))
+        stage1s[seed] = s1
+        sim = Simulator.of(s1)
+        for p in ps:
+            points: list[dict] = []
+
+            def checkpoint(it, qf, points=points, sim=sim, seed=seed):
+                r = evaluate_model(qf, sim, costs, episodes, spec.learning.max_steps, np.random.default_rng(10_000 + seed))
+                points.append({"iteration": it, **r.summary()})
+
+            t = train_policy(spec, seed, p=p, iterations=iterations, stage1=s1, every=every, on_checkpoint=checkpoint)
+            curves[p].append(points)
+            if p == 150:
+                train_seconds.append(t.report["train_cpu_seconds"] - 0.0)
+                finals.append((t, evaluate_model(t.q, sim, costs, episodes, spec.learning.max_steps,
+                                                 np.random.default_rng(20_000 + seed))))
+        # baseline: EXECUTE at once from the same start poses
+        starts = sim.start(episodes, np.random.default_rng(20_000 + seed))
+        ok = s1.classifier.predict(starts)
+        baselines.append(float(np.mean(np.where(ok, -costs.success, -costs.failed) / costs.C)))
+    # checkpoint timing is excluded: train_cpu_seconds covers the learning loop and its evaluations,
+    # so time a clean run separately for the training-time claim
+    t0 = time.process_time()
+    train_policy(spec, 0, p=150, iterations=iterations, stage1=stage1s[0])
+    clean_seconds = time.process_time() - t0
+    rewards = np.array([f[1].summary()["reward"] for f in finals])
+    actions = np.array([f[1].summary()["actions"] for f in finals])
+    success = np.array([f[1].summary()["success"] for f in finals])
+    p_exec = np.array([float(np.mean(f[1].extra["p_success"][f[1].actions > 0])) for f in finals])
+    n = len(finals)
+
+    def ms(a):
+        return {"mean": round(float(a.mean()), 4), "se": round(float(a.std(ddof=1) / np.sqrt(len(a))), 4) if len(a) > 1 else 0.0}
+
+    result = {
+        "setting": {"p": 150, "iterations": iterations, "seeds": n, "episodes_per_seed": episodes, "C": spec.cost.C,
+                    "discount": spec.discount, "evaluated_in": "stage-1 simulation model (KDE responses, classifier outcome)"},
+        "reward": ms(rewards), "actions": ms(actions), "success": ms(success),
+        "classifier_p_at_execute": ms(p_exec),
+        "baseline_execute_at_once": {"reward": ms(np.array(baselines))},
+        "train_seconds_one_core": round(clean_seconds, 3),
+        "paper": {"reward": -1.0, "actions": 2.5},
+        "curves": {str(p): _curve_stats(curves[p]) for p in ps},
+    }
+    best = finals[0][0]
+    result["people"] = person_episodes(spec, best.q, best.stage1, 100 if quick else 500, seed=7)
+    result["adaptation"] = _adaptation(spec, best, quick)
+    result["sim_check"] = _sim_check(domain, best, 10 if quick else 60)
+    result["claims"] = {"reward>=-1": result["reward"]["mean"] >= -1.0, "actions<=2.5": result["actions"]["mean"] <= 2.5,
+                        "success>=0.97": result["success"]["mean"] >= 0.97,
+                        "train<30s": clean_seconds < 30.0}
+    if plot:
+        result["plot"] = str(_plot(result["curves"], out or Path("out") / "backpack_fig4.png"))
+    return result
+
+
+def _curve_stats(runs: list[list[dict]]) -> list[dict]:
+    out = []
+    for k in range(len(runs[0])):
+        r = np.array([run[k]["reward"] for run in runs])
+        a = np.array([run[k]["actions"] for run in runs])
+        se = (lambda v: float(v.std(ddof=1) / np.sqrt(len(v))) if len(v) > 1 else 0.0)
+        out.append({"iteration": runs[0][k]["iteration"], "reward": round(float(r.mean()), 4), "reward_se": round(se(r), 4),
+                    "actions": round(float(a.mean()), 4), "actions_se": round(se(a), 4)})
+    return out
+
+
+def _adaptation(spec, trained, quick: bool) -> dict:
+    from ..request_mdp.adaptation import adapt
+
+    return adapt(spec, trained.q, trained.stage1, "broken_arm", episodes=60 if quick else 300,
+                 evaluate=100 if quick else 500, seed=11)
+
+
+def _sim_check(domain, trained, episodes: int) -> dict:
+    from ..request_mdp.adaptation import sim_agreement
+
+    return sim_agreement(domain, trained.q, trained.stage1, episodes, seed=5)
+
+
+def _plot(curves: dict, path: Path) -> Path:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig, axes = plt.subplots(1, 2, figsize=(10, 4))
+    for p, pts in curves.items():
+        it = [x["iteration"] for x in pts]
+        axes[0].errorbar(it, [x["reward"] for x in pts], yerr=[x["reward_se"] for x in pts], label=f"p = {p}", capsize=2)
+        axes[1].errorbar(it, [x["actions"] for x in pts], yerr=[x["actions_se"] for x in pts], label=f"p = {p}", capsize=2)
+    axes[0].set(xlabel="iterations", ylabel="average reward", title="(a) Average reward")
+    axes[1].set(xlabel="iterations", ylabel="number of actions", title="(b) Number of actions")
+    for ax in axes:
+        ax.grid(alpha=0.3)
+        ax.legend()
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path

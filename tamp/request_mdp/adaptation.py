@@ -1,0 +1,157 @@
+"""Episodes with a simulated person, stage-3 refinement (Dyna-Q online), and the pybullet cross-check.
+
+Stage 3 follows Dyna-Q: after each real step the Q-function takes the eq. (2) update on the real
+transition, the person's observed displacement joins the response model for that request (weighted
+n / (n + 5) against the pooled recordings), and ``planning_steps`` simulated updates from the states
+seen with this person use the adapted model.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .models import Stage1
+from .person import RAISE, Person
+from .qlearn import CostModel, QFunction
+from .spec import Spec
+
+
+def _td(q: QFunction, x: np.ndarray, a: int, target: float, alpha: float) -> None:
+    phi = q.features(x[None])[0]
+    q.theta[a] += alpha * (target - float(phi @ q.theta[a])) * phi
+
+
+def run_episode(spec: Spec, q: QFunction, s1: Stage1, person: Person, rng: np.random.Generator,
+                learner: "OnlineLearner | None" = None) -> dict:
+    costs = CostModel.of(spec)
+    ex = len(spec.requests)
+    body = person.random_body(rng)
+    total, raises, steps, success = 0.0, 0, 0, False
+    while steps < spec.learning.max_steps:
+        x = np.array(body.pose())
+        a = int(np.argmin(q.values(x)[0]))
+        steps += 1
+        if a == ex:
+            success = bool(s1.classifier.predict(x[None])[0])
+            c = costs.success if success else costs.failed
+            total += c
+            if learner:
+                learner.step(x, a, c, None)
+            break
+        if spec.requests[a].name == RAISE:
+            raises += 1
+        body, _ = person.respond(body, spec.requests[a].name, rng)
+        total += costs.request
+        if learner:
+            learner.step(x, a, costs.request, np.array(body.pose()))
+    return {"reward": -total / costs.C, "actions": steps, "success": success, "raises": raises}
+
+
+class OnlineLearner:
+    def __init__(self, spec: Spec, q: QFunction, s1: Stage1, rng: np.random.Generator):
+        self.spec, self.q, self.s1, self.rng = spec, q, s1, rng
+        self.costs = CostModel.of(spec)
+        self.own: list[list[np.ndarray]] = [[] for _ in spec.requests]
+        self.seen: list[np.ndarray] = []
+        self.model = s1.displacements
+
+    def step(self, x: np.ndarray, a: int, c: float, x2: np.ndarray | None) -> None:
+        alpha, g = self.spec.learning.online_step_size, self.spec.discount
+        target = c if x2 is None else c + g * float(np.min(self.q.values(x2)[0]))
+        _td(self.q, x, a, target, alpha)
+        self.seen.append(x)
+        if x2 is not None:
+            self.own[a].append(x2 - x)
+            n = len(self.own[a])
+            self.model = self.model.with_samples(a, np.array(self.own[a]), n / (n + 5.0)) if n else self.model
+            self.model = self.s1.displacements
+            for r, own in enumerate(self.own):
+                if own:
+                    self.model = self.model.with_samples(r, np.array(own), len(own) / (len(own) + 5.0))
+        self._plan(alpha, g)
+
+    def _plan(self, alpha: float, g: float) -> None:
+        ex = len(self.spec.requests)
+        for _ in range(self.spec.learning.planning_steps):
+            x = self.seen[int(self.rng.integers(len(self.seen)))]
+            a = int(self.rng.integers(ex + 1))
+            if a == ex:
+                ok = bool(self.s1.classifier.predict(x[None])[0])
+                target = self.costs.success if ok else self.costs.failed
+            else:
+                x2 = x + self.model.sample(a, 1, self.rng)[0]
+                target = self.costs.request + g * float(np.min(self.q.values(x2)[0]))
+            _td(self.q, x, a, target, alpha)
+
+
+def _summary(eps: list[dict]) -> dict:
+    r = np.array([e["reward"] for e in eps])
+    n = len(eps)
+    return {"episodes": n, "reward": round(float(r.mean()), 4), "reward_se": round(float(r.std(ddof=1) / np.sqrt(n)), 4),
+            "actions": round(float(np.mean([e["actions"] for e in eps])), 4),
+            "success": round(float(np.mean([e["success"] for e in eps])), 4),
+            "raise_requests_per_episode": round(float(np.mean([e["raises"] for e in eps])), 4)}
+
+
+def load_people(spec: Spec) -> dict[str, Person]:
+    from .users import load_person
+
+    names = tuple(r.name for r in spec.requests)
+    return {p.stem: load_person(p, names) for p in sorted(spec.users.glob("*.yaml"))}
+
+
+def person_episodes(spec: Spec, q: QFunction, s1: Stage1, episodes: int, seed: int) -> dict:
+    """The frozen stage-2 policy with every simulated person (symbolic world)."""
+    out = {}
+    for name, person in load_people(spec).items():
+        rng = np.random.default_rng(seed)
+        out[name] = _summary([run_episode(spec, q, s1, person, rng) for _ in range(episodes)])
+    return out
+
+
+def adapt(spec: Spec, q: QFunction, s1: Stage1, person_name: str, episodes: int, evaluate: int, seed: int) -> dict:
+    """Before (frozen stage-2 policy), during (online refinement) and after (frozen refined policy)."""
+    person = load_people(spec)[person_name]
+    rng = np.random.default_rng(seed)
+    before = _summary([run_episode(spec, q, s1, person, rng) for _ in range(evaluate)])
+    refined = QFunction(q.features, q.theta.copy())
+    learner = OnlineLearner(spec, refined, s1, np.random.default_rng(seed + 1))
+    during = [run_episode(spec, refined, s1, person, rng, learner) for _ in range(episodes)]
+    after = _summary([run_episode(spec, refined, s1, person, rng) for _ in range(evaluate)])
+    k = min(50, len(during))
+    return {"person": person_name, "before": before, "first_refinement_episodes": _summary(during[:k]),
+            "last_refinement_episodes": _summary(during[-k:]), "after": after, "refinement_episodes": episodes,
+            "raise_rate_lowered": after["raise_requests_per_episode"] < before["raise_requests_per_episode"]}
+
+
+def sim_agreement(domain, q: QFunction, s1: Stage1, episodes: int, seed: int) -> dict:
+    """Run the frozen policy with the cooperative person; at EXECUTE also run the pybullet strap check."""
+    from .datagen import primitive_check
+    from .feasibility import StrapScene
+    from .promp import InteractionProMP
+
+    spec = domain.spec
+    person = domain.default_user()
+    rng = np.random.default_rng(seed)
+    with np.load(spec.execute.demos) as a:
+        promp = InteractionProMP.from_arrays(a)
+    scene = StrapScene()
+    agree = sim_ok = executed = 0
+    try:
+        for _ in range(episodes):
+            body = person.random_body(rng)
+            for _step in range(spec.learning.max_steps):
+                x = np.array(body.pose())
+                a = int(np.argmin(q.values(x)[0]))
+                if a == len(spec.requests):
+                    executed += 1
+                    pred = bool(s1.classifier.predict(x[None])[0])
+                    real = primitive_check(scene, promp, x).feasible
+                    sim_ok += real
+                    agree += pred == real
+                    break
+                body, _ = person.respond(body, spec.requests[a].name, rng)
+    finally:
+        scene.close()
+    return {"episodes": episodes, "executed": executed, "success_in_pybullet": round(sim_ok / max(1, episodes), 4),
+            "classifier_agrees_with_pybullet": round(agree / max(1, executed), 4)}
