@@ -135,6 +135,28 @@ class Grounding:
         self.actions = actions
         self.goal = goal
         self._by_label = {(g.name, g.args): g for g in actions}
+        self._index_triggers()
+
+    def _index_triggers(self) -> None:
+        """File each clause of each action under its rarest positive atom, so an applicability scan
+        only looks at actions one of whose trigger atoms holds (states hold few atoms)."""
+        freq = [0] * len(self.atoms)
+        for g in self.actions:
+            for pos, _ in g.pre:
+                for i in _bits(pos):
+                    freq[i] += 1
+        self._always: list[int] = []
+        self._trigger: dict[int, list[int]] = {}
+        for g in self.actions:
+            for pos, _ in g.pre:
+                bits = _bits(pos)
+                if not bits:
+                    self._always.append(g.index)
+                    continue
+                i = min(bits, key=lambda b: (freq[b], b))
+                bucket = self._trigger.setdefault(1 << i, [])
+                if not bucket or bucket[-1] != g.index:
+                    bucket.append(g.index)
 
     # -- state encoding
     def try_mask(self, state: Iterable[Atom]) -> int | None:
@@ -177,10 +199,30 @@ class Grounding:
         return self.holds(self.goal, state)
 
     def applicable(self, state: int) -> list[GroundAction]:
-        return [g for g in self.actions if g.applicable(state)]
+        """Applicable ground actions in the fixed (file, binding) order."""
+        cands = set(self._always)
+        trig = self._trigger
+        m = state
+        while m:
+            low = m & -m
+            bucket = trig.get(low)
+            if bucket:
+                cands.update(bucket)
+            m ^= low
+        acts = self.actions
+        return [acts[k] for k in sorted(cands) if acts[k].applicable(state)]
 
     def find(self, action: str, args: tuple[str, ...]) -> GroundAction | None:
         return self._by_label.get((action, tuple(args)))
+
+
+def _bits(mask: int) -> list[int]:
+    out = []
+    while mask:
+        low = mask & -mask
+        out.append(low.bit_length() - 1)
+        mask ^= low
+    return out
 
 
 def _bindings(act: Action, domain: SymbolicDomain) -> Iterable[dict[str, str]]:
@@ -231,7 +273,9 @@ def ground(domain: SymbolicDomain, seed: frozenset[Atom] | None = None) -> Groun
             nm = sum(1 << index[a] for a in neg if a in index)  # unreachable atoms are always false
             if (pm, nm) not in out:
                 out.append((pm, nm))
-        return tuple(out)
+        # drop clauses implied by a weaker one (e.g. anything next to an always-true clause)
+        kept = [c for c in out if not any(o != c and (o[0] & c[0]) == o[0] and (o[1] & c[1]) == o[1] for o in out)]
+        return tuple(kept)
 
     ground_actions = []
     for k, (act, binding, pre) in enumerate(cands):
@@ -239,7 +283,8 @@ def ground(domain: SymbolicDomain, seed: frozenset[Atom] | None = None) -> Groun
             continue
         outs = []
         for o in act.outcomes:
-            add = sum(1 << index[_substitute(a, binding)] for a in o.add)
+            # atoms only an impossible (always zero-probability) outcome adds were never reached
+            add = sum(1 << index[ga] for ga in (_substitute(a, binding) for a in o.add) if ga in index)
             dele = 0
             for a in o.delete:
                 ga = _substitute(a, binding)

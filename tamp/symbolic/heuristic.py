@@ -1,8 +1,8 @@
 """Admissible heuristic for heuristic search: h_max on the all-outcomes determinisation.
 
 Every outcome of every ground action becomes a deterministic, delete-free action whose cost
-is the cheapest choice of that action (the user-matching speed and verbosity under eq. 1);
-negative preconditions are ignored. h_max is a lower bound on the cost of any plan, so
+is the cheapest choice of that action (under eq. 1), divided by the probability that the choice
+does something (see ``GroundMDP.min_cost``); negative preconditions are ignored. h_max is a lower bound on the cost of any plan, so
 
     h(s) = max(-penalty, -h_max(s))
 
@@ -33,6 +33,8 @@ class HMax:
         self.watch: list[list[int]] = [[] for _ in range(self.n_atoms)]
         for ga in g.actions:
             cost = max(0.0, mdp.min_cost(ga))  # Dijkstra needs non-negative costs
+            if cost == math.inf:
+                continue  # nothing ever happens: useless in the relaxation too
             adds = sorted({i for o in ga.outcomes for i in _bits(o.add)})
             for pos, _ in ga.pre:
                 self._clause(pos, cost, adds, False)

@@ -16,6 +16,7 @@ applicable choice, or from which the goal is unreachable, get V = -penalty (dead
 from __future__ import annotations
 
 import logging
+import math
 from dataclasses import dataclass
 
 from .grounding import GroundAction, Grounding
@@ -145,9 +146,7 @@ class GroundMDP:
     def expand(self, state: int) -> list[tuple[Choice, list[tuple[float, int]]]]:
         """Every undominated applicable choice with its merged transitions, in tie-break order."""
         out = []
-        for ga in self.grounding.actions:
-            if not ga.applicable(state):
-                continue
+        for ga in self.grounding.applicable(state):
             nexts = [(state & ~o.delete) | o.add for o in ga.outcomes]
             for c in self._kept[ga.index]:
                 merged: dict[int, float] = {}
@@ -169,5 +168,17 @@ class GroundMDP:
         return " | ".join(parts)
 
     def min_cost(self, ga: GroundAction) -> float:
-        """The cheapest cost (-reward) of any choice of ``ga``: the determinisation's action cost."""
-        return min(-c.reward for c in self._all[ga.index])
+        """The determinisation's cost of ``ga``: min over its choices of -reward / (1 - p_noop).
+
+        Outcomes with no effect leave the state unchanged, and a stationary policy then takes the
+        same choice again, so a choice is equivalent to "repeat until something happens" at that
+        expected cost. The bound stays admissible and is much tighter for slip/miss outcomes.
+        math.inf when every outcome of every choice is a no-op.
+        """
+        best = math.inf
+        for c in self._all[ga.index]:
+            noop = sum(p for k, p in c.probs
+                       if k == NO_EFFECT or not (ga.outcomes[k].add or ga.outcomes[k].delete))
+            if noop < 1.0 - PROB_EPS:
+                best = min(best, -c.reward / (1.0 - noop))
+        return best

@@ -111,19 +111,24 @@ class SearchGraph:
     def solve(self, start: int, tol: float = 1e-10, deadline: float | None = None,
               max_sweeps: int = 1_000_000) -> list[int]:
         """Run ILAO* from ``start``; the states of the converged greedy solution graph."""
-        passes = 0
+        passes = idle = 0
         while True:
             passes += 1
             post, expanded, res = self._pass(start, deadline)
             if expanded:
+                idle = 0
                 continue
             if res < tol:  # no tip, no change of the greedy choices, residual below tol: converged
                 log.debug("ILAO* converged after %d passes, %d expanded", passes, self.expanded)
                 return post
-            # converge every expanded state, not only the solution graph: otherwise optimistic loops
-            # hand the greedy choice back and forth between passes and values fall one step per pass
-            seen = set(post)
-            self._converge(post + [s for s in self.exp if s not in seen], tol, deadline, max_sweeps)
+            idle += 1
+            states = post
+            if idle > 3:
+                # the greedy choice keeps moving between subgraphs (optimistic loops): converge every
+                # expanded state at once instead of letting values fall one step per pass
+                seen = set(post)
+                states = post + [s for s in self.exp if s not in seen]
+            self._converge(states, tol, deadline, max_sweeps)
 
     def _converge(self, post: list[int], tol: float, deadline: float | None, max_sweeps: int) -> None:
         """Drive the solution graph's residual below ``tol``: policy iteration (exact evaluation of

@@ -123,9 +123,11 @@ def fetch_grid(size: int, n_objects: int = 2, speed: str = "medium") -> tuple[Sy
             for dx, dy in ((1, 0), (-1, 0), (0, 1), (0, -1)):
                 if 0 <= x + dx < size and 0 <= y + dy < size:
                     adj.add(Atom("adj", (f"c{x}_{y}", f"c{x + dx}_{y + dy}")))
+    # a held object is in_hand(o, c) at the robot's cell c, so carrying it is a chain of cells in the
+    # delete-free relaxation too (h_max then sees the carrying distance, not only the fetch distance)
     move = Action(
         "move", (("a", "cell"), ("b", "cell")),
-        And((_lit("robot_at", "a"), _lit("adj", "a", "b"))),
+        And((_lit("robot_at", "a"), _lit("adj", "a", "b"), _lit("hand_empty"))),
         (Outcome("moved", Prob("speed", table=(("slow", 0.95), ("medium", 0.9), ("quick", 0.8))),
                  add=(Atom("robot_at", ("b",)),), delete=(Atom("robot_at", ("a",)),)),
          Outcome("slipped", Prob("rest"), why="the wheels slipped")),
@@ -133,31 +135,29 @@ def fetch_grid(size: int, n_objects: int = 2, speed: str = "medium") -> tuple[Sy
     pick = Action(
         "pick", (("o", "object"), ("c", "cell")),
         And((_lit("robot_at", "c"), _lit("at", "o", "c"), _lit("hand_empty"))),
-        (Outcome("grasped", Prob("const", 0.9), add=(Atom("holding", ("o",)),),
+        (Outcome("grasped", Prob("const", 0.9), add=(Atom("in_hand", ("o", "c")),),
                  delete=(Atom("at", ("o", "c")), Atom("hand_empty"))),
          Outcome("missed", Prob("rest"), why="the grasp missed")),
         reward=-2.0, primitive=PrimitiveBinding("pick", (("object", "o"),)), inform="Picking up the {o}.")
     place = Action(
         "place", (("o", "object"), ("c", "cell")),
-        And((_lit("robot_at", "c"), _lit("holding", "o"), Or((Not(_lit("fragile", "o")), _lit("person_at", "c"))))),
+        And((_lit("robot_at", "c"), _lit("in_hand", "o", "c"),
+             Or((Not(_lit("fragile", "o")), _lit("person_at", "c"))))),  # the cup goes to the person only
         (Outcome("placed", Prob("const", 1.0), add=(Atom("at", ("o", "c")), Atom("hand_empty")),
-                 delete=(Atom("holding", ("o",)),)),),
+                 delete=(Atom("in_hand", ("o", "c")),)),),
         reward=-1.0, primitive=PrimitiveBinding("place", (("target", "c"),)), inform="Putting down the {o}.")
-    # carrying the fragile cup: moving faster than the person likes scares them and the cup may break
+    # carrying the fragile cup faster than the person likes makes them flinch: the cup may break
     carry = Action(
         "carry", (("o", "object"), ("a", "cell"), ("b", "cell")),
-        And((_lit("robot_at", "a"), _lit("adj", "a", "b"), _lit("holding", "o"), _lit("fragile", "o"))),
+        And((_lit("robot_at", "a"), _lit("adj", "a", "b"), _lit("in_hand", "o", "a"), Not(Eq("a", "b")))),
         (Outcome("moved", Prob("speed", table=(("slow", 0.95), ("medium", 0.9), ("quick", 0.85))),
-                 add=(Atom("robot_at", ("b",)),), delete=(Atom("robot_at", ("a",)),)),
+                 add=(Atom("robot_at", ("b",)), Atom("in_hand", ("o", "b"))),
+                 delete=(Atom("robot_at", ("a",)), Atom("in_hand", ("o", "a")))),
          Outcome("broke", Prob("relative", table=(("slower", 0.0), ("match", 0.01), ("quicker", 0.05))),
-                 add=(Atom("broken", ("o",)),), delete=(Atom("holding", ("o",)),),
-                 why="the person flinched and the cup fell"),
+                 add=(Atom("broken", ("o",)),), delete=(Atom("in_hand", ("o", "a")),),
+                 why="the person flinched and the object fell"),
          Outcome("slipped", Prob("rest"), why="the wheels slipped")),
         reward=-1.0, primitive=PrimitiveBinding("move", (("target", "b"),)), inform="Bringing the {o} over.")
-    # plain moves are only for a robot not carrying anything fragile
-    move = Action(move.name, move.params, And((*move.pre.parts, Not(Or(tuple(
-        And((_lit("holding", o), _lit("fragile", o))) for o in objs))))), move.outcomes, move.reward,
-        move.primitive, inform=move.inform)
     last = cells[-1]
     init = {Atom("robot_at", (cells[0],)), Atom("hand_empty"), Atom("person_at", (last,)),
             Atom("fragile", ("cup",)), *adj}
@@ -166,7 +166,7 @@ def fetch_grid(size: int, n_objects: int = 2, speed: str = "medium") -> tuple[Sy
     domain = SymbolicDomain(
         name=f"fetch_grid_{size}x{size}_{n_objects}", source=_SOURCE, types=("cell", "object"),
         objects=tuple((c, "cell") for c in cells) + tuple((o, "object") for o in objs),
-        predicates=(("robot_at", ("cell",)), ("at", ("object", "cell")), ("holding", ("object",)),
+        predicates=(("robot_at", ("cell",)), ("at", ("object", "cell")), ("in_hand", ("object", "cell")),
                     ("hand_empty", ()), ("adj", ("cell", "cell")), ("fragile", ("object",)),
                     ("person_at", ("cell",)), ("broken", ("object",))),
         actions=(move, pick, place, carry), init=frozenset(init),

@@ -1,0 +1,93 @@
+"""Property tests on random small domains: heuristic search equals value iteration, and the policy's
+stated goal probability and expected steps match Monte-Carlo rollouts of the model."""
+
+import numpy as np
+import pytest
+
+from tamp.contracts import Budget
+from tamp.symbolic.model import And, Eq, Lit, Not, Or, SymbolicDomain
+from tamp.symbolic.planner import SymbolicPlanner
+from tamp.symbolic.synthetic import random_domain
+
+
+def _conditions(cond):
+    yield cond
+    for part in getattr(cond, "parts", ()):
+        yield from _conditions(part)
+    if isinstance(cond, Not):
+        yield from _conditions(cond.part)
+
+
+def _compare(seeds):
+    worst = 0.0
+    for seed in seeds:
+        d, user = random_domain(np.random.default_rng(seed))
+        vi = SymbolicPlanner(d, user, "vi").solve(d.init)
+        search = SymbolicPlanner(d, user, "search").solve(d.init, Budget(seconds=20.0))
+        err = abs(vi.stats.value - search.stats.value)
+        assert err < 1e-6, f"seed {seed}: vi {vi.stats} vs search {search.stats}"
+        assert search.stats.goal_probability == pytest.approx(vi.stats.goal_probability, abs=1e-6)
+        worst = max(worst, err)
+    return worst
+
+
+def test_search_value_equals_value_iteration_on_200_random_domains():
+    assert _compare(range(200)) < 1e-6
+
+
+@pytest.mark.slow
+def test_search_value_equals_value_iteration_on_2000_random_domains():
+    assert _compare(range(200, 2200)) < 1e-6
+
+
+def test_random_domains_cover_the_language_features():
+    kinds, modes, dead, partial, multi = set(), set(), 0, 0, 0
+    for seed in range(200):
+        d, user = random_domain(np.random.default_rng(seed))
+        for act in d.actions:
+            kinds |= {type(c).__name__ for c in _conditions(act.pre)}
+            modes |= {o.prob.mode for o in act.outcomes}
+            multi += len(act.outcomes) > 1
+        gp = SymbolicPlanner(d, user).solve(d.init).stats.goal_probability
+        dead += gp < 1e-9
+        partial += 1e-6 < gp < 1 - 1e-6
+    assert {"Or", "Not", "Eq", "Lit", "And"} <= kinds
+    assert {"const", "speed", "relative", "verbosity", "rest"} <= modes
+    assert dead > 0 and partial > 0 and multi > 0
+
+
+def _rollouts(pol, d: SymbolicDomain, rng, n):
+    reached, steps = 0, []
+    for _ in range(n):
+        state, k = d.init, 0
+        while k < 500:
+            if pol.grounding.is_goal(pol.grounding.mask(state)):
+                reached += 1
+                break
+            step = pol.decide(state)
+            if step is None:
+                break
+            outs = pol.expected(state, step)
+            i = rng.choice(len(outs), p=np.array([e.probability for e in outs]) / sum(e.probability for e in outs))
+            state, k = outs[i].state, k + 1
+        steps.append(k)
+    return reached / n, float(np.mean(steps))
+
+
+def test_stated_goal_probability_and_steps_match_monte_carlo():
+    rng = np.random.default_rng(7)
+    checked = 0
+    for seed in range(400):
+        d, user = random_domain(np.random.default_rng(seed))
+        pol = SymbolicPlanner(d, user).solve(d.init)
+        if not 0.05 < pol.stats.goal_probability < 0.95:
+            continue
+        n = 3000
+        p_hat, steps_hat = _rollouts(pol, d, rng, n)
+        sigma = np.sqrt(pol.stats.goal_probability * (1 - pol.stats.goal_probability) / n)
+        assert abs(p_hat - pol.stats.goal_probability) < 4.5 * sigma + 1e-3, f"seed {seed}"
+        assert steps_hat == pytest.approx(pol.stats.expected_steps, rel=0.1, abs=0.1), f"seed {seed}"
+        checked += 1
+        if checked == 4:
+            break
+    assert checked == 4
