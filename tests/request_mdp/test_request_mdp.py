@@ -1,0 +1,176 @@
+"""The request-MDP kind: YAML checks, stage-1 models, learning, worlds."""
+
+from __future__ import annotations
+
+import shutil
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from tamp.contracts import WorldConfig
+from tamp.errors import InputError
+from tamp.kinds import load_domain
+from tamp.yamlsource import load_text
+
+ROOT = Path(__file__).resolve().parents[2] / "domains" / "backpack"
+
+
+@pytest.fixture(scope="module")
+def domain():
+    return load_domain(ROOT)
+
+
+@pytest.fixture(scope="module")
+def stage1(domain):
+    from tamp.request_mdp.models import fit_stage1
+
+    return fit_stage1(domain.spec, 0)
+
+
+def _broken(tmp_path: Path, old: str, new: str) -> Path:
+    d = tmp_path / "backpack"
+    shutil.copytree(ROOT, d, ignore=shutil.ignore_patterns("cache"))
+    f = d / "domain.yaml"
+    text = f.read_text()
+    assert old in text
+    f.write_text(text.replace(old, new))
+    return f
+
+
+def test_backpack_domain_loads_with_five_requests_and_execute(domain):
+    assert domain.kind == "request-mdp"
+    assert domain.spec.actions == ("move_forward", "move_backward", "move_left", "move_right", "raise_right_arm", "execute")
+    assert domain.spec.features.p == 150 and domain.spec.cost.failed == 5
+
+
+def test_broken_domain_reports_every_problem_with_line_and_suggestion(tmp_path):
+    f = _broken(tmp_path, "discount: 0.9", "discont: 0.9\nfeatures_: 1")
+    text = f.read_text().replace("raise_right_arm: {speech", "raise_rigth_arm: {speech").replace("p: 150", "p: many")
+    f.write_text(text)
+    with pytest.raises(InputError) as e:
+        load_domain(f)
+    msgs = [p.format() for p in e.value.problems]
+    assert any("discont" in m and "did you mean 'discount'" in m for m in msgs)
+    assert any("raise_rigth_arm" in m and "raise_right_arm" in m for m in msgs)
+    assert any("p: must be an integer" in m for m in msgs)
+    assert all(p.line is not None for p in e.value.problems)
+
+
+def test_cost_where_success_is_worse_than_failure_is_rejected(tmp_path):
+    f = _broken(tmp_path, "success: -1}", "success: 9}")
+    with pytest.raises(InputError, match="successful execution must cost less"):
+        load_domain(f)
+
+
+def test_unknown_training_person_is_named_with_known_users(tmp_path):
+    f = _broken(tmp_path, "people: [cooperative, noisy]", "people: [cooperativ, noisy]")
+    with pytest.raises(InputError, match="did you mean 'cooperative'"):
+        load_domain(f)
+
+
+def test_user_file_with_unknown_request_and_bad_compliance_is_rejected(domain, tmp_path):
+    u = tmp_path / "u.yaml"
+    u.write_text("person: x\ncompliance: 1.5\nrequests:\n  move_forwrd: {step: 0.1}\n")
+    with pytest.raises(InputError) as e:
+        domain.load_user(u)
+    text = str(e.value)
+    assert "move_forward" in text and "outside [0.0, 1.0]" in text
+
+
+def test_scenario_event_with_unknown_field_is_rejected(domain, tmp_path):
+    node = load_text("- {after: start, set: {elevaton: 80}}\n- {after: jump, set: {x: 1}}\n", tmp_path / "s.yaml")
+    with pytest.raises(InputError) as e:
+        domain.load_events(node, tmp_path / "s.yaml")
+    assert "did you mean 'elevation'" in str(e.value) and "'jump' is not an action" in str(e.value)
+
+
+def test_classifier_probability_matches_sklearn_calibrated_svm(domain, stage1):
+    from sklearn.calibration import CalibratedClassifierCV
+    from sklearn.model_selection import StratifiedKFold
+    from sklearn.svm import SVC
+
+    from tamp.request_mdp.models import read_poses
+
+    clf = stage1.classifier
+    poses, labels = read_poses(domain.spec.data.poses)
+    z = (poses - clf.mean) / clf.scale
+    ref = CalibratedClassifierCV(SVC(kernel="rbf", C=clf.C, gamma=clf.gamma), method="sigmoid",
+                                 cv=StratifiedKFold(domain.spec.models.svm_folds, shuffle=True, random_state=0),
+                                 ensemble=False).fit(z, labels)
+    test = poses + np.random.default_rng(0).normal(0, 0.05, poses.shape)
+    np.testing.assert_allclose(clf.probability(test), ref.predict_proba((test - clf.mean) / clf.scale)[:, 1], atol=1e-9)
+
+
+def test_kde_samples_spread_by_the_cross_validated_bandwidth(stage1):
+    disp = stage1.displacements
+    rng = np.random.default_rng(0)
+    s = disp.sample(0, 20000, rng)
+    base = disp.samples[0]
+    np.testing.assert_allclose(s.mean(0), base.mean(0), atol=0.01)
+    np.testing.assert_allclose(s.var(0), base.var(0) + disp.bandwidths[0] ** 2, rtol=0.1, atol=1e-4)
+    assert disp.bandwidths[0] in (0.005, 0.01, 0.02, 0.03, 0.05, 0.08)
+
+
+def test_move_forward_displacement_model_moves_the_person_away_from_the_robot(stage1):
+    d = stage1.displacements
+    fwd = d.samples[d.requests.index("move_forward")]
+    assert fwd[:, 0].mean() > 0.05 and abs(fwd[:, 1].mean()) < 0.03
+
+
+def test_training_is_deterministic_and_beats_executing_at_once(domain, stage1):
+    from tamp.request_mdp.learn import train_policy
+    from tamp.request_mdp.qlearn import CostModel, Simulator, evaluate_model
+
+    spec = domain.spec
+    a = train_policy(spec, 3, iterations=8000, stage1=stage1)
+    b = train_policy(spec, 3, iterations=8000, stage1=stage1)
+    np.testing.assert_array_equal(a.q.theta, b.q.theta)
+    sim, costs = Simulator.of(stage1), CostModel.of(spec)
+    ev = evaluate_model(a.q, sim, costs, 1000, spec.learning.max_steps, np.random.default_rng(1))
+    starts = sim.start(1000, np.random.default_rng(1))
+    baseline = np.where(stage1.classifier.predict(starts), -costs.success, -costs.failed).mean()
+    assert ev.summary()["reward"] > baseline + 0.5
+    assert ev.summary()["success"] > 0.85
+
+
+def test_promp_conditioned_on_a_demo_pose_stays_near_that_demo(domain):
+    from tamp.request_mdp.promp import InteractionProMP
+
+    with np.load(domain.spec.execute.demos) as a:
+        promp = InteractionProMP.from_arrays(a)
+        poses, trajs = a["poses"], a["trajectories"]
+    mean, _ = promp.condition(poses[0])
+    prior = promp.condition(promp.mean[-9:])[0]
+    assert np.abs(mean - trajs[0]).mean() < np.abs(prior - trajs[0]).mean()
+
+
+def test_symbolic_episode_ends_with_execute_and_policy_stops_after(domain):
+    user = domain.default_user()
+    world = domain.make_world(WorldConfig("symbolic", user, np.random.default_rng(0)))
+    obs = world.observe()
+    policy = domain.planner(user).solve(obs.state)
+    actions = []
+    while not obs.state.executed and len(actions) < 12:
+        step = policy.decide(obs.state)
+        assert step is not None and step.utterance
+        world.execute(step)
+        obs = world.observe()
+        actions.append(step.action)
+    assert actions[-1] == "execute" and len(actions) <= domain.spec.learning.max_steps
+    assert policy.decide(obs.state) is None
+    assert domain.describe_state(obs.state)["executed"] is True
+
+
+def test_strap_check_rejects_a_person_out_of_reach():
+    from tamp.request_mdp.feasibility import StrapScene
+    from tamp.request_mdp.person import Body
+
+    scene = StrapScene()
+    try:
+        far = scene.check(np.array(Body(1.6, 0.0, 1.4, 0.2, 0.2).pose()))
+        good = scene.check(np.array(Body(0.5, 0.45, 1.48, 0.26, 0.26).pose()))
+    finally:
+        scene.close()
+    assert not far.feasible and "IK" in far.reason
+    assert good.feasible and good.joints
