@@ -167,6 +167,9 @@ class GroundMDP:
                 parts.append(o.why or o.name)
         return " | ".join(parts)
 
+    def outcome_names(self, choice: Choice, ks: tuple[int, ...]) -> str:
+        return " | ".join("no effect" if k == NO_EFFECT else choice.action.outcomes[k].name for k in ks)
+
     def min_cost(self, ga: GroundAction) -> float:
         """The determinisation's cost of ``ga``: min over its choices of -reward / (1 - p_noop).
 

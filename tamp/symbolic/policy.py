@@ -141,16 +141,26 @@ class SymbolicPolicy:
         return root[m] if m in root else self._chain(m)[m]
 
     def table(self) -> list[dict]:
-        """The policy from the solve state for people and JSON, in breadth-first order."""
+        """The policy from the solve state for people and JSON, in breadth-first order.
+
+        Each row: ``state`` (sorted atom strings), ``state_atoms`` (the Atom objects, to feed back
+        into ``decide``; JSON writers need ``default=str``), ``goal``, ``step`` (Step.to_json() or
+        None), ``value``, ``goal_probability``, ``expected_steps`` and ``outcomes``: per modelled
+        outcome ``p`` (= ``probability``), ``name``, ``why`` and the successor ``state``.
+        """
         root = self._chains[self.start]
         rows = []
         for m, (g, n) in root.items():
             step = self.decide(m)
             outs = []
             if step is not None:
-                outs = [{"probability": e.probability, "why": e.why, "state": sorted(map(str, e.state))}
-                        for e in self.expected(m, step)]
-            rows.append({"state": sorted(map(str, self.grounding.atoms_of(m))), "goal": self.mdp.is_goal(m),
+                c = self.mdp.choice(self._greedy(m)[0].action, step.speed, step.verbosity)
+                for p, nxt, ks in self.mdp.successors(m, c):
+                    outs.append({"p": p, "probability": p, "name": self.mdp.outcome_names(c, ks),
+                                 "why": self.mdp.outcome_label(c, ks),
+                                 "state": sorted(map(str, self.grounding.atoms_of(nxt)))})
+            atoms = self.grounding.atoms_of(m)
+            rows.append({"state": sorted(map(str, atoms)), "state_atoms": sorted(atoms), "goal": self.mdp.is_goal(m),
                          "step": None if step is None else step.to_json(), "value": self._values[m],
                          "goal_probability": g, "expected_steps": n, "outcomes": outs})
         return rows

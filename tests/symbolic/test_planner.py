@@ -102,7 +102,7 @@ def test_ties_are_broken_by_file_order_then_speed_then_verbosity():
 
 def test_the_same_problem_gives_the_same_policy_table_every_time():
     d, user = fetch_grid(3, 2)
-    tables = [json.dumps(SymbolicPlanner(d, user, m).solve(d.init).table(), sort_keys=True)
+    tables = [json.dumps(SymbolicPlanner(d, user, m).solve(d.init).table(), sort_keys=True, default=str)
               for m in ("vi", "vi", "search", "search")]
     assert tables[0] == tables[1] and tables[2] == tables[3]
     # both methods find the same decisions on the states the policy reaches
@@ -202,7 +202,11 @@ def test_policy_satisfies_the_contracts_and_its_table_is_json():
     assert callable(getattr(planner, "solve", None))  # Planner is a plain Protocol
     pol = planner.solve(d.init)
     assert isinstance(pol, Policy)
-    rows = json.loads(json.dumps(pol.table()))
+    table = pol.table()
+    for r in table:  # rows feed back into decide
+        step = pol.decide(frozenset(r["state_atoms"]))
+        assert (step.to_json() if step else None) == r["step"]
+    rows = json.loads(json.dumps(table, default=str))
     assert rows[0]["state"] == sorted(map(str, d.init)) and rows[0]["step"]["action"] == "move"
     assert any(r["goal"] for r in rows)
     assert all(abs(sum(o["probability"] for o in r["outcomes"]) - 1) < 1e-9 for r in rows if r["step"])
