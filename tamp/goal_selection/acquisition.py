@@ -1,8 +1,9 @@
 """Profile acquisition by repeated interactions with a simulated user (paper Sec. 6.3, Fig. 6).
 
 One interaction: a scene of scattered objects; when the robot already has a profile it first
-proposes its own goal and the user labels it (the corrective feedback of Sec. 1.1); then the user
-instructs the robot step by step in words (parsed by ``commands``) until the scene is tidy to them.
+proposes its own goal and the user labels it (the corrective feedback of Sec. 1.1); then, as in the
+paper's training, the user instructs the robot step by step in words (parsed by ``commands``) from
+the scattered scene until it is tidy to them.
 Every state reached is recorded as bad unless the user says "this is tidy". After each interaction
 the profile is refitted and, for the curve, used to self-select goals on held-out test scenes that
 the user judges.
@@ -81,8 +82,6 @@ def interact(user: SimUser, scene: Scene, state: TidyState, profile: Profile | N
         goal, _ = select_goal(profile, scene, state, rng, anneal_config)
         accepted = user.judge(scene, goal.cells)
         records.append((goal.cells, int(accepted)))
-        if accepted:
-            return Interaction(tuple(records), ("this is tidy",), True, scene)
     records.append((state.cells, int(user.judge(scene, state.cells))))
     history, said, spoken = History(), [], []
     for _ in range(max_instructions):

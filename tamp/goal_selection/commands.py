@@ -77,7 +77,7 @@ def _vocabulary(classes: tuple[str, ...]) -> set[str]:
 
 
 def _tokens(text: str) -> list[str]:
-    return re.findall(r"[a-z]+(?:'[a-z]+)?", text.lower().replace("pick up", "pick").replace("put down", "put"))
+    return re.findall(r"[a-z]+(?:'[a-z]+)?|,", text.lower().replace("pick up", "pick").replace("put down", "put"))
 
 
 def _split(tokens: list[str]) -> list[list[str]]:
@@ -85,11 +85,11 @@ def _split(tokens: list[str]) -> list[list[str]]:
     verbs = set(GET + PUT + MOVE)
     out: list[list[str]] = [[]]
     for i, t in enumerate(tokens):
-        if t in ("and", "then") and i + 1 < len(tokens) and (tokens[i + 1] in verbs or
-                                                              (tokens[i + 1] == "then" and i + 2 < len(tokens))):
+        if t in ("and", "then", ",") and i + 1 < len(tokens) and tokens[i + 1] in verbs | {"then"}:
             out.append([])
             continue
-        out[-1].append(t)
+        if t != ",":
+            out[-1].append(t)
     return [c for c in out if c]
 
 
@@ -139,6 +139,17 @@ def _clause(words: list[str], classes: tuple[str, ...]) -> Slots:
     return Slots(action=action, obj=obj, obj_desc=colour, target=target, target_desc=desc)
 
 
+def _misspelt(word: str, known: list[str]) -> str | None:
+    """The vocabulary word ``word`` is a slip of: a close match, or a looser one with the same first
+    letter (people rarely get the first letter wrong; 'make' must not become 'take')."""
+    if len(word) <= 3:
+        return None
+    for cand in difflib.get_close_matches(word, known, n=3, cutoff=0.7):
+        if cand[0] == word[0] or difflib.SequenceMatcher(None, word, cand).ratio() >= 0.85:
+            return cand
+    return None
+
+
 def parse(text: str, classes: tuple[str, ...]) -> Parse:
     """Fill the slots of ``text``; never raises."""
     if not isinstance(text, str) or not text.strip():
@@ -148,12 +159,12 @@ def parse(text: str, classes: tuple[str, ...]) -> Parse:
     words: list[str] = []
     unknown: list[str] = []
     for t in _tokens(text):
-        if t in vocab:
+        if t in vocab or t == ",":
             words.append(t)
             continue
-        close = difflib.get_close_matches(t, known, n=1, cutoff=0.8) if len(t) > 3 else []
+        close = _misspelt(t, known)
         if close:
-            words.append(close[0])
+            words.append(close)
         else:
             unknown.append(t)
     clauses = tuple(c for c in (_clause(w, classes) for w in _split(words)) if c.action is not None)

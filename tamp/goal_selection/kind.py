@@ -1,0 +1,295 @@
+"""The ``goal-selection`` domain kind: a tidying domain whose goal is chosen by a learned profile."""
+
+from __future__ import annotations
+
+import json
+import logging
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from tamp.contracts import Budget, PlanStats, WorldConfig
+from tamp.errors import Collector, InputError
+from tamp.kinds import did_you_mean
+from tamp.yamlsource import YMap, load_file
+
+from .acquisition import acquire, select_goal
+from .features import feature_map
+from .loader import DomainParts, parse_cell, parse_domain
+from .model import HELD, Scene, TidyState
+from .plan import StepPolicy, assign, expand, relocations, rollout
+from .profile import Dataset, Profile, fit_profile
+from .restricted import astar
+from .users import Rule, SimUser
+from .world import MoveEvent, SymbolicTidyWorld
+
+log = logging.getLogger(__name__)
+
+
+@dataclass
+class _Active:
+    """The goal test of the latest solve (the domain is otherwise immutable)."""
+
+    profile: Profile | None = None
+    tau: float = 1.0
+
+
+@dataclass(frozen=True)
+class TidyingDomain:
+    name: str
+    source: Path
+    parts: DomainParts
+    kind: str = "goal-selection"
+    _profiles: dict = field(default_factory=dict, compare=False, repr=False)
+    _active: _Active = field(default_factory=_Active, compare=False, repr=False)
+
+    @property
+    def scene(self) -> Scene:
+        return self.parts.scene
+
+    @property
+    def init(self) -> TidyState:
+        return self.parts.init
+
+    # ------------------------------------------------------------------ users and profiles
+    def load_user(self, path: Path) -> SimUser:
+        return load_user(Path(path), self.scene)
+
+    def default_user(self) -> SimUser:
+        path = self.source.parent / "users" / "top_right.yaml"
+        if path.is_file():
+            return self.load_user(path)
+        return SimUser("top_right", "all objects in the top-right corner", (Rule("all", near="top_right"),))
+
+    def profile_for(self, user: SimUser) -> Profile:
+        """The user's learned profile: from their labelled dataset, else by simulated interactions."""
+        if user.name in self._profiles:
+            return self._profiles[user.name]
+        names = feature_map(self.scene).names
+        if user.dataset is not None:
+            data = load_dataset(user.dataset, names)
+            profile = fit_profile(data, names, self.parts.profile)
+        else:
+            rng = np.random.default_rng([self.parts.learning.seed, user.seed])
+            profile = acquire(user, self.scene.with_objects(()), rng, self.parts.profile,
+                              self.parts.planner.annealing, until_good=False,
+                              max_interactions=user.interactions).profile
+        log.info("profile of %s: features selected %s", user.name, profile.selected()[:8])
+        self._profiles[user.name] = profile
+        return profile
+
+    # ------------------------------------------------------------------ planning
+    def planner(self, user: SimUser) -> "TidyPlanner":
+        profile = self.profile_for(user)
+        self._active.profile = profile
+        self._active.tau = self.parts.planner.threshold
+        return TidyPlanner(self, profile)
+
+    def value(self, state: TidyState, profile: Profile | None = None) -> float:
+        profile = profile or self._active.profile
+        if profile is None:
+            return 0.0
+        return float(profile.value(feature_map(self.scene)(np.array([state.cells])))[0])
+
+    def is_goal(self, state: TidyState) -> bool:
+        if self._active.profile is None or state.held or HELD in state.cells:
+            return False
+        return self.value(state) >= self._active.tau
+
+    def same_state(self, a: TidyState, b: TidyState) -> bool:
+        return a == b
+
+    def describe_state(self, state: TidyState) -> dict:
+        g = self.scene.grid
+        return {"objects": {o.name: ("held" if c == HELD else g.name(c)) for o, c in zip(self.scene.objects, state.cells)},
+                "robot": g.name(state.robot), "held": [self.scene.objects[i].name for i in state.held]}
+
+    # ------------------------------------------------------------------ worlds and events
+    def worlds(self) -> tuple[str, ...]:
+        return ("symbolic",)
+
+    def make_world(self, config: WorldConfig) -> SymbolicTidyWorld:
+        if config.name != "symbolic":
+            raise InputError.at(self.source, None, None, f"world '{config.name}' is not available for tidying",
+                                "use --world symbolic (the pybullet tidying world is not built yet)")
+        tag = getattr(config.user, "name", "tidying")
+        return SymbolicTidyWorld(self.scene, self.init, tuple(config.events), config.snapshot_dir, tag)
+
+    def adapter(self, user: Any) -> None:
+        return None
+
+    def load_events(self, node: Any, source: Path) -> tuple[MoveEvent, ...]:
+        c = Collector(source)
+        events: list[MoveEvent] = []
+        if not isinstance(node, list):
+            c.error(getattr(node, "pos", None), "events must be a list", "write events: [{after: 3, move: {obj: [x, y]}}]")
+            c.raise_if_errors()
+        names = [o.name for o in self.scene.objects]
+        for k, ev in enumerate(node):
+            pos = node.where(k) if hasattr(node, "where") else None
+            if not isinstance(ev, YMap):
+                c.error(pos, "an event must be a mapping with after: and move:", "write {after: 3, move: {obj: [x, y]}}")
+                continue
+            for key in ev:
+                if key not in ("after", "move"):
+                    c.error(ev.where_key(key), f"unknown event key '{key}'{did_you_mean(key, ('after', 'move'))}",
+                            "use after: and move:")
+            after = ev.get("after")
+            steps = action = None
+            if isinstance(after, int) and not isinstance(after, bool) and after >= 1:
+                steps = after
+            elif isinstance(after, str) and after:
+                action = str(after)
+            else:
+                c.error(ev.where("after"), "after: must be a step count >= 1 or an action (move, pick, place)",
+                        "write after: 3 or after: place")
+            mv = ev.get("move")
+            moves = []
+            if not isinstance(mv, YMap) or not mv:
+                c.error(ev.where("move") if "move" in ev else ev.where(), "move: must map objects to cells",
+                        "write move: {pink_block: [4, 2]}")
+            else:
+                for oname, cell in mv.items():
+                    if oname not in names:
+                        c.error(mv.where_key(oname), f"unknown object '{oname}'{did_you_mean(oname, names)}",
+                                f"use one of: {', '.join(names)}")
+                        continue
+                    idx = parse_cell(c, self.scene.grid, cell, mv.where(oname), f"target of '{oname}'")
+                    if idx is not None:
+                        moves.append((names.index(oname), idx))
+            events.append(MoveEvent(tuple(moves), steps, action))
+        c.raise_if_errors()
+        return tuple(events)
+
+
+class TidyPlanner:
+    """Selects the goal with the profile, then plans pick-and-place steps toward it."""
+
+    def __init__(self, domain: TidyingDomain, profile: Profile):
+        self.domain = domain
+        self.profile = profile
+
+    def solve(self, state: TidyState, budget: Budget | None = None) -> StepPolicy:
+        budget = budget or Budget()
+        cfg = self.domain.parts.planner
+        scene = self.domain.scene
+        fmap = feature_map(scene)
+        t0 = time.perf_counter()
+        rng = np.random.default_rng([cfg.seed] + [c + 1 for c in state.cells] + [state.robot])
+        goal, evaluated = select_goal(self.profile, scene, state, rng, cfg.annealing)
+        tau = min(cfg.threshold, (1.0 - cfg.slack) * goal.value)
+        self.domain._active.profile, self.domain._active.tau = self.profile, tau
+        method = cfg.method
+        if not state.held and self.domain.value(state, self.profile) >= tau:
+            steps: list = []
+            value = self.domain.value(state, self.profile)
+        elif method == "restricted" and not state.held:
+            res = astar(self.profile, scene, fmap, state.cells, tau, min(cfg.max_states, budget.max_states))
+            evaluated += res.generated
+            target = res.cells if res.found else assign(scene, state.cells, goal.cells)
+            moves = list(res.path) if res.found else relocations(scene, state.cells, target)
+            steps, value = expand(scene, state, moves), (res.value if res.found else goal.value)
+            method = "restricted A*" if res.found else "restricted A* (budget) -> unrestricted goal"
+        else:
+            target = assign(scene, state.cells, goal.cells)
+            steps = expand(scene, state, relocations(scene, state.cells, target))
+            value, method = goal.value, "unrestricted annealing"
+        states = rollout(scene, state, steps)
+        stats = PlanStats(seconds=time.perf_counter() - t0, states_expanded=int(evaluated), value=float(value),
+                          goal_probability=float(value), expected_steps=float(len(steps)), method=method)
+        return StepPolicy(scene, states, tuple(steps), stats, tuple(states[-1].cells),
+                          {"threshold": tau, "selected_features": self.profile.selected()[:8]})
+
+
+def load_dataset(path: Path, names: tuple[str, ...]) -> Dataset:
+    try:
+        raw = json.loads(Path(path).read_text())
+    except FileNotFoundError:
+        raise InputError.at(path, None, None, "labelled dataset not found", "check the dataset: path") from None
+    except json.JSONDecodeError as exc:
+        raise InputError.at(path, exc.lineno, exc.colno, f"dataset is not valid JSON: {exc.msg}",
+                            "regenerate it with tamp.goal_selection.acquisition") from None
+    if list(raw.get("feature_names", [])) != list(names):
+        raise InputError.at(path, None, None, "the dataset's features do not match this domain's classes/landmarks",
+                            "regenerate the dataset for this domain")
+    return Dataset(np.array(raw["features"], float).reshape(-1, len(names)), np.array(raw["labels"], float))
+
+
+def save_dataset(path: Path, data: Dataset, names: tuple[str, ...], meta: dict) -> None:
+    Path(path).write_text(json.dumps({**meta, "feature_names": list(names),
+                                      "features": np.round(data.features, 6).tolist(),
+                                      "labels": data.labels.astype(int).tolist()}) + "\n")
+
+
+USER_KEYS = ("user", "description", "hidden_profile", "interactions", "target_fraction", "seed", "dataset")
+RULE_KEYS = ("objects", "near", "clustered", "within")
+
+
+def load_user(path: Path, scene: Scene) -> SimUser:
+    node = load_file(path, "user file")
+    c = Collector(path)
+    if not isinstance(node, YMap):
+        raise InputError.at(path, 1, 1, "a user file must be a mapping", "start with 'user: <name>'")
+    for k in node:
+        if k not in USER_KEYS:
+            c.error(node.where_key(k), f"unknown key '{k}'{did_you_mean(k, USER_KEYS)}", f"use: {', '.join(USER_KEYS)}")
+    rules = []
+    hp = node.get("hidden_profile")
+    lms = [n for n, _ in scene.grid.landmarks]
+    if not isinstance(hp, list) or not hp:
+        c.error(node.where("hidden_profile"), "hidden_profile must be a non-empty list of rules",
+                "write hidden_profile: [{objects: all, near: top_right, within: 2}]")
+        hp = []
+    for k, r in enumerate(hp):
+        if not isinstance(r, YMap):
+            c.error(hp.where(k), "a rule must be a mapping", "write {objects: all, near: top_right}")
+            continue
+        for key in r:
+            if key not in RULE_KEYS:
+                c.error(r.where_key(key), f"unknown rule key '{key}'{did_you_mean(key, RULE_KEYS)}",
+                        f"use: {', '.join(RULE_KEYS)}")
+        objs = r.get("objects", "all")
+        if objs not in ("all", "others") + scene.classes:
+            c.error(r.where("objects"), f"rule objects {objs!r} is not all, others or a class"
+                    f"{did_you_mean(objs, ('all', 'others') + scene.classes)}", f"use all, others or one of {scene.classes}")
+        near = r.get("near")
+        if near is not None and near not in lms:
+            c.error(r.where("near"), f"unknown landmark {near!r}{did_you_mean(near, lms)}", f"use one of: {', '.join(lms)}")
+        clustered = bool(r.get("clustered", False))
+        if near is None and not clustered:
+            c.error(r.where(), "a rule needs near: <landmark> or clustered: true", "add near: top_right")
+        within = r.get("within", 2)
+        if isinstance(within, bool) or not isinstance(within, int) or within < 0:
+            c.error(r.where("within"), "within must be an integer >= 0 (cells)", "write within: 2")
+            within = 2
+        rules.append(Rule(str(objs), None if near is None else str(near), clustered, within))
+    dataset = None
+    if node.get("dataset") is not None:
+        dataset = (path.parent / str(node["dataset"])).resolve()
+        if not dataset.is_file():
+            c.error(node.where("dataset"), f"dataset '{node['dataset']}' not found",
+                    "give a path relative to the user file, or remove dataset: to learn by interaction")
+
+    def num(key: str, default: Any, kind: type) -> Any:
+        v = node.get(key, default)
+        if isinstance(v, bool) or not isinstance(v, kind):
+            c.error(node.where(key), f"{key} must be a {kind.__name__}", f"write {key}: {default}")
+            return default
+        return v
+
+    user = SimUser(str(node.get("user", path.stem)), str(node.get("description", "")), tuple(rules),
+                   int(num("interactions", 13, int)), float(num("target_fraction", 0.9, (int, float))),
+                   int(num("seed", 0, int)), dataset, path)
+    c.raise_if_errors()
+    return user
+
+
+class GoalSelectionKind:
+    name = "goal-selection"
+
+    def load(self, node: YMap, source: Path) -> TidyingDomain:
+        parts = parse_domain(node, Path(source))
+        return TidyingDomain(parts.name, Path(source), parts)

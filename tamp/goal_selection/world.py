@@ -1,0 +1,82 @@
+"""The symbolic tidying world: placements change only by the robot's steps and scripted events
+(a person moves an object), so the executive sees surprises and replans."""
+
+from __future__ import annotations
+
+import logging
+from dataclasses import dataclass
+from pathlib import Path
+
+from tamp.contracts import Observation, Step, StepResult, StepStatus
+
+from .actions import apply
+from .model import HELD, Scene, TidyState
+from .render import render_scene
+
+log = logging.getLogger(__name__)
+
+
+@dataclass(frozen=True)
+class MoveEvent:
+    """After ``after_steps`` steps, or after the first step whose action (or label) is
+    ``after_action``, the person moves objects to cells."""
+
+    moves: tuple[tuple[int, int], ...]  # (object index, cell)
+    after_steps: int | None = None
+    after_action: str | None = None
+
+
+class SymbolicTidyWorld:
+    def __init__(self, scene: Scene, state: TidyState, events: tuple[MoveEvent, ...] = (),
+                 snapshot_dir: Path | None = None, tag: str = "tidying"):
+        self.scene = scene
+        self.state = state
+        self.events = list(events)
+        self.fired: set[int] = set()
+        self.steps = 0
+        self.snapshot_dir = snapshot_dir
+        self.tag = tag
+        self.snapshots: list[Path] = []
+        if snapshot_dir is not None:
+            self.snapshots.append(render_scene(scene, state, Path(snapshot_dir) / f"{tag}_initial.png",
+                                               f"{tag}: initial"))
+
+    def observe(self) -> Observation:
+        return Observation(self.state)
+
+    def execute(self, step: Step) -> StepResult:
+        nxt, why = apply(self.scene, self.state, step)
+        if nxt is None:
+            return StepResult(StepStatus.FAILED, reason=why)
+        self.state = nxt
+        self.steps += 1
+        happened = []
+        for k, ev in enumerate(self.events):
+            if k in self.fired:
+                continue
+            due = (ev.after_steps is not None and self.steps >= ev.after_steps) or \
+                  (ev.after_action is not None and ev.after_action in (step.action, step.label()))
+            if due:
+                self.fired.add(k)
+                happened += self._fire(ev)
+        return StepResult(StepStatus.DONE, duration=1.0, events=tuple(happened))
+
+    def _fire(self, ev: MoveEvent) -> list[str]:
+        out = []
+        grid = self.scene.grid
+        for i, cell in ev.moves:
+            name = self.scene.objects[i].name
+            if self.state.cells[i] == HELD:
+                out.append(f"the person wanted to move {name} but the robot holds it")
+                continue
+            occupied = self.state.occupied() - {self.state.cells[i]}
+            target = cell if cell not in occupied and cell not in grid.obstacles else grid.nearest_free(cell, occupied)
+            self.state = self.state.with_object(i, target)
+            out.append(f"the person moved {name} to {grid.name(target)}")
+        log.info("; ".join(out))
+        return out
+
+    def close(self) -> None:
+        if self.snapshot_dir is not None:
+            self.snapshots.append(render_scene(self.scene, self.state, Path(self.snapshot_dir) / f"{self.tag}_final.png",
+                                               f"{self.tag}: final"))

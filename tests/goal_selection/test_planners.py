@@ -1,0 +1,94 @@
+import numpy as np
+
+from tamp.goal_selection.annealing import AnnealConfig, anneal, exhaustive, random_placements
+from tamp.goal_selection.features import feature_map
+from tamp.goal_selection.plan import assign, expand, relocations, rollout
+from tamp.goal_selection.profile import Dataset, fit_profile
+from tamp.goal_selection.restricted import astar, bfs_depth, feature_intervals, value_upper_bound
+from tamp.goal_selection.model import TidyState
+
+
+def corner_profile(scene, rng):
+    """Good: every object on the two right-most columns of the top row; bad: random placements."""
+    fmap = feature_map(scene)
+    g = scene.grid
+    good = [(g.cell(3, 2), g.cell(2, 2), g.cell(3, 1)), (g.cell(3, 1), g.cell(3, 2), g.cell(2, 2))]
+    bad = random_placements(rng, g.free_cells(), 3, 30)
+    x = fmap(np.vstack([np.array(good), bad]))
+    y = np.r_[np.ones(len(good)), np.zeros(len(bad))]
+    return fit_profile(Dataset(x, y), fmap.names)
+
+
+def test_annealing_reaches_the_exhaustive_optimum_on_a_small_grid(small_scene, rng):
+    prof = corner_profile(small_scene, rng)
+    fmap = feature_map(small_scene)
+    free = small_scene.grid.free_cells()
+    best, n = exhaustive(prof, fmap, free, 3)
+    found, _ = anneal(prof, fmap, free, 3, np.random.default_rng(1), AnnealConfig(restarts=8, iterations=300))
+    assert n == 12 * 11 * 10
+    assert found.value >= 0.99 * best.value
+
+
+def test_annealing_is_deterministic_for_a_seed(small_scene, rng):
+    prof = corner_profile(small_scene, rng)
+    fmap = feature_map(small_scene)
+    free = small_scene.grid.free_cells()
+    a = anneal(prof, fmap, free, 3, np.random.default_rng(5), AnnealConfig(restarts=4, iterations=50))
+    b = anneal(prof, fmap, free, 3, np.random.default_rng(5), AnnealConfig(restarts=4, iterations=50))
+    assert a == b
+
+
+def test_value_upper_bound_holds_for_every_placement_with_the_object_fixed(small_scene, rng):
+    prof = corner_profile(small_scene, rng)
+    fmap = feature_map(small_scene)
+    ub = value_upper_bound(prof, feature_intervals(small_scene, fmap))  # (objects, cells)
+    allp = np.array([p for p in np.ndindex(12, 12, 12) if len(set(p)) == 3])
+    v = prof.value(fmap(allp))
+    for o in range(3):
+        for c in range(12):
+            mask = allp[:, o] == c
+            assert v[mask].max() <= ub[o, c] + 1e-9
+
+
+def test_astar_path_is_as_short_as_breadth_first_search(small_scene, rng):
+    prof = corner_profile(small_scene, rng)
+    fmap = feature_map(small_scene)
+    g = small_scene.grid
+    best, _ = exhaustive(prof, fmap, g.free_cells(), 3)
+    tau = 0.95 * best.value
+    for start in [(g.cell(0, 0), g.cell(1, 0), g.cell(0, 1)), (g.cell(3, 2), g.cell(0, 0), g.cell(1, 1))]:
+        res = astar(prof, small_scene, fmap, start, tau)
+        depth, _ = bfs_depth(prof, small_scene, fmap, start, tau)
+        assert res.found and len(res.path) == depth
+        assert prof.value(fmap(np.array([res.cells])))[0] >= tau
+
+
+def test_plan_steps_reach_the_goal_through_a_swap(small_scene):
+    g = small_scene.grid
+    a, b, c = g.cell(0, 0), g.cell(3, 2), g.cell(1, 1)
+    state = TidyState((a, b, c), g.cell(2, 0))
+    goal = (b, a, c)  # pink and blue_block swap places: a cycle
+    moves = relocations(small_scene, state.cells, goal)
+    steps = expand(small_scene, state, moves)
+    final = rollout(small_scene, state, steps)[-1]
+    assert final.cells == goal and final.held == ()
+    assert len(moves) == 3  # one object parks on a spare cell
+
+
+def test_assignment_keeps_objects_of_a_class_that_already_stand_on_a_goal_cell(small_scene):
+    g = small_scene.grid
+    cells = (g.cell(0, 0), g.cell(3, 2), g.cell(1, 1))
+    goal = (g.cell(0, 0), g.cell(2, 2), g.cell(3, 2))  # blue goal cells {x2y2, x3y2}: blue_block may stay
+    assert assign(small_scene, cells, goal) == (g.cell(0, 0), g.cell(3, 2), g.cell(2, 2))
+
+
+def test_capacity_two_picks_two_objects_before_placing(small_scene):
+    from dataclasses import replace
+    scene = replace(small_scene, capacity=2)
+    g = scene.grid
+    state = TidyState((g.cell(0, 0), g.cell(1, 0), g.cell(2, 0)), g.cell(0, 0))
+    goal = (g.cell(0, 2), g.cell(1, 2), g.cell(2, 0))
+    steps = expand(scene, state, relocations(scene, state.cells, goal))
+    actions = [s.action for s in steps if s.action != "move"]
+    assert actions == ["pick", "pick", "place", "place"]
+    assert rollout(scene, state, steps)[-1].cells == goal
