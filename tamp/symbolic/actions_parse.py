@@ -12,7 +12,7 @@ from ..yamlsource import Pos, YList, YMap, position_of
 from .conditions_parse import Scope, parse_atom_list, parse_condition
 from .model import TRUE, Action, Outcome, PrimitiveBinding, Prob
 from .probability_parse import check_distribution, parse_prob
-from .sections import check_keys, describe, pos_in, want_map, want_name, want_number, want_text
+from .sections import check_keys, describe, misspelled, pos_in, want_map, want_name, want_number, want_text
 
 ACTION_KEYS = ("params", "pre", "outcomes", "reward", "primitive", "speech", "inform", "description")
 OUTCOME_KEYS = ("name", "p", "add", "del", "why", "person")
@@ -124,6 +124,8 @@ def _outcome_items(node: YMap, c: Collector, what: str) -> list[tuple[str | None
 
 def _outcomes(node: YMap, scope: Scope, ctx: Context, c: Collector, what: str) -> list[Outcome] | None:
     if "outcomes" not in node:
+        if misspelled(node, "outcomes", ACTION_KEYS):
+            return None  # the misspelt key is reported already
         c.error(node.pos, f"{what} has no outcomes:", "add outcomes:, e.g.\n        - {name: done, p: 1, add: [pred(x)]}")
         return None
     items = _outcome_items(node, c, what)
@@ -161,6 +163,9 @@ def _outcome(index: int, key_name: str | None, spec: Any, pos: Pos | None, scope
         return None
     before = len(c.errors)
     check_keys(spec, OUTCOME_KEYS, c, f"outcome {index} of {what}")
+    if key_name is not None and "name" in spec:
+        c.error(spec.where_key("name"), f"outcome '{key_name}' of {what} is named by its key, so name: is not used here",
+                "remove name: (or write outcomes as a list of {name: ..., p: ...})")
     name = key_name if key_name is not None else spec.get("name", f"outcome{index}")
     name = want_name(name, spec.where("name") if key_name is None else pos, c, f"the name of outcome {index} of {what}")
     label = f"outcome '{name or index}' of {what}"
@@ -210,7 +215,7 @@ def _primitive(node: YMap, params: dict[str, str], scope: Scope, ctx: Context, c
         for role, ref in (fr or {}).items():
             rname = want_name(role, fr.where_key(role), c, f"a frame role of {what}")
             ref_name = want_name(ref, fr.where(role), c, f"frame '{role}' of {what}")
-            if rname is None or ref_name is None or ref_name in scope.broken_terms:
+            if rname is None or ref_name is None or ref_name in scope.broken_terms or scope.any_term:
                 continue
             if ref_name not in params and ref_name not in ctx.objects:
                 c.error(fr.where(role), f"frame '{rname}' of {what} names '{ref_name}', which is neither a parameter nor an object"

@@ -138,6 +138,13 @@ def _parse_atom(text: Any, scope: Scope | None, c: Collector, pos: Pos | None) -
         c.error(pos, f"'{name}' takes {len(arg_types)} argument(s) ({', '.join(arg_types) or 'none'}) but '{s}' gives {len(terms)}",
                 f"write {name}({', '.join(arg_types)}) with one name per argument")
         return None
+    actual = [scope.type_of(t) for t in terms]
+    if len(terms) > 1 and None not in actual and list(actual) != list(arg_types) \
+            and sorted(actual) == sorted(arg_types) and not scope.variables:
+        c.error(pos, f"the arguments of '{s}' are in the wrong order: {name} takes ({', '.join(arg_types)}), "
+                     f"these are ({', '.join(actual)})",
+                f"reorder them to match {name}({', '.join(arg_types)})")
+        return None
     ok = True
     for term, expected in zip(terms, arg_types):
         ok = _check_term(term, expected, scope, pos, c, s) and ok
@@ -238,8 +245,12 @@ def parse_atom_list(node: Any, scope: Scope, c: Collector, what: str, pos: Pos |
         if isinstance(item, str):
             s, positive = _strip_not(str(item).strip())
             if not positive and not allow_negative:
-                c.error(ipos, f"'{item}' in {what} is negative, but add: lists atoms that become true",
-                        "put the atom (without 'not') under del: to make it false")
+                if what.startswith("init"):
+                    c.error(ipos, f"'{item}' in init: is negative, but init: lists the atoms that are true at the start",
+                            "leave it out: every atom not listed in init: is false")
+                else:
+                    c.error(ipos, f"'{item}' in {what} is negative, but add: lists atoms that become true",
+                            "put the atom (without 'not') under del: to make it false")
                 continue
             atom = _parse_atom(s, scope, c, ipos)
             if atom is not None:

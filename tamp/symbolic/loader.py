@@ -16,12 +16,13 @@ from ..errors import Collector, InputError, Problem
 from ..kinds import did_you_mean
 from ..yamlsource import YMap
 from .actions_parse import Context, read_action
-from .conditions_parse import Scope, parse_atom, parse_atom_list, parse_condition, parse_literal  # noqa: F401 (re-export)
+from .conditions_parse import NAME, Scope, parse_atom, parse_atom_list, parse_condition, parse_literal  # noqa: F401 (re-export)
 from .dump import dump_symbolic  # noqa: F401 (re-export)
-from .model import SpeedPreference, SymbolicDomain, VerbosityPreference
-from .reachability import unreachable_goal_atoms
-from .sections import (check_keys, freeze, name_list, want_int, want_list, want_map, want_name, want_number,
-                       want_text)
+from .conditions import holds
+from .model import And, SpeedPreference, SymbolicDomain, VerbosityPreference
+from .reachability import never_applicable, unreachable_goal_atoms
+from .sections import (check_keys, freeze, misspelled, name_list, suggested_name, want_int, want_list, want_map,
+                       want_name, want_number, want_text)
 from .users import load_user  # noqa: F401 (re-export)
 
 log = logging.getLogger(__name__)
@@ -53,7 +54,7 @@ def load_symbolic(node: Any, source: Path) -> tuple[SymbolicDomain, list[Problem
                             "start the file with 'domain: <name>' and 'kind: symbolic'")
     check_keys(node, TOP_KEYS, c, "the domain file")
     for key, example in REQUIRED.items():
-        if key not in node:
+        if key not in node and not misspelled(node, key, TOP_KEYS):
             c.error(node.pos, f"the domain file has no '{key}:' section", f"add it, e.g.\n        {example}")
     name = want_name(node["domain"], node.where("domain"), c, "domain:") if "domain" in node else None
     if "kind" in node and node["kind"] != "symbolic":
@@ -76,11 +77,13 @@ def load_symbolic(node: Any, source: Path) -> tuple[SymbolicDomain, list[Problem
     if "goal" in node:
         goal = parse_condition(node["goal"], scope, c, what="goal:", pos=node.where("goal")) \
             if node["goal"] is not None else None
-        if node["goal"] is None:
+        if node["goal"] is None or goal == And(()):
             c.error(node.where("goal"), "goal: is empty", "list the atoms that must hold at the end, e.g.\n        - fitted(shoe, right_foot)")
     sensing = _sensing(node, ctx, c)
     limits = _limits(node, c)
     scene = _scene(node, source, c)
+    if goal is None and not c.errors:  # only reachable through a bug in the silencing of repeated problems
+        c.error(node.where("goal"), "goal: could not be read", "write the goal as a block list of atoms")
     c.raise_if_errors()
     domain = SymbolicDomain(
         name=name, source=source, types=tuple(types or ()), objects=tuple(objects.items()),
@@ -130,6 +133,8 @@ def _objects(node: YMap, types: list[str] | None, c: Collector) -> tuple[dict[st
         if not isinstance(names, list):
             if isinstance(names, str):
                 broken.add(str(names))
+        if isinstance(names, list):  # invalid names are reported once, not again where they are used
+            broken.update(suggested_name(str(n)) for n in names if isinstance(n, str) and not NAME.match(str(n)))
         for obj, pos in name_list(names, raw.where(typ), c, f"the objects of type '{typ}'", f"{typ}: [name1, name2]"):
             if obj in objects:
                 c.error(pos, f"object '{obj}' is declared twice (as a {objects[obj]} at line {where[obj][0] if where[obj] else '?'} "
@@ -333,6 +338,14 @@ def _scene(node: YMap, source: Path, c: Collector) -> Path | None:
 
 
 def _warn_unreachable(domain: SymbolicDomain, node: YMap, c: Collector) -> None:
+    if holds(domain.goal, domain.init):
+        c.warning(node.where("goal"), "the goal already holds in the initial state, so there is nothing to plan",
+                  "check init: and goal:")
+    actions = node.get("actions") if isinstance(node.get("actions"), YMap) else YMap()
+    for name in never_applicable(domain):
+        c.warning(actions.where_key(name), f"action '{name}' can never be applied: no reachable state satisfies its pre: "
+                                           "(even ignoring deletes)",
+                  "check its pre: against init: and the other actions' add: effects")
     missing = unreachable_goal_atoms(domain)
     for atom in missing or []:
         c.warning(node.where("goal"), f"the goal needs {atom}, but no action can ever make it true (it is not in init: "

@@ -38,6 +38,10 @@ def parse_prob(value: Any, pos: Pos | None, speed_levels: Sequence[str], verbosi
             c.error(pos, f"'rest' is not allowed for {what}", "give a number or a table; the domain's 'rest' outcome absorbs the difference")
             return None
         return Prob("rest")
+    if isinstance(value, str) and _looks_numeric(str(value)):
+        c.error(pos, f"the probability of {what} is the text '{value}', not a number",
+                f"write it without quotes or '%': p: {_numeric_hint(str(value))}")
+        return None
     if isinstance(value, str):
         c.error(pos, f"the probability of {what} is '{value}', which is neither a number, a table nor 'rest'"
                      f"{did_you_mean(value, ['rest'])}",
@@ -51,6 +55,19 @@ def parse_prob(value: Any, pos: Pos | None, speed_levels: Sequence[str], verbosi
     c.error(pos, f"the probability of {what} must be a number, a table or 'rest', found {type(value).__name__}",
             "write a number such as 0.8")
     return None
+
+
+def _looks_numeric(text: str) -> bool:
+    try:
+        float(text.strip().rstrip("%"))
+        return True
+    except ValueError:
+        return False
+
+
+def _numeric_hint(text: str) -> str:
+    t = text.strip()
+    return f"{float(t[:-1]) / 100:g}" if t.endswith("%") else f"{float(t):g}"
 
 
 def _parse_table(value: dict, pos: Pos | None, speed_levels: Sequence[str], verbosity_levels: Sequence[str],

@@ -90,3 +90,16 @@ def unreachable_goal_atoms(domain: SymbolicDomain) -> list[Atom] | None:
 
     visit(domain.goal, True)
     return missing
+
+
+def never_applicable(domain: SymbolicDomain) -> list[str]:
+    """Names of actions that no reachable state lets run, even ignoring deletes (empty: check skipped)."""
+    reached = reachable_atoms(domain)
+    if reached is None:
+        return []
+    dead = []
+    for act in domain.actions:
+        bindings = _bindings(domain, act.params)
+        if bindings is None or not any(_maybe(act.pre, b, reached) for b in bindings):
+            dead.append(act.name)
+    return dead

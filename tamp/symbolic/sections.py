@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import re
 import types as _types
 from typing import Any, Iterable, Mapping
 
@@ -97,6 +98,10 @@ def name_list(value: Any, pos: Pos | None, c: Collector, what: str, example: str
     out: list[tuple[str, Pos | None]] = []
     seen: dict[str, Pos | None] = {}
     for i, item in enumerate(lst or []):
+        if isinstance(item, str) and not NAME.match(str(item)):
+            c.error(lst.where(i), f"'{item}' in {what} is not a valid name",
+                    f"use letters, digits, '_' and '-', starting with a letter (e.g. {_suggest(str(item))})")
+            continue
         name = want_name(item, lst.where(i), c, f"an entry of {what}")
         if name is None:
             continue
@@ -107,6 +112,26 @@ def name_list(value: Any, pos: Pos | None, c: Collector, what: str, example: str
         seen[name] = lst.where(i)
         out.append((name, lst.where(i)))
     return out
+
+
+def _suggest(text: str) -> str:
+    return re.sub(r"\W+", "_", text.strip()).strip("_") or "name"
+
+
+def suggested_name(text: str) -> str:
+    """What an invalid name most likely meant ('right foot' -> 'right_foot')."""
+    return _suggest(text)
+
+
+def misspelled(node: YMap, key: str, known: Iterable[str]) -> bool:
+    """Whether an unknown key of ``node`` is a misspelling of ``key`` (already reported by check_keys)."""
+    known = list(known)
+    for k in node:
+        if k in known:
+            continue
+        if ALIASES.get(str(k)) == key or did_you_mean(k, known) == f" (did you mean '{key}'?)":
+            return True
+    return False
 
 
 def freeze(value: Any) -> Any:

@@ -100,3 +100,33 @@ def test_structurally_broken_files_fail_the_json_schema(name: str):
     data = yaml.safe_load((BROKEN / f"{name}.yaml").read_text())
     errors = list(jsonschema.Draft202012Validator(schema).iter_errors(data))
     assert errors, name
+
+
+def test_randomly_mutated_shoe_domains_raise_only_input_errors():
+    """Mutations (deleted lines, values of the wrong kind, stray brackets) never crash the loader."""
+    import random
+
+    shoe = Path(__file__).parents[2] / "domains" / "shoe_fitting" / "domain.yaml"
+    lines = shoe.read_text().splitlines()
+    rng = random.Random(7)
+    values = ["3", "[]", "{}", "null", "[1, 2]", "{a: 1}", "'x'", "true", "-1", "rest", "1.5", "[a, b]", "{or: 3}",
+              "x(", "''", "{not: [1]}", "[[a]]", ".nan"]
+    rejected = 0
+    for _ in range(120):
+        mutated = list(lines)
+        for _ in range(rng.randint(1, 3)):
+            j = rng.randrange(len(mutated))
+            line = mutated[j]
+            if rng.random() < 0.2:
+                del mutated[j]
+            elif ":" in line:
+                mutated[j] = line[: line.index(":") + 1] + " " + rng.choice(values)
+            else:
+                k = rng.randrange(len(line) + 1)
+                mutated[j] = line[:k] + rng.choice("(),{}!= x") + line[k:]
+        try:
+            load_symbolic(load_text("\n".join(mutated), shoe), shoe)
+        except InputError as exc:
+            rejected += 1
+            assert all(p.line is not None for p in exc.problems), str(exc)
+    assert rejected > 70  # most mutations break the file; the rest are harmless edits

@@ -1,4 +1,4 @@
-# expect: type mismatch in 'fitted(right_foot, shoe)'
+# expect: the arguments of 'fitted(right_foot, shoe)' are in the wrong order
 domain: mini
 kind: symbolic
 types: [shoe, foot]
