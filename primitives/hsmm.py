@@ -101,13 +101,13 @@ def forward_variable(model: DurationModel, n_steps: int) -> np.ndarray:
     trans = model.trans
     begin = np.zeros((T, K))
     begin[0] = model.init
+    pmf_t = pmf.T  # (d, K)
     for t in range(1, T):
         # ended at t-1: started at s = t-d (d = 1..t) and lasted exactly d
-        ended = np.einsum("sk,ks->k", begin[t - 1::-1][:t], pmf[:, :t]) if t else 0.0
+        ended = (begin[t - 1::-1] * pmf_t[:t]).sum(axis=0)
         begin[t] = ended @ trans
-    alpha = np.empty((T, K))
-    for t in range(T):
-        alpha[t] = np.einsum("sk,ks->k", begin[t::-1], surv[:, :t + 1])
+    # occupied at t: started at t - s and lasted at least s + 1 steps (a convolution per state)
+    alpha = np.stack([np.convolve(begin[:, k], surv[k])[:T] for k in range(K)], axis=1)
     return alpha / np.maximum(alpha.sum(axis=1, keepdims=True), 1e-300)
 
 

@@ -12,6 +12,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from scipy.linalg.lapack import dposv
 
 
 @dataclass(frozen=True, eq=False)
@@ -49,37 +50,45 @@ def lqt_riccati(sys: Integrator, mu: np.ndarray, Q: np.ndarray, r: float, x0: np
 
     mu (T, Dm) references, Q (T, Dm, Dm) precisions on the model output, r control weight,
     x0 (n,) the initial state. Returns states (T, n) and controls (T-1, m).
-    The value function is ``x' P_t x - 2 p_t' x + c``.
+
+    The reference is folded into homogeneous coordinates ``[x; 1]`` so each step is one plain
+    LQR update: ``H = Z' P Z`` with ``Z = [A B]``, ``K = H_uu^-1 H_ux``, ``P = Q + H_xx - H_xu K``.
     """
     A, B, C = sys.A, sys.B, sys.C
     T = mu.shape[0]
     n, m = B.shape
-    R = r * np.eye(m)
+    na = n + 1
     Qx = np.einsum("di,tde,ej->tij", C, Q, C)  # (T, n, n)
     qx = np.einsum("di,tde,te->ti", C, Q, mu)  # (T, n)
-    Ks = np.empty((T - 1, m, n))
-    ks = np.empty((T - 1, m))
-    P, p = Qx[-1], qx[-1]
-    At, Bt = A.T, B.T
+    Qa = np.zeros((T, na, na))
+    Qa[:, :n, :n] = Qx
+    Qa[:, :n, n] = -qx
+    Qa[:, n, :n] = -qx
+    Z = np.zeros((na, na + m))  # [x; 1]' = Z [x; 1; u]
+    Z[:n, :n] = A
+    Z[n, n] = 1.0
+    Z[:n, na:] = B
+    ZT = Z.T.copy()
+    Rm = r * np.eye(m)
+    Ks = np.empty((T - 1, m, na))
+    P = Qa[-1]
     for t in range(T - 2, -1, -1):
-        PB = P @ B
-        G = np.linalg.inv(R + Bt @ PB)
-        K = G @ (PB.T @ A)
+        H = ZT @ P @ Z
+        Hxu = H[:na, na:]
+        _, K, info = dposv(H[na:, na:] + Rm, Hxu.T)  # Cholesky solve: H_uu + R is positive definite
+        if info:
+            raise np.linalg.LinAlgError(f"LQT step {t}: control Hessian not positive definite (info {info})")
         Ks[t] = K
-        ks[t] = G @ (Bt @ p)
-        Acl = A - B @ K
-        P = Qx[t] + At @ P @ Acl
-        P = 0.5 * (P + P.T)
-        p = qx[t] + Acl.T @ p
+        P = Qa[t] + H[:na, :na] - Hxu @ K
     xs = np.empty((T, n))
     us = np.empty((T - 1, m))
-    x = np.asarray(x0, dtype=float)
+    x = np.append(np.asarray(x0, dtype=float), 1.0)
     for t in range(T - 1):
-        xs[t] = x
-        u = ks[t] - Ks[t] @ x
+        xs[t] = x[:n]
+        u = -Ks[t] @ x
         us[t] = u
-        x = A @ x + B @ u
-    xs[-1] = x
+        x = Z[:, :na] @ x + Z[:, na:] @ u
+    xs[-1] = x[:n]
     return xs, us
 
 

@@ -50,10 +50,10 @@ def _rot(yaw: float) -> np.ndarray:
 
 
 def compose(start: np.ndarray, goals_world: list[np.ndarray], subs: list[Sub], rng: np.random.Generator,
-            bump_std: float, time_jitter: float, duration: float) -> np.ndarray:
-    """Positions (N_STEPS, 3): superposed min-jerk sub-movements plus a smooth deviation."""
-    t = np.arange(N_STEPS) * DT
-    x = np.repeat(start[None], N_STEPS, axis=0).astype(float)
+            bump_std: float, time_jitter: float, duration: float, n_steps: int = N_STEPS) -> np.ndarray:
+    """Positions (n_steps, 3): superposed min-jerk sub-movements plus a smooth deviation."""
+    t = np.arange(n_steps) * DT
+    x = np.repeat(start[None], n_steps, axis=0).astype(float)
     prev = start.astype(float)
     for sub, goal in zip(subs, goals_world):
         onset = max(0.0, sub.onset + rng.normal(0.0, time_jitter)) * duration
@@ -164,6 +164,41 @@ def strap_demos(n: int, rng: np.random.Generator) -> DemoSet:
         demos.append(Demonstration(t, np.hstack([np.repeat(arm[None], N_STEPS, 0), ee]), ()))
     return DemoSet(tuple(demos), (("shoulder", 3), ("elbow", 3), ("hand", 3), ("position", 3)), (),
                    {"primitive": "strap", "dt": DT, "units": "m"})
+
+
+# ------------------------------------------------------------------- synthetic sets
+
+def reach_2d(n: int, rng: np.random.Generator, n_steps: int = N_STEPS) -> DemoSet:
+    """2-D position + velocity, two frames constant per demonstration (start, target): reach a
+    point 20 cm before the target along its x axis, then move along the axis onto it. The same
+    shape as the external held-out set the API is checked against."""
+    demos = []
+    t = np.arange(n_steps) * DT
+    for _ in range(n):
+        p0 = rng.uniform(-0.4, 0.4, 2)
+        goal, yaw = rng.uniform(0.5, 1.0, 2), rng.uniform(-1.0, 1.0)
+        R = yaw_frame(goal, yaw).A
+        duration = t[-1] * 0.92 * (1.0 + rng.normal(0.0, 0.02))
+        subs = [Sub((-0.2, 0.0, 0.0), 0.0, 0.55), Sub((0.0, 0.0, 0.0), 0.45, 0.55)]
+        goals = [np.r_[goal + R @ np.array(sub.goal[:2]), 0.0] for sub in subs]
+        x3 = compose(np.r_[p0, 0.0], goals, subs, rng, 0.004, 0.015, duration, n_steps)
+        x = x3[:, :2]
+        demos.append(Demonstration(t, np.hstack([x, np.gradient(x, DT, axis=0)]),
+                                   [yaw_frame(p0, 0.0, 4), yaw_frame(goal, yaw, 4)]))
+    return DemoSet(tuple(demos), (("position", 2), ("velocity", 2)), ("start", "target"), {"dt": DT})
+
+
+def random_frames_set(n: int, n_frames: int, rng: np.random.Generator, n_steps: int = N_STEPS) -> DemoSet:
+    """3-D position + velocity with ``n_frames`` random frames (sizing / timing benchmarks)."""
+    demos = []
+    t = np.arange(n_steps) * DT
+    for _ in range(n):
+        frames = [yaw_frame(rng.uniform(-0.5, 0.5, 3), rng.uniform(-np.pi, np.pi), 6) for _ in range(n_frames)]
+        subs = [Sub((-0.1, 0.0, 0.05), 0.0, 0.55), Sub((0.0, 0.0, 0.0), 0.45, 0.5)]
+        goals = [frames[-1].b[:3] + frames[-1].A[:3, :3] @ np.array(sub.goal) for sub in subs]
+        x = compose(frames[0].b[:3], goals, subs, rng, 0.004, 0.015, t[-1] * 0.92, n_steps)
+        demos.append(Demonstration(t, np.hstack([x, np.gradient(x, DT, axis=0)]), frames))
+    return DemoSet(tuple(demos), (("position", 3), ("velocity", 3)), tuple(f"f{j}" for j in range(n_frames)), {"dt": DT})
 
 
 GENERATORS: dict[str, Callable[[int, np.random.Generator], DemoSet]] = {

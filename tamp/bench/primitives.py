@@ -1,0 +1,243 @@
+"""`tamp bench primitives`: generalisation, speed modulation and timings of the learned primitives.
+
+- Leave-one-out on the shipped shoe-fitting demos: each held-out demonstration is reproduced
+  from its own frames and start only (state sequence from the duration model, LQT). RMSE is
+  over time (the reproduction resampled to the demo's length on normalised time if they differ),
+  plus the final-point error and, for information, the spatial (arc-length) RMSE. Baseline: the
+  same HSMM + LQT learned in the world frame only (no task parameters).
+- The strap interaction ProMP: leave-one-out conditioned on the held-out person's arm, against
+  the unconditioned mean.
+- Speed modulation: generated durations against the declared factors, and the spatial path
+  difference between speed levels.
+- Timings (medians): fit of 10 demos x 200 steps x 3 frames with K = 6, generation of 200 steps,
+  ProMP conditioning; baselines: batch least-squares LQT, scikit-learn's GaussianMixture on the
+  stacked frame views.
+"""
+
+from __future__ import annotations
+
+import statistics
+import time
+from pathlib import Path
+from typing import Callable
+
+import numpy as np
+
+from primitives import DemoSet, Demonstration, Frame, InteractionProMP, TPHSMM, load_demos
+from primitives.lqt import integrator, lqt_batch, lqt_riccati
+from primitives.teacher import SHOE_PRIMITIVES, random_frames_set, reach_2d
+
+ROOT = Path(__file__).resolve().parents[2] / "domains"
+SHOE = ROOT / "shoe_fitting"
+STRAP = ROOT / "backpack" / "demos" / "strap"
+DEFAULT_FACTORS = {"slow": 1.6, "medium": 1.0, "quick": 0.6}
+CHECKED = ("approach_foot", "insert_shoe")
+
+
+def _median_s(fn: Callable[[], object], repeats: int) -> float:
+    times = []
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        fn()
+        times.append(time.perf_counter() - t0)
+    return statistics.median(times)
+
+
+def _resample(x: np.ndarray, n: int) -> np.ndarray:
+    if x.shape[0] == n:
+        return x
+    u, v = np.linspace(0, 1, x.shape[0]), np.linspace(0, 1, n)
+    return np.stack([np.interp(v, u, x[:, j]) for j in range(x.shape[1])], axis=1)
+
+
+def _arc(x: np.ndarray, n: int = 300) -> np.ndarray:
+    s = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(x, axis=0), axis=1))])
+    u = np.linspace(0.0, s[-1], n)
+    return np.stack([np.interp(u, s, x[:, j]) for j in range(x.shape[1])], axis=1)
+
+
+def _rms(a: np.ndarray, b: np.ndarray) -> float:
+    return float(np.sqrt(np.mean(np.sum((a - b) ** 2, axis=1))))
+
+
+def _world_only(demos: DemoSet) -> DemoSet:
+    """The baseline's data: one identity frame, i.e. no task parameterisation."""
+    D = demos.dim
+    eye = Frame(np.eye(D), np.zeros(D))
+    return DemoSet(tuple(Demonstration(d.t, d.x, [eye]) for d in demos), demos.fields, ("world",))
+
+
+def leave_one_out(demos: DemoSet, n_states: int, world_only: bool = False) -> dict:
+    n = demos.block("position").stop if demos.block("position") else demos.dim
+    data = _world_only(demos) if world_only else demos
+    rmse, final, spatial = [], [], []
+    for i in range(len(data)):
+        model = TPHSMM(n_states).fit(data.without(i))
+        d = data[i]
+        tr = model.generate(d.frames, d.x[0, :n])
+        x = _resample(tr.x, d.n_steps)
+        rmse.append(_rms(x, d.x[:, :n]))
+        final.append(float(np.linalg.norm(tr.x[-1] - d.x[-1, :n])))
+        spatial.append(_rms(_arc(tr.x), _arc(d.x[:, :n])))
+    r = lambda v: round(float(v), 5)  # noqa: E731
+    return {"rmse_m": r(np.mean(rmse)), "rmse_max_m": r(np.max(rmse)), "final_error_m": r(np.mean(final)),
+            "final_error_max_m": r(np.max(final)), "spatial_rmse_m": r(np.mean(spatial)), "folds": len(data)}
+
+
+def _shoe_loo(names: tuple[str, ...], n_states: int) -> dict:
+    out = {}
+    for name in names:
+        demos = load_demos(SHOE / "demos" / name)
+        tp = leave_one_out(demos, n_states)
+        base = leave_one_out(demos, n_states, world_only=True)
+        tp["baseline_world_frame"] = {k: base[k] for k in ("rmse_m", "final_error_m")}
+        tp["rmse_ratio_baseline_over_tp"] = round(base["rmse_m"] / max(tp["rmse_m"], 1e-9), 2)
+        if name in CHECKED:
+            tp["pass"] = bool(tp["final_error_m"] <= 0.01 and tp["rmse_m"] <= 0.02)
+        out[name] = tp
+    return out
+
+
+def _strap_loo() -> dict:
+    demos = load_demos(STRAP)
+    obs = list(range(9))
+    rmse, final, base = [], [], []
+    for i in range(len(demos)):
+        train = [d.x for j, d in enumerate(demos) if j != i]
+        ip = InteractionProMP.fit(train, obs)
+        d = demos[i]
+        mean = ip.condition(None, d.x[0, :9], 0.0).mean_trajectory(d.n_steps)
+        rmse.append(_rms(mean, d.x[:, 9:]))
+        final.append(float(np.linalg.norm(mean[-1] - d.x[-1, 9:])))
+        base.append(_rms(ip.mean_trajectory(d.n_steps), d.x[:, 9:]))
+    return {"rmse_m": round(float(np.mean(rmse)), 5), "final_error_m": round(float(np.mean(final)), 5),
+            "baseline_unconditioned_rmse_m": round(float(np.mean(base)), 5),
+            "rmse_ratio_baseline_over_conditioned": round(float(np.mean(base) / np.mean(rmse)), 2), "folds": len(demos)}
+
+
+def _factors() -> tuple[dict[str, float], str]:
+    path = SHOE / "domain.yaml"
+    try:
+        from tamp.yamlsource import load_file
+
+        speed = load_file(path)["preferences"]["speed"]
+        return {str(k): float(v) for k, v in speed["duration_factors"].items()}, str(path.relative_to(ROOT.parent))
+    except Exception:  # noqa: BLE001 - the bench still runs on the documented defaults
+        return dict(DEFAULT_FACTORS), "default (domain.yaml has no preferences.speed.duration_factors)"
+
+
+def _motion_time(x: np.ndarray, t: np.ndarray) -> float:
+    """Time to cover 98% of the path length: the duration of the motion itself."""
+    s = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(x, axis=0), axis=1))])
+    return float(t[min(int(np.searchsorted(s, 0.98 * s[-1])), len(t) - 1)] - t[0])
+
+
+def _speed(names: tuple[str, ...], n_states: int) -> dict:
+    factors, source = _factors()
+    ref_name = min(factors, key=lambda k: abs(factors[k] - 1.0))
+    per = {}
+    worst_dur, worst_path = 0.0, 0.0
+    for name in names:
+        demos = load_demos(SHOE / "demos" / name)
+        model = TPHSMM(n_states).fit(demos)
+        d = demos[0]
+        trs = {k: model.generate(d.frames, d.x[0, :3], duration_scale=f) for k, f in factors.items()}
+        base_t = _motion_time(trs[ref_name].x, trs[ref_name].t) / factors[ref_name]
+        row = {}
+        for k, f in factors.items():
+            ratio = _motion_time(trs[k].x, trs[k].t) / base_t
+            path = _rms(_arc(trs[k].x), _arc(trs[ref_name].x))
+            worst_dur = max(worst_dur, abs(ratio / f - 1.0))
+            worst_path = max(worst_path, path)
+            row[k] = {"factor": f, "duration_ratio": round(ratio, 4), "path_rmse_m": round(path, 5)}
+        per[name] = row
+    return {"factors": factors, "factors_from": source, "per_primitive": per,
+            "max_duration_error": round(worst_dur, 4), "max_path_rmse_m": round(worst_path, 5),
+            "pass": bool(worst_dur <= 0.05 and worst_path < 0.01)}
+
+
+def _synthetic_2d(n_states: int) -> dict:
+    demos = reach_2d(10, np.random.default_rng(7))
+    res = leave_one_out(demos, n_states)
+    res["fit_s"] = round(_median_s(lambda: TPHSMM(n_states).fit(demos), 3), 4)
+    return res
+
+
+def _timings(repeats: int) -> dict:
+    rng = np.random.default_rng(3)
+    demos = random_frames_set(10, 3, rng)
+    fit_s = _median_s(lambda: TPHSMM(6).fit(demos), repeats)
+    model = TPHSMM(6).fit(demos)
+    d = demos[0]
+    gen_s = _median_s(lambda: model.generate(d.frames, d.x[0, :3], n_steps=200), repeats * 5)
+
+    # baseline for synthesis: the same tracking problem as one least-squares solve
+    mean, cov = model.state_gaussians(d.frames)
+    from primitives.hsmm import state_sequence
+
+    seq = state_sequence(model.durations, 200)
+    sys = integrator(3, model.dt, True)
+    prec = np.linalg.inv(cov)[seq]
+    x0 = np.r_[d.x[0, :3], np.zeros(3)]
+    riccati_s = _median_s(lambda: lqt_riccati(sys, mean[seq], prec, model.control_weight, x0), repeats * 5)
+    batch_s = _median_s(lambda: lqt_batch(sys, mean[seq], prec, model.control_weight, x0), max(3, repeats))
+
+    strap = load_demos(STRAP)
+    ip = InteractionProMP.fit([s.x for s in strap], list(range(9)))
+    arm = strap[0].x[0, :9]
+    cond_s = _median_s(lambda: ip.condition(None, arm, 0.0), repeats * 20)
+
+    out = {"fit_s": round(fit_s, 4), "fit_setup": "10 demos x 200 steps x 3 frames, D = 6 (3-D pos + vel), K = 6",
+           "em_iterations": int(model.params.history.shape[0]),
+           "generate_s": round(gen_s, 5), "lqt_riccati_s": round(riccati_s, 5), "lqt_batch_baseline_s": round(batch_s, 5),
+           "lqt_speedup_vs_batch": round(batch_s / riccati_s, 1),
+           "promp_condition_s": round(cond_s, 6), "promp_size": f"{ip.promp.dim} dims x {ip.promp.n_basis} basis"}
+    try:  # a reference EM (no task parameters): sklearn's full-covariance GMM on the stacked frame views
+        from sklearn.mixture import GaussianMixture
+
+        X = np.concatenate([np.concatenate(list(dd.local()), axis=1) for dd in demos])
+        gm = lambda: GaussianMixture(6, covariance_type="full", reg_covar=1e-5, tol=1e-4, random_state=0).fit(X)  # noqa: E731
+        sk_s = _median_s(gm, repeats)
+        out["sklearn_gmm_baseline_fit_s"] = round(sk_s, 4)
+        out["fit_ratio_tp_over_sklearn"] = round(fit_s / sk_s, 2)
+    except ImportError:
+        out["sklearn_gmm_baseline_fit_s"] = None
+    out["pass"] = bool(fit_s < 0.5 and gen_s < 0.010 and cond_s < 0.001)
+    return out
+
+
+def _online(n_states: int) -> dict:
+    """Re-estimation from elapsed time: the foot moves 3 cm at 40% of the insertion."""
+    demos = load_demos(SHOE / "demos" / "insert_shoe")
+    model = TPHSMM(n_states).fit(demos)
+    d = demos[0]
+    full = model.generate(d.frames, d.x[0, :3])
+    k = int(0.4 * full.t.shape[0])
+    moved = [d.frames[0], Frame(d.frames[1].A, d.frames[1].b + np.r_[0.0, 0.03, 0.0, 0.0, 0.0, 0.0])]
+    rest = model.generate_online(moved, np.r_[full.x[k], full.dx[k]], elapsed=full.t[k])
+    goal = model.generate(moved, d.x[0, :3]).x[-1]
+    t0 = time.perf_counter()
+    model.generate_online(moved, np.r_[full.x[k], full.dx[k]], elapsed=full.t[k])
+    return {"elapsed_s": round(float(full.t[k]), 3), "remaining_steps": int(rest.t.shape[0]),
+            "total_s": round(float(rest.t[-1]), 3), "final_error_to_moved_goal_m": round(float(np.linalg.norm(rest.x[-1] - goal)), 5),
+            "replan_s": round(time.perf_counter() - t0, 5)}
+
+
+def run(quick: bool = False) -> dict:
+    names = CHECKED if quick else SHOE_PRIMITIVES
+    n_states = 6
+    t0 = time.perf_counter()
+    result = {
+        "benchmark": "primitives",
+        "quick": quick,
+        "leave_one_out": _shoe_loo(names, n_states),
+        "strap_interaction_promp": _strap_loo(),
+        "synthetic_2d_pos_vel_two_frames": _synthetic_2d(n_states),
+        "speed_modulation": _speed(names, n_states),
+        "online": _online(n_states),
+        "timing": _timings(3 if quick else 7),
+    }
+    checked = [result["leave_one_out"][n]["pass"] for n in CHECKED]
+    result["pass"] = bool(all(checked) and result["speed_modulation"]["pass"] and result["timing"]["pass"])
+    result["seconds"] = round(time.perf_counter() - t0, 2)
+    return result
