@@ -66,7 +66,7 @@ def load_symbolic(node: Any, source: Path) -> tuple[SymbolicDomain, list[Problem
     speed, verbosity = _preferences(node, c)
     primitives = _primitives(node, c)
     ctx = Context(tuple(types) if types is not None else None, predicates, objects, speed.levels, verbosity.levels,
-                  tuple(n for n, _ in primitives) if "primitives" in node else None,
+                  _declared_primitives(node),
                   frozenset(broken_preds), frozenset(broken_objects), preds_broken, objects_broken)
     actions = _actions(node, ctx, c)
     scope = ctx.scope({}, set(), "the domain's objects")
@@ -260,9 +260,43 @@ def _primitives(node: YMap, c: Collector) -> list[tuple[str, Any]]:
         pname = want_name(key, raw.where_key(key), c, "a primitive name")
         spec = want_map(spec, raw.where(key), c, f"the learning spec of primitive '{key}'", "{demos: demos/<name>, model: tp-hsmm, states: 6}") \
             if spec is not None else YMap()
-        if pname is not None and spec is not None:
+        if pname is not None and spec is not None and _primitive_spec_ok(pname, spec, c):
             out.append((pname, freeze(spec)))
     return out
+
+
+def _declared_primitives(node: YMap) -> tuple[str, ...] | None:
+    """Names under primitives: (also those whose spec is broken, so actions naming them are not reported)."""
+    if "primitives" not in node:
+        return None
+    raw = node["primitives"]
+    return tuple(str(k) for k in raw) if isinstance(raw, dict) else None
+
+
+# What `tamp learn` (tamp.learning) understands; checked here so `tamp validate` reports it with a position.
+PRIMITIVE_MODELS = ("tp-hsmm", "promp")
+PRIMITIVE_KEYS = ("demos", "model", "states", "reg", "control_weight", "init", "basis", "observed", "seed")
+
+
+def _primitive_spec_ok(name: str, spec: YMap, c: Collector) -> bool:
+    before = len(c.errors)
+    what = f"primitive '{name}'"
+    for key in spec:
+        if key not in PRIMITIVE_KEYS:
+            c.warning(spec.where_key(key), f"{what} has the key '{key}', which tamp learn does not use{did_you_mean(key, PRIMITIVE_KEYS)}",
+                      f"use {', '.join(PRIMITIVE_KEYS)}")
+    if "demos" not in spec:
+        c.error(spec.pos, f"{what} has no demos: (the folder of its demonstrations)", f"add demos: demos/{name}")
+    elif not isinstance(spec["demos"], str) or not str(spec["demos"]).strip():
+        c.error(spec.where("demos"), f"demos: of {what} must be a folder path relative to the domain file",
+                f"write demos: demos/{name}")
+    model = spec.get("model", "tp-hsmm")
+    if not isinstance(model, str) or model not in PRIMITIVE_MODELS:
+        c.error(spec.where("model"), f"model: of {what} is {model!r}, not a known model{did_you_mean(model, PRIMITIVE_MODELS)}",
+                f"use one of: {', '.join(PRIMITIVE_MODELS)}")
+    if "states" in spec:
+        want_int(spec["states"], spec.where("states"), c, f"states: of {what}", 1)
+    return len(c.errors) == before
 
 
 def _actions(node: YMap, ctx: Context, c: Collector) -> list:

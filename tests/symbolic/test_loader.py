@@ -239,3 +239,16 @@ def test_loading_does_not_import_heavy_modules():
     out = subprocess.run([sys.executable, "-c", code, str(SHOE)], capture_output=True, text=True, timeout=60)
     assert out.returncode == 0, out.stderr
     assert out.stdout.strip() == ""
+
+
+def test_goal_already_true_and_never_applicable_actions_are_warned():
+    text = MINI.replace("init: [ready]", "init: [ready, \"fitted(shoe, right_foot)\"]")
+    _, warnings = _load_text(text)
+    assert any("already holds in the initial state" in w.message for w in warnings)
+    text = MINI.replace("    speech: \"Please lift your {f}.\"\n", "    speech: \"Please lift your {f}.\"\n    pre: [\"fitted(shoe, f)\"]\n")
+    text = text.replace("      - grasped(s)\n      - f != g", "      - grasped(s)\n      - near(f)\n      - f != g")
+    _, warnings = _load_text(text)
+    messages = [w.message for w in warnings]
+    assert any("action 'ask' can never be applied" in m for m in messages), messages
+    assert any("action 'fit' can never be applied" in m for m in messages), messages
+    assert any("the goal needs fitted(shoe, right_foot)" in m for m in messages), messages
