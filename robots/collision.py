@@ -21,7 +21,8 @@ class CollisionChecker:
     session: SimSession
     scene_margin: float = 0.01
     person_margin: float = 0.05
-    contacts: set[str] = field(default_factory=set)  # names of person segments / objects allowed to be touched
+    contacts: set[str] = field(default_factory=set)  # person segments / objects the gripper may touch
+    held_contacts: set[str] = field(default_factory=set)  # ... and that a held object may touch (shoe on foot and ankle)
     ignore: set[str] = field(default_factory=set)  # objects not checked at all (e.g. the one being grasped)
 
     def __post_init__(self) -> None:
@@ -49,6 +50,8 @@ class CollisionChecker:
                             if fixed_group.get(a) != fixed_group.get(b) and (min(a, b), max(a, b)) not in skip
                             and not self._adjacent_groups(a, b, parents)]
         self.queries = 0
+        last_arm = max(r.joints)
+        self.arm_links = [l for l in links if l <= last_arm]  # links before the gripper
 
     def _adjacent_groups(self, a: int, b: int, parents: dict[int, int]) -> bool:
         """Links whose rigid groups are joined by a single joint (they touch at that joint)."""
@@ -96,13 +99,21 @@ class CollisionChecker:
         import pybullet as p
 
         s = self.session
-        margin = 0.0 if name in self.contacts else (self.person_margin if is_person else self.scene_margin) * margin_scale
+        if name in self.contacts:
+            # a declared contact: the gripper (and what it holds) may touch it, the arm may not
+            return not any(p.getClosestPoints(s.robot.body, body, 0.0, linkIndexA=l, physicsClientId=s.client)
+                           for l in self.arm_links)
+        margin = (self.person_margin if is_person else self.scene_margin) * margin_scale
         if p.getClosestPoints(s.robot.body, body, margin, physicsClientId=s.client):
             return False
         for held in s.held:
-            if name in self.contacts:
+            if name in self.contacts or name in self.held_contacts:
                 continue
-            if p.getClosestPoints(s.objects[held], body, margin * 0.5, physicsClientId=s.client):
+            if is_person:
+                if p.getClosestPoints(s.objects[held], body, margin * 0.5, physicsClientId=s.client):
+                    return False
+            # a held object may rest on or slide along a surface; only a real penetration counts
+            elif any(pt[8] < -0.005 for pt in p.getClosestPoints(s.objects[held], body, 0.0, physicsClientId=s.client)):
                 return False
         return True
 
@@ -117,6 +128,15 @@ class CollisionChecker:
             return False
         return all(self._clear(b, n, person) for n, b, person in self._obstacles())
 
+    def blocking(self) -> str:
+        """What makes the current configuration invalid (for messages)."""
+        if self.self_collision():
+            return "the robot itself"
+        for name, body, person in self._obstacles():
+            if not self._clear(body, name, person):
+                return ("the person's " if person else "") + name
+        return "nothing"
+
     def person_distance(self, include_contacts: bool = False, horizon: float = 1.0) -> float:
         """Smallest distance between the robot (and what it holds) and the person, up to ``horizon``."""
         import pybullet as p
@@ -125,10 +145,12 @@ class CollisionChecker:
         if s.person is None:
             return float("inf")
         best = horizon
-        movers = [s.robot.body] + [s.objects[h] for h in s.held]
         for name, body in s.person.bodies.items():
-            if name in self.contacts and not include_contacts:
-                continue
+            movers = []
+            if include_contacts or name not in self.contacts:
+                movers.append(s.robot.body)
+            if include_contacts or (name not in self.contacts and name not in self.held_contacts):
+                movers += [s.objects[h] for h in s.held]
             for m in movers:
                 for pt in p.getClosestPoints(m, body, best, physicsClientId=s.client):
                     best = min(best, pt[8])

@@ -130,7 +130,8 @@ def person_geometry(posture: Posture, base_xyz: tuple[float, float, float], base
         if name.endswith(("_foot_x", "_foot_z")):
             continue
         if name.endswith("_foot"):
-            frames[name] = _frame(world(p), R @ pts[name + "_x"], R @ pts[name + "_z"])
+            # x: the shoe's insertion direction (toes toward heel), z: up out of the instep
+            frames[name] = _frame(world(p), -(R @ pts[name + "_x"]), R @ pts[name + "_z"])
         else:
             frames[name] = _frame(world(p), R[:, 0], R[:, 2])
     frames["person"] = _frame(t, R[:, 0], R[:, 2])
@@ -173,6 +174,12 @@ class PersonBody:
         self.posture = posture
         segments, self.frames = person_geometry(posture, self.base_xyz, self.base_yaw, self.seat_height)
         self._place(segments)
+
+    def parent_segment(self, point: str) -> str:
+        """The segment a body point hangs from (foot -> shank, hand -> forearm), for declared contacts."""
+        side, _, part = point.partition("_")
+        return {"foot": f"{side}_shank", "hand": f"{side}_forearm", "elbow": f"{side}_upper_arm",
+                "ankle": f"{side}_shank", "knee": f"{side}_thigh"}.get(part, point)
 
     def body_of(self, point: str) -> int | None:
         """The capsule body that carries a named point (``right_foot`` -> the right foot segment)."""

@@ -62,8 +62,17 @@ def time_path(path: np.ndarray, vmax: np.ndarray, amax: np.ndarray, dt: float = 
 
     logging.getLogger("toppra").setLevel(logging.WARNING)
     path = np.asarray(path, dtype=float)
-    # drop repeated waypoints: the spline needs strictly increasing path positions
-    keep = [0] + [i for i in range(1, len(path)) if np.linalg.norm(path[i] - path[i - 1]) > 1e-9]
+    # drop waypoints closer than 5 mrad to the last kept one: a primitive dwelling at its end
+    # leaves a cluster of near-duplicates whose noise would make the spline wiggle (and toppra crawl)
+    keep = [0]
+    for i in range(1, len(path)):
+        if np.linalg.norm(path[i] - path[keep[-1]]) > 5e-3:
+            keep.append(i)
+    if keep[-1] != len(path) - 1:  # end exactly at the goal: it replaces the last kept point
+        if len(keep) > 1:
+            keep[-1] = len(path) - 1
+        elif np.linalg.norm(path[-1] - path[0]) > 1e-9:
+            keep.append(len(path) - 1)
     path = path[keep]
     if len(path) < 2:
         q = path[:1] if len(path) else np.zeros((1, len(vmax)))

@@ -1,0 +1,350 @@
+"""The sim world: a pybullet scene with the robot, a simulated person and the domain's objects.
+
+Steps are carried out physically (motions by learned primitives through the
+robot layer, speech logged with its text) and the symbolic state is read back
+from geometry with the domain's ``sensing:`` tests, so outcomes emerge from what
+the robot and the simulated person actually did.
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+import time
+from collections import Counter
+from dataclasses import replace
+from pathlib import Path
+
+import numpy as np
+
+from ..contracts import Observation, Step, StepResult, StepStatus, WorldConfig
+from ..errors import InputError
+from ..symbolic.effects import binding_of
+from ..symbolic.model import Atom, SymbolicDomain
+from .person_sim import PersonSim
+from .sensing import SensedWorld, check_names, parse_sensing, sense
+
+log = logging.getLogger(__name__)
+
+WORDS_PER_SECOND = 2.5
+SETTLE = 0.5  # s the person is watched after answering an ask (stillness is judged over it)
+PULLED_OFF = np.array([-0.14, 0.0, -0.02])  # where a pulled-off shoe hangs, in the foot frame (toward the toes)
+GRASP_REACH = 0.05  # m between tool and object for a grasp to close on it
+
+
+def _scene_path(domain: SymbolicDomain) -> Path:
+    if domain.scene is None:
+        raise InputError.at(domain.source, None, None, "this domain has no scene, so it cannot run in the sim world",
+                            "add 'scene: scene.yaml' to the domain, or run with --world symbolic")
+    path = Path(domain.scene)
+    if not path.is_absolute() and not path.exists():
+        path = Path(domain.source).parent / path
+    return path
+
+
+def load_scene_for(domain: SymbolicDomain, robot: str | None = None):
+    """The domain's scene; description problems become :class:`InputError` with the same place and fix."""
+    from robots.errors import DescriptionError
+    from robots.scene import load_scene
+
+    try:
+        return load_scene(_scene_path(domain), robot_override=robot)
+    except DescriptionError as exc:
+        raise InputError.at(exc.file, exc.line, exc.column, exc.message, exc.fix) from None
+
+
+class SimWorld:
+    """``World`` over a pybullet session; ``robot`` overrides the scene's ``robot:`` line."""
+
+    def __init__(self, domain: SymbolicDomain, config: WorldConfig, robot: str | None = None,
+                 planner: str = "RRTConnect", track: bool = True):
+        from robots.robot import Robot
+        from robots.sim import SimSession
+
+        self.domain = domain
+        self.user = config.user
+        self.rng = config.rng
+        self.events = tuple(config.events)
+        self.snapshot_dir = Path(config.snapshot_dir) if config.snapshot_dir else None
+        self.track = track
+        scene = load_scene_for(domain, robot)
+        self.tests = parse_sensing(domain)
+        self.session = SimSession(scene, gui=config.gui)
+        try:
+            known = set(self.session.frames()) | {w.name for w in scene.workspaces}
+            check_names(self.tests, domain, known)
+            self.robot = Robot(self.session, self.rng, planner=planner)
+        except Exception:
+            self.session.close()
+            raise
+        self.person = PersonSim(self.session.person, self.rng) if self.session.person is not None else None
+        sensed = {t.predicate for t in self.tests}
+        # predicates without a test keep their symbolic value, updated by the sampled outcome's effects
+        self.unsensed = frozenset(a for a in domain.init if a.predicate not in sensed)
+        self._sensed_predicates = sensed
+        self.rest = self.session.frames()
+        self.executions: Counter[str] = Counter()
+        self.steps = 0
+        self.fired: set[int] = set()
+        self.sim_time = 0.0
+        self.wall_time = 0.0
+        self.speech: list[str] = []
+        self._models: dict[str, object] = {}
+        self._grasp = {t.params[0] for t in self.tests if t.kind == "attached"}
+
+    # ------------------------------------------------------------------ observation
+    def _sensed(self) -> SensedWorld:
+        s = self.session
+        return SensedWorld(s.frames(), self.rest, set(s.held), {w.name: w for w in s.scene.workspaces})
+
+    def observe(self) -> Observation:
+        world = self._sensed()
+        state = sense(self.tests, self.domain, world) | self.unsensed
+        return Observation(state, dict(world.frames))
+
+    # ------------------------------------------------------------------ stepping
+    def _tick(self, t: float = 0.0) -> None:
+        if self.person is not None:
+            self.person.advance(self.session.dt)
+        self.session.sync()
+
+    def _idle(self, seconds: float) -> None:
+        """Let simulated time pass with the robot still (speech, waiting for the person)."""
+        for _ in range(int(round(seconds / self.session.dt))):
+            self.session.advance()
+            self._tick()
+
+    def _speak(self, text: str, events: list[str]) -> float:
+        self.speech.append(text)
+        events.append(f"say: {text}")
+        seconds = max(1.0, len(text.split()) / WORDS_PER_SECOND)
+        self._idle(seconds)
+        return seconds
+
+    def execute(self, step: Step) -> StepResult:
+        wall0, sim0 = time.perf_counter(), self.session.time
+        action = self.domain.action(step.action)
+        binding = binding_of(action, step.args)
+        events: list[str] = []
+        self.rest = self.session.frames()
+        reaction = None
+        if self.person is not None:
+            reaction = self.person.sample(self.domain, action, step.args, step.speed, step.verbosity, self.user)
+        status, reason, motion = StepStatus.DONE, "", {}
+        if action.is_motion:
+            if step.utterance:
+                self._speak(step.utterance, events)
+                self.rest = self.session.frames()
+            status, reason, motion = self._motion(action, binding, step, reaction, events)
+        else:
+            text = step.utterance or (action.speech or "").format(**binding)
+            if text:
+                self._speak(text, events)
+            if reaction is not None:
+                self._react(reaction.name, events)
+                for _ in range(int(6.0 / self.session.dt)):  # until the person has settled (at most 6 s)
+                    if not self.person.moving:
+                        break
+                    self.session.advance()
+                    self._tick()
+            self.rest = self.session.frames()
+            self._idle(SETTLE)
+        self._update_unsensed(action, step, reaction)
+        self.executions[step.action] += 1
+        self.steps += 1
+        self._scripted_events(step, events)
+        snapshot = None
+        if self.snapshot_dir is not None:
+            snapshot = str(self.session.snapshot(self.snapshot_dir / f"step_{self.steps:03d}_{step.action}.png"))
+        duration = self.session.time - sim0
+        self.sim_time += duration
+        self.wall_time += time.perf_counter() - wall0
+        return StepResult(status, duration, tuple(events), motion, reason, snapshot)
+
+    # ------------------------------------------------------------------ motion
+    def _primitive(self, name: str):
+        if name not in self._models:
+            from ..learning import load_primitive
+
+            specs = dict(self.domain.primitives)
+            if name not in specs:
+                raise InputError.at(self.domain.source, None, None, f"primitive '{name}' has no entry in 'primitives:'",
+                                    f"add `{name}: {{demos: demos/{name}, model: tp-hsmm, states: 6}}` under primitives:")
+            self._models[name] = load_primitive(Path(self.domain.source).parent, name, specs[name])
+        return self._models[name]
+
+    def _motion(self, action, binding, step: Step, reaction, events: list[str]):
+        from .sim_motion import run_primitive
+
+        s = self.session
+        roles = dict(action.primitive.frames)
+        target = binding.get(roles.get("target", ""), roles.get("target", ""))
+        if target not in s.frames():
+            return StepStatus.FAILED, f"no frame '{target}' in the scene for {action.name}", {}
+        grasps = [binding.get(p, p) for p in self._grasp_params(action, adds=True)]
+        releases = [binding.get(p, p) for p in self._grasp_params(action, adds=False)]
+        checker = self.robot.checker
+        person_points = set(s.person.bodies) if s.person is not None else set()
+        # declared contacts: the body point dressed and the segment it hangs from (foot and shin);
+        # the gripper and the shoe may touch them, the arm links may not
+        checker.contacts = ({target} | {s.person.parent_segment(target)}) & person_points if target in person_points else set()
+        checker.held_contacts = set(checker.contacts)
+        checker.ignore = ({target} & set(s.objects)) | set(releases) | {o for o in s.carried_by_person}
+        for obj in releases:
+            if obj in s.held:
+                on_person = self._fitted_on(obj)
+                s.detach(obj, onto_person_frame=on_person)
+                events.append(f"release {obj}" + (f" onto {on_person}" if on_person else ""))
+                if reaction is not None and reaction.name == "pull_shoe_off":
+                    self._pull_off(obj, events)
+                    reaction = None
+        held = next(iter(s.held), None)
+        offset = None
+        if held is not None and held != target:
+            offset = s.robot.tool_pose()[:3, 3] - s.object_pose(held)[:3, 3]
+        factor = dict(self.domain.speed.duration_factors).get(step.speed or "", 1.0)
+        fired = {"done": reaction is None}
+        nominal = [None]
+
+        def on_tick(t: float) -> None:
+            if not fired["done"] and nominal[0] is not None and t >= reaction.at * nominal[0]:
+                fired["done"] = True
+                self._react(reaction.name, events)
+            self._tick(t)
+
+        def in_reach() -> bool:
+            if target not in person_points:
+                return True
+            pos = s.frames()[target][:3, 3]
+            return any(w.contains(pos) for w in s.scene.workspaces) if s.scene.workspaces else True
+
+        nominal[0] = 4.0 * factor  # reaction times are fractions of a nominal motion; refined below
+        out = run_primitive(self.robot, self._primitive(action.primitive.name), target, s.frames, factor, offset,
+                            on_tick, in_reach, self.track)
+        if not fired["done"]:  # the motion ended before the reaction's moment: the person reacts now
+            self._react(reaction.name, events)
+            self._idle(1.0)
+        for obj in grasps:
+            if out.status in ("done", "aborted") and obj not in s.held:
+                gap = float(np.linalg.norm(s.robot.tool_pose()[:3, 3] - s.object_pose(obj)[:3, 3]))
+                if gap < GRASP_REACH:
+                    s.attach(obj)
+                    events.append(f"grasp {obj}")
+                else:
+                    events.append(f"grasp {obj} missed by {gap:.3f} m")
+        if out.reason:
+            events.append(out.reason)
+        status = {"done": StepStatus.DONE, "aborted": StepStatus.DONE, "stopped": StepStatus.STOPPED}.get(out.status, StepStatus.FAILED)
+        return status, out.reason, out.stats
+
+    def _grasp_params(self, action, adds: bool) -> list[str]:
+        """Parameters the action grasps (an outcome adds an ``attached`` predicate) or releases (all delete it)."""
+        preds = {t.predicate: t for t in self.tests if t.kind == "attached"}
+        out = []
+        for pred, test in preds.items():
+            added = [a for o in action.outcomes for a in o.add if a.predicate == pred]
+            deleted = [a for o in action.outcomes for a in o.delete if a.predicate == pred]
+            if adds and added:
+                out += [a.terms[0] for a in added]
+            if not adds and deleted and not added and all(any(d.predicate == pred for d in o.delete) for o in action.outcomes):
+                out += [a.terms[0] for a in deleted]
+        return list(dict.fromkeys(out))
+
+    def _fitted_on(self, obj: str) -> str | None:
+        """The body point ``obj`` sits on (within a fitting test's tolerance), if any."""
+        s = self.session
+        if s.person is None:
+            return None
+        pos = s.object_pose(obj)[:3, 3]
+        for t in self.tests:
+            if t.kind == "within" and not t.args[1].endswith("_rest"):
+                for name, frame in s.person.frames.items():
+                    if np.linalg.norm(frame[:3, 3] - pos) <= float(t.args[2]):
+                        return name
+        return None
+
+    # ------------------------------------------------------------------ the person
+    def _react(self, name: str, events: list[str]) -> None:
+        events.append(f"person: {name}")
+        if name == "pull_shoe_off":
+            for obj in list(self.session.carried_by_person):
+                self._pull_off(obj, events)
+            return
+        self.person.perform(name)
+
+    def _pull_off(self, obj: str, events: list[str]) -> None:
+        """The person pushes the shoe half off the toes; it then hangs on the foot."""
+        s = self.session
+        frame_name = s.carried_by_person.get(obj, (None,))[0] or self._nearest_body_point(obj)
+        frame = s.person.frames[frame_name]
+        pose = s.object_pose(obj)
+        pose[:3, 3] = frame[:3, 3] + frame[:3, :3] @ PULLED_OFF
+        s.set_object_pose(obj, pose)
+        s.carried_by_person[obj] = (frame_name, np.linalg.inv(frame) @ pose)
+        events.append(f"person pulls {obj} off {frame_name}")
+
+    def _nearest_body_point(self, obj: str) -> str:
+        pos = self.session.object_pose(obj)[:3, 3]
+        return min(self.session.person.frames, key=lambda n: np.linalg.norm(self.session.person.frames[n][:3, 3] - pos))
+
+    def _update_unsensed(self, action, step: Step, reaction) -> None:
+        if not self.unsensed and all(a.predicate in self._sensed_predicates for o in action.outcomes for a in o.add + o.delete):
+            return
+        from ..symbolic.effects import outcome_distribution
+
+        outs = outcome_distribution(self.domain, action, step.args, step.speed, step.verbosity, self.user, use_responses=True)
+        chosen = next((o for o in outs if reaction is not None and o.outcome.name == reaction.outcome), None)
+        chosen = chosen or max(outs, key=lambda o: o.probability)
+        keep = lambda atoms: frozenset(a for a in atoms if a.predicate not in self._sensed_predicates)  # noqa: E731
+        self.unsensed = (self.unsensed - keep(chosen.delete)) | keep(chosen.add)
+
+    # ------------------------------------------------------------------ scripted events
+    def _scripted_events(self, step: Step, events: list[str]) -> None:
+        for index, event in enumerate(self.events):
+            if index in self.fired or not event.fires(step.action, self.executions[step.action], self.steps):
+                continue
+            self.fired.add(index)
+            events.extend(event.describe())
+            for atom in sorted(event.delete):
+                self._apply(atom, False, events)
+            for atom in sorted(event.add):
+                self._apply(atom, True, events)
+            if event.user:
+                self.user = replace(self.user, **dict(event.user))
+
+    def _apply(self, atom: Atom, value: bool, events: list[str]) -> None:
+        """Make ``atom`` true or false physically, through the test that senses it."""
+        test = next((t for t in self.tests if t.predicate == atom.predicate), None)
+        if test is None:
+            self.unsensed = (self.unsensed | {atom}) if value else (self.unsensed - {atom})
+            return
+        binding = dict(zip(test.params, atom.terms))
+        names = [binding.get(a, a) for a in test.args]
+        s = self.session
+        if test.kind == "within" and not value and names[0] in s.objects:
+            self._pull_off(names[0], events)
+        elif test.kind == "within" and value and names[0] in s.objects and s.person is not None and names[1] in s.person.frames:
+            s.held.pop(names[0], None)
+            s.carried_by_person[names[0]] = (names[1], np.eye(4))
+            s.sync()
+        elif test.kind == "attached":
+            if value:
+                s.attach(names[0])
+            else:
+                s.detach(names[0], self._fitted_on(names[0]))
+        elif test.kind == "inside" and self.person is not None:
+            self._react("comply" if value else "retract_foot", events)
+            self._idle(2.0)
+        else:
+            events.append(f"event {'+' if value else '-'}{atom}: cannot be made physically; ignored")
+            log.warning("scripted event %s%s cannot be applied physically", "+" if value else "-", atom)
+
+    # ------------------------------------------------------------------ life cycle
+    def real_time_factor(self) -> float:
+        return self.sim_time / self.wall_time if self.wall_time > 0 else float("inf")
+
+    def snapshot(self, path: str | Path) -> Path:
+        return self.session.snapshot(path)
+
+    def close(self) -> None:
+        self.session.close()

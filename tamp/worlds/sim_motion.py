@@ -1,0 +1,136 @@
+"""One motion step in the sim world: primitive -> Cartesian path -> IK -> (OMPL) -> toppra -> execution.
+
+The primitive (a TP-HSMM learned by ``tamp learn``) generates tool positions in
+the current frames (``start``: the tool now, ``target``: the bound object or body
+point). While the motion runs, the simulated person may move: if the target frame
+moves but stays in reach, the goal is re-solved and ruckig retargets from the
+current position, velocity and acceleration; if it leaves the workspace the robot
+brakes to a stop (ruckig, no jump) and the step ends early.
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+from dataclasses import dataclass, field
+from typing import Callable
+
+import numpy as np
+
+log = logging.getLogger(__name__)
+
+IK_STRIDE = 3  # solve IK every few primitive samples; toppra re-times the densified joint path anyway
+RETARGET_MOVE = 0.01  # m the target must move before the goal is re-solved
+
+
+@dataclass
+class MotionOutcome:
+    status: str  # done | stopped | failed | aborted
+    reason: str = ""
+    stats: dict = field(default_factory=dict)
+    events: list[str] = field(default_factory=list)
+    duration: float = 0.0
+
+
+def heading_of(frame: np.ndarray) -> float:
+    return math.atan2(frame[1, 0], frame[0, 0])
+
+
+def tool_pose(position: np.ndarray, heading: float) -> np.ndarray:
+    """The tool pointing down with its x axis at ``heading`` (fingers close across it)."""
+    c, s = math.cos(heading), math.sin(heading)
+    g = np.eye(4)
+    g[:3, :3] = np.array([[c, s, 0.0], [s, -c, 0.0], [0.0, 0.0, -1.0]])
+    g[:3, 3] = position
+    return g
+
+
+def nearest_heading(current: float, wanted: float) -> float:
+    """``wanted`` or ``wanted + pi`` (a parallel gripper is symmetric), whichever is nearer to ``current``."""
+    best = wanted
+    for cand in (wanted, wanted + math.pi, wanted - math.pi):
+        if abs(math.remainder(cand - current, 2 * math.pi)) < abs(math.remainder(best - current, 2 * math.pi)):
+            best = cand
+    return current + math.remainder(best - current, 2 * math.pi)
+
+
+def run_primitive(robot, model, target_name: str, frames_now: Callable[[], dict], duration_factor: float,
+                  held_offset: np.ndarray | None, on_tick: Callable[[float], None], in_reach: Callable[[], bool],
+                  track: bool) -> MotionOutcome:
+    """Generate, plan and execute one primitive toward ``target_name``; see the module docstring."""
+    from primitives import yaw_frame
+
+    session = robot.session
+    q0 = session.robot.q()
+    tool0 = session.robot.tool_pose()
+    frames = frames_now()
+    target = frames[target_name]
+    offset = np.zeros(3) if held_offset is None else held_offset
+    # the primitive moves the tool; when carrying something, the target is where the tool must be
+    target_pos = target[:3, 3] + offset
+    start = tool0[:3, 3]
+    traj = model.generate([yaw_frame(start, 0.0, 6), yaw_frame(target_pos, heading_of(target), 6)],
+                          np.concatenate([start, np.zeros(3)]), duration_scale=duration_factor, dt=session.dt)
+    h0 = heading_of(tool0)
+    h1 = nearest_heading(h0, heading_of(target))
+    n = len(traj.x)
+    idx = list(range(0, n, IK_STRIDE)) + ([n - 1] if (n - 1) % IK_STRIDE else [])
+    poses = [tool_pose(traj.x[i], h0 + (h1 - h0) * min(1.0, i / max(1, n - 1) * 1.5)) for i in idx]
+    qs, why = robot.ik_path(poses, q0)
+    if qs is None:
+        return MotionOutcome("failed", why)
+    path = np.vstack([q0, qs])
+    for k, q in enumerate(path):
+        if not robot.checker.valid(q):
+            what = robot.checker.blocking()
+            session.robot.set_q(q0)
+            session.sync()
+            return MotionOutcome("failed", f"the primitive's path collides with {what} at waypoint {k} of {len(path)}")
+    session.robot.set_q(q0)
+    session.sync()
+    last_target = target[:3, 3].copy()
+    final_local = np.linalg.inv(target) @ tool_pose(traj.x[-1], h1)  # the goal tool pose relative to the target
+    state = {"aborted": False, "retargets": 0}
+
+    def retarget(t: float):
+        nonlocal last_target
+        if state["aborted"]:
+            return None
+        now = frames_now()[target_name]
+        moved = float(np.linalg.norm(now[:3, 3] - last_target))
+        if moved < RETARGET_MOVE:
+            return None
+        last_target = now[:3, 3].copy()
+        if not in_reach():
+            state["aborted"] = True
+            return session.robot.q()  # brake to a stop where we are
+        if not track:
+            return None
+        goal = now @ final_local
+        goal = tool_pose(goal[:3, 3], h1)
+        res = robot.kin.ik(goal, rest=session.robot.q(), seed=session.robot.q(), restarts=0)
+        session.robot.set_q(q_cur)
+        session.sync()
+        if not res.success:
+            return None
+        state["retargets"] += 1
+        return res.q
+
+    q_cur = q0
+
+    def tick(t: float) -> None:
+        nonlocal q_cur
+        q_cur = session.robot.q()
+        on_tick(t)
+
+    from robots.timing import densify
+
+    result = robot.execute_path(densify(path), duration_factor, tick, retarget)
+    stats = result.stats.to_json()
+    stats.update({"retargets": result.retargets, "primitive_steps": n, "planner": result.planner or "primitive",
+                  **{k: round(v, 6) for k, v in result.timing.items()}})
+    status = result.status
+    if status == "done" and state["aborted"]:
+        status = "aborted"
+    reason = result.reason or ("the target left the workspace: the robot stopped" if state["aborted"] else "")
+    return MotionOutcome(status, reason, stats, duration=result.stats.duration)
