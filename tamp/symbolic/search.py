@@ -122,8 +122,10 @@ class SearchGraph:
                 log.debug("ILAO* converged after %d passes, %d expanded", passes, self.expanded)
                 return post
             idle += 1
+            if idle == 1:
+                continue  # a plain ILAO* pass often settles a changed choice more cheaply than converging
             states = post
-            if idle > 3:
+            if idle > 4:
                 # the greedy choice keeps moving between subgraphs (optimistic loops): converge every
                 # expanded state at once instead of letting values fall one step per pass
                 seen = set(post)
