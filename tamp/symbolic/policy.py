@@ -42,6 +42,8 @@ class SymbolicPolicy:
         self._snap: dict[int, tuple[Choice | None, list]] = {}
         self._chains: dict[int, dict[int, tuple[float, float]]] = {}
         self._steps: dict[int, Step | None] = {}
+        self.reachable: frozenset[int] = frozenset()  # bitmask states the policy reaches from the solve state
+        self._values: dict[int, float] = {}
 
     # -- construction
     def _greedy(self, s: int) -> tuple[Choice | None, list]:
@@ -114,7 +116,7 @@ class SymbolicPolicy:
         c = self.mdp.choice(ga, step.speed, step.verbosity)
         if c is None:
             return []
-        return [Expected(p, self.mdp.outcome_label(c, ks), self.grounding.atoms_of(n))
+        return [Expected(p, self.mdp.outcome_label(c, ks), self.grounding.atoms_of(n), self.mdp.outcome_names(c, ks))
                 for p, n, ks in self.mdp.successors(m, c)]
 
     def value(self, state: frozenset[Atom]) -> float:

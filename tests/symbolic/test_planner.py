@@ -173,6 +173,7 @@ def test_replanning_from_a_new_state_reuses_the_grounding_and_matches_a_fresh_so
     fresh = SymbolicPlanner(d, user, method).solve(state)
     assert again.stats.value == pytest.approx(fresh.stats.value, abs=1e-6)
     assert again.decide(state) == fresh.decide(state)
+    assert again.stats.states_expanded <= fresh.stats.states_expanded  # earlier work is reused
     assert row["step"] is not None
 
 

@@ -91,3 +91,23 @@ def test_stated_goal_probability_and_steps_match_monte_carlo():
         if checked == 4:
             break
     assert checked == 4
+
+
+def test_heuristic_is_an_upper_bound_on_the_optimal_value_in_every_reachable_state():
+    from tamp.symbolic.grounding import ground
+    from tamp.symbolic.heuristic import HMax
+    from tamp.symbolic.mdp import GroundMDP
+    from tamp.symbolic.vi import enumerate_space, value_iteration
+
+    checked = 0
+    for seed in range(100):
+        d, user = random_domain(np.random.default_rng(seed))
+        g = ground(d)
+        mdp = GroundMDP(g, user)
+        space = enumerate_space(mdp, g.mask(d.init))
+        values, _ = value_iteration(space, mdp.penalty)
+        h = HMax(mdp)
+        for s, v in zip(space.states, values):
+            assert h(s) >= v - 1e-9, f"seed {seed}: h {h(s)} below V* {v}"
+            checked += 1
+    assert checked > 1000
