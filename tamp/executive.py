@@ -38,7 +38,8 @@ class TraceLine:
     step: Step
     expected: tuple[dict, ...]
     observed: Any
-    outcome: str | None  # the modelled outcome that matched, or None when surprised
+    outcome: str | None  # name of the modelled outcome that matched, or None when surprised
+    why: str
     result: StepResult
     replanned: bool
     replan_reason: str
@@ -53,6 +54,7 @@ class TraceLine:
             "expected": list(self.expected),
             "observed": self.observed,
             "outcome": self.outcome,
+            "why": self.why,
             "status": self.result.status.value,
             "duration": round(self.result.duration, 4),
             "events": list(self.result.events),
@@ -212,7 +214,8 @@ def _line(domain, episode, state, step, expected, observed, matched, result, rep
         step=step,
         expected=_expected_json(domain, expected),
         observed=domain.describe_state(observed),
-        outcome=matched.why if matched else None,
+        outcome=(matched.outcome or matched.why) if matched else None,
+        why=matched.why if matched else "",
         result=result,
         replanned=replanned,
         replan_reason=reason,

@@ -17,7 +17,8 @@ def step_line(line: TraceLine) -> str:
     text = f"{line.index:3d}. {line.step.label()}"
     if line.step.utterance:
         text += f'  says "{line.step.utterance}"'
-    outcome = line.outcome or ("unexpected: " + ", ".join(line.observed) if isinstance(line.observed, list) else "unexpected")
+    outcome = (f"{line.outcome}" + (f" ({line.why})" if line.why and line.why != line.outcome else "")) if line.outcome else None
+    outcome = outcome or ("unexpected: " + ", ".join(line.observed) if isinstance(line.observed, list) else "unexpected")
     text += f"\n     -> {outcome}" if line.expected else ""
     if line.result.status.value != "done":
         text += f"\n     !! {line.result.status.value}: {line.result.reason}"

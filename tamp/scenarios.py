@@ -14,6 +14,7 @@ expect:
   reason_contains: does not respond
   actions_include: [grasp_shoe, grasp_shoe]   # a multiset: at least twice
   actions_exclude: [retreat]
+  outcomes_include: [pulled_off]   # a modelled outcome that must have been observed
   speeds: [slow]                   # every motion used one of these speeds
   speeds_include: [medium]         # each of these speeds was used at least once
   informs: present                 # or absent
@@ -39,7 +40,7 @@ from .kinds import did_you_mean, load_domain
 from .yamlsource import YList, YMap, load_file
 
 _TOP = ("name", "description", "domain", "user", "world", "seed", "events", "expect", "max_steps", "max_replans", "adapt")
-_EXPECT = ("goal", "status", "reason_contains", "actions_include", "actions_exclude", "speeds", "speeds_include",
+_EXPECT = ("goal", "status", "reason_contains", "actions_include", "actions_exclude", "outcomes_include", "speeds", "speeds_include",
            "informs", "replans", "steps", "user_updates")
 
 
@@ -98,7 +99,8 @@ def load_scenario(path: str | Path) -> Scenario:
             problems.error(expect.where(key), "informs: must be 'present' or 'absent'", "write 'informs: present'")
         elif key in ("replans", "steps", "user_updates") and not _bounds_ok(value):
             problems.error(expect.where(key), f"{key}: must be a mapping with min and/or max whole numbers", f"write '{key}: {{min: 1, max: 4}}'")
-        elif key in ("actions_include", "actions_exclude", "speeds", "speeds_include") and not isinstance(value, YList):
+        elif key in ("actions_include", "actions_exclude", "outcomes_include", "speeds", "speeds_include") \
+                and not isinstance(value, YList):
             problems.error(expect.where(key), f"{key}: must be a list", f"write '{key}: [name, ...]'")
     seed = node.get("seed", 0)
     if not isinstance(seed, int) or isinstance(seed, bool):
@@ -169,6 +171,10 @@ def check(expect: dict, episode: Episode) -> list[str]:
     for name in expect.get("actions_exclude", []):
         if have[name]:
             failures.append(f"expected no {name}, got {have[name]}")
+    happened = {name for line in episode.lines if line.outcome for name in line.outcome.split(" | ")}
+    for name in expect.get("outcomes_include", []):
+        if name not in happened:
+            failures.append(f"outcome {name} never observed (observed {sorted(happened)})")
     allowed = set(map(str, expect.get("speeds", [])))
     if allowed and not set(speeds) <= allowed:
         failures.append(f"speeds used {sorted(set(speeds))}, expected only {sorted(allowed)}")

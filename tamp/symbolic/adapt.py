@@ -17,10 +17,11 @@ from dataclasses import replace
 from typing import Sequence
 
 from ..contracts import Expected, Step, StepResult
+from .effects import outcome_distribution
 from .events import PERSON_SAYS
 from .model import SymbolicDomain, UserModel
 
-SCARED = frozenset({"retract_foot", "shift_foot", "pull_shoe_off"})
+SCARED = frozenset({"retract_foot", "shift_foot"})
 TIRED = frozenset({"lower_foot"})
 
 
@@ -37,17 +38,21 @@ class PreferenceAdapter:
             self.user = replace(self.user, **said)
             self.evidence.clear()
             return self.user, "the person asked for " + ", ".join(f"{k} {v}" for k, v in said.items())
+        if step.speed is None or not self._can_react(step.action):
+            return None  # only motions during which the person may react are evidence either way
         reaction = self._reaction(step, expected, observed)
-        if step.speed is None:
-            return None
+        possible = {o.person for o in self.domain.action(step.action).outcomes}
         if reaction in SCARED:
             self.evidence["slower"] += 1
             self.evidence["quicker"] = 0
         elif reaction in TIRED:
             self.evidence["quicker"] += 1
             self.evidence["slower"] = 0
-        else:
-            self.evidence["slower"] = self.evidence["quicker"] = 0
+        else:  # a calm motion speaks against the kinds of reaction this action could have caused
+            if possible & SCARED:
+                self.evidence["slower"] = 0
+            if possible & TIRED:
+                self.evidence["quicker"] = 0
         if reaction in SCARED | TIRED and step.verbosity != self.domain.verbosity.informs:
             self.evidence["inform"] += 1
         return self._revise(step)
@@ -76,14 +81,24 @@ class PreferenceAdapter:
         moves = ", ".join(f"{k} {old[k]} -> {v}" for k, v in changes.items())
         return self.user, f"user model adapted ({moves}) after {' and '.join(reasons)}"
 
+    def _can_react(self, action_name: str) -> bool:
+        return any(o.person in SCARED | TIRED for o in self.domain.action(action_name).outcomes)
+
     def _reaction(self, step: Step, expected: Sequence[Expected], observed) -> str | None:
-        """The person's reaction named by the modelled outcome that happened, if any."""
+        """The person's reaction named by the modelled outcome that happened, if any.
+
+        Outcomes with the same effects are indistinguishable in the symbolic state
+        (a scared and a tired person both take the foot away); the one the model
+        finds most probable at the chosen speed is taken.
+        """
+        names = {name for e in expected if e.state == observed for name in e.outcome.split(" | ")}
         action = self.domain.action(step.action)
-        names = [e.outcome for e in expected if e.state == observed and e.outcome]
-        for outcome in action.outcomes:
-            if outcome.name in names and outcome.person:
-                return outcome.person
-        return None
+        outcomes = outcome_distribution(self.domain, action, step.args, step.speed, step.verbosity, self.user,
+                                        use_responses=False)
+        candidates = [o for o in outcomes if o.outcome.name in names and o.outcome.person]
+        if not candidates:
+            return None
+        return max(candidates, key=lambda o: o.probability).outcome.person
 
     @staticmethod
     def _stated(result: StepResult) -> dict[str, str]:

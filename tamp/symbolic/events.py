@@ -4,7 +4,8 @@
 events:
   - after: release_shoe        # an action name (fires after its first execution)
     nth: 1                     # optional: after the n-th execution (default 1)
-    set: [not fitted(shoe, right_foot)]
+    set:
+      - not fitted(shoe, right_foot)
   - at_step: 3                 # or after step number N
     user: {speed: slow}        # the person tells the robot a new preference
 ```
@@ -19,6 +20,7 @@ from typing import Any
 from ..errors import Collector
 from ..kinds import did_you_mean
 from ..yamlsource import YList, YMap
+from .conditions_parse import join_split_atoms, parse_literal
 from .model import Atom, SymbolicDomain
 
 _KEYS = ("after", "nth", "at_step", "set", "user")
@@ -51,7 +53,6 @@ class Event:
 
 def load_events(domain: SymbolicDomain, node: Any, source: Path) -> tuple[Event, ...]:
     """Validate and build the events of a scenario against ``domain``."""
-    from .loader import parse_atom  # the loader owns atom syntax and its error messages
 
     problems = Collector(source)
     if node is None:
@@ -85,24 +86,16 @@ def load_events(domain: SymbolicDomain, node: Any, source: Path) -> tuple[Event,
             problems.error(item.where("at_step"), "at_step: must be a whole number >= 1", "write e.g. 'at_step: 3'")
             at_step = None
         add, delete = set(), set()
-        sets = item.get("set", [])
+        sets = item.get("set", YList())
         if not isinstance(sets, YList):
             problems.error(item.where("set"), "set: must be a list of atoms", "write e.g. 'set: [not fitted(shoe, right_foot)]' as a block list")
             sets = []
-        for i, text in enumerate(sets):
-            raw = str(text).strip()
-            negative = raw.startswith("not ")
-            try:
-                atom = parse_atom(raw[4:].strip() if negative else raw, domain=domain, source=source,
-                                  pos=sets.where(i), container=sets)
-            except Exception as exc:  # the loader raises InputError with a precise message
-                for p in getattr(exc, "problems", []):
-                    problems.problems.append(p)
-                if not getattr(exc, "problems", None):
-                    problems.error(sets.where(i), str(exc), "write an atom such as fitted(shoe, right_foot)")
-                continue
-            (delete if negative else add).add(atom)
-        user = item.get("user", {})
+        for text, where in join_split_atoms(sets, problems, "set:"):
+            literal = parse_literal(text, collector=problems, domain=domain, pos=where)
+            if literal is not None:
+                atom, positive = literal
+                (add if positive else delete).add(atom)
+        user = item.get("user", YMap())
         pairs = []
         if not isinstance(user, YMap):
             problems.error(item.where("user"), "user: must be a mapping such as {speed: slow}", "write 'user: {speed: slow}'")
