@@ -27,6 +27,9 @@ def _compare(seeds):
         err = abs(vi.stats.value - search.stats.value)
         assert err < 1e-6, f"seed {seed}: vi {vi.stats} vs search {search.stats}"
         assert search.stats.goal_probability == pytest.approx(vi.stats.goal_probability, abs=1e-6)
+        for m in search.reachable:  # exact on every state the search policy reaches, not only the start
+            state = search.grounding.atoms_of(m)
+            assert abs(search.value(state) - vi.value(state)) < 1e-6, f"seed {seed}"
         worst = max(worst, err)
     return worst
 
