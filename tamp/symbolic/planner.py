@@ -7,7 +7,8 @@ reaching it (see :mod:`tamp.symbolic.mdp` for the exact objective).
 Method choice (``method="auto"``): enumerate the reachable MDP from the state; if it has at most
 ``AUTO_VI_MAX_STATES`` states solve it exactly by value iteration, otherwise run ILAO* with the
 admissible h_max heuristic (which only touches the states the optimal policy can reach, and
-states it must rule out). Grounding happens once per planner (again only when a state brings
+states it must rule out). Once an enumeration has overflowed, later auto solves on the same
+grounding go straight to search (replans stay cheap). Grounding happens once per planner (again only when a state brings
 static atoms or atoms the grounding has never seen); value tables and search graphs persist
 across solves, so a replan reuses everything computed before.
 """
@@ -51,6 +52,7 @@ class _Context:
     mdp: GroundMDP
     tables: list[ValueTable] = field(default_factory=list)
     graph: SearchGraph | None = None
+    too_big_for_vi: bool = False  # an auto enumeration overflowed: later auto solves go straight to search
 
     def search_graph(self) -> SearchGraph:
         if self.graph is None:
@@ -83,6 +85,9 @@ class SymbolicPlanner:
         return ctx, g.mask(state)
 
     def solve(self, state: frozenset[Atom], budget: Budget | None = None) -> SymbolicPolicy:
+        """A policy from ``state``. ``stats.states_expanded`` counts this solve's new work: states
+        enumerated for VI (0 when an earlier table already covers ``state``) or states expanded by
+        search. Raises :class:`PlanningBudgetExceeded` when ``budget`` runs out."""
         t0 = time.perf_counter()
         budget = budget or Budget()
         deadline = t0 + budget.seconds
@@ -92,14 +97,14 @@ class SymbolicPlanner:
             if method == "vi" or method == "auto":
                 table = next((t for t in ctx.tables if t.covers(mask)), None)
                 new = 0
-                if table is None:
+                if table is None and not (method == "auto" and ctx.too_big_for_vi):
                     cap = budget.max_states if method == "vi" else min(budget.max_states, AUTO_VI_MAX_STATES)
                     try:
                         space = enumerate_space(ctx.mdp, mask, cap, deadline)
                     except StateLimit:
                         if method == "vi":
                             raise
-                        space = None
+                        space, ctx.too_big_for_vi = None, True
                     if space is not None:
                         values, _ = value_iteration(space, ctx.mdp.penalty, deadline=deadline)
                         table = ValueTable(ctx.mdp, space, values)

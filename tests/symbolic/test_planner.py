@@ -150,8 +150,12 @@ def test_auto_rule_uses_vi_for_small_and_search_for_large_spaces():
     small, user = fetch_grid(3, 2)  # a few hundred states
     large, _ = fetch_grid(4, 3)  # 13,568 states
     assert SymbolicPlanner(small, user).solve(small.init).stats.method == "vi"
-    big = SymbolicPlanner(large, user).solve(large.init)
+    planner = SymbolicPlanner(large, user)
+    big = planner.solve(large.init)
     assert big.stats.method == "search"
+    nxt = big.expected(large.init, big.decide(large.init))[0].state
+    replan = planner.solve(nxt)  # no second enumeration attempt, and the search graph is reused
+    assert replan.stats.method == "search" and replan.stats.states_expanded == 0
     assert big.stats.value == pytest.approx(SymbolicPlanner(large, user, "vi").solve(large.init).stats.value, abs=1e-6)
 
 
