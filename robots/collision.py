@@ -138,7 +138,11 @@ class CollisionChecker:
         return "nothing"
 
     def person_distance(self, include_contacts: bool = False, horizon: float = 1.0) -> float:
-        """Smallest distance between the robot (and what it holds) and the person, up to ``horizon``."""
+        """Smallest distance between the robot (and what it holds) and the person, capped at ``horizon``.
+
+        A small horizon is much cheaper (the broad phase drops far segments), so the monitor
+        asks with a short one every tick and with a long one now and then.
+        """
         import pybullet as p
 
         s = self.session

@@ -71,19 +71,19 @@ class Kinematics:
 
     def ik(self, goal: np.ndarray, rest: np.ndarray | None = None, seed: np.ndarray | None = None,
            orientation: bool = True, iterations: int = 60, restarts: int = 4,
-           rng: np.random.Generator | None = None) -> IKResult:
+           rng: np.random.Generator | None = None, solver_iterations: int = 100) -> IKResult:
         """Joint configuration putting the tool at ``goal`` (4x4), inside the limits, near ``rest``.
 
         When the first attempt fails, up to ``restarts`` more start from random seeds drawn
         with ``rng`` (a fixed-seed generator by default, so IK stays deterministic).
         """
-        best = self._ik_once(goal, rest, seed, orientation, iterations)
+        best = self._ik_once(goal, rest, seed, orientation, iterations, solver_iterations)
         if best.success or restarts <= 0:
             return best
         rng = rng if rng is not None else np.random.default_rng(0)
         for _ in range(restarts):
             start = rng.uniform(self.lower, self.upper)
-            res = self._ik_once(goal, rest, start, orientation, iterations)
+            res = self._ik_once(goal, rest, start, orientation, iterations, 100)
             if res.success:
                 return res
             if res.position_error < best.position_error:
@@ -91,7 +91,7 @@ class Kinematics:
         return best
 
     def _ik_once(self, goal: np.ndarray, rest: np.ndarray | None, seed: np.ndarray | None,
-                 orientation: bool, iterations: int) -> IKResult:
+                 orientation: bool, iterations: int, solver_iterations: int = 100) -> IKResult:
         import pybullet as p
 
         r = self.robot
@@ -117,7 +117,7 @@ class Kinematics:
                 lower[k] = upper[k] = states[k][0]
                 ranges[k] = 1e-3
         kwargs = dict(lowerLimits=lower, upperLimits=upper, jointRanges=ranges, restPoses=rest_all,
-                      maxNumIterations=100, residualThreshold=1e-5, physicsClientId=r.client)
+                      maxNumIterations=solver_iterations, residualThreshold=1e-5, physicsClientId=r.client)
         if orientation:
             sol = p.calculateInverseKinematics(r.body, r.ee_link, target_link.tolist(), matrix_quat(goal), **kwargs)
         else:

@@ -56,10 +56,14 @@ class Robot:
 
     # ------------------------------------------------------------------ planning
     def ik_path(self, poses: list[np.ndarray], q0: np.ndarray) -> tuple[np.ndarray | None, str]:
-        """Joint path through the tool poses, each IK seeded by the previous solution (no branch flips)."""
+        """Joint path through the tool poses, each IK seeded by and pulled toward the previous solution.
+
+        Using the previous solution as the rest pose keeps the redundant degree of freedom where
+        it is (no drift toward home, no branch flips), so the joint path is as smooth as the poses.
+        """
         qs, q = [], np.asarray(q0, float)
         for k, pose in enumerate(poses):
-            res = self.kin.ik(pose, rest=self.session.scene.robot.home, seed=q, restarts=0 if k else 3, rng=self.rng)
+            res = self.kin.ik(pose, rest=q, seed=q, restarts=0 if k else 3, rng=self.rng, solver_iterations=20 if k else 100)
             if not res.success:
                 return None, f"no IK solution for waypoint {k} (position error {res.position_error:.3f} m)"
             if k and np.max(np.abs(res.q - q)) > 0.5:
@@ -122,7 +126,8 @@ class Robot:
             s.advance()
             if on_tick is not None:
                 on_tick(t)
-            dist = self.checker.person_distance()
+            # every tick: anything within 0.2 m exactly; every 10th tick: the true clearance up to 1 m
+            dist = self.checker.person_distance(horizon=1.0 if k % 10 == 0 else 0.2)
             bad = self.monitor.check(t, q, robot.tool_pose()[:3, 3], dist)
             if bad and self.stop_on_violation:
                 result.status, result.reason = "stopped", bad[0].describe()

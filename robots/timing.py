@@ -7,6 +7,7 @@ makes the time-optimal duration scale by exactly f while both limits are active.
 
 from __future__ import annotations
 
+import functools
 import logging
 from dataclasses import dataclass
 
@@ -51,6 +52,29 @@ def densify(path: np.ndarray, step: float = 0.05) -> np.ndarray:
     return np.array(out)
 
 
+@functools.lru_cache(maxsize=32)
+def _constraints(vmax: tuple[float, ...], amax: tuple[float, ...]):
+    """toppra's limit constraints, built once per limit set (their constructors format arrays for logging)."""
+    import toppra.constraint as constraint
+
+    v, a = np.array(vmax), np.array(amax)
+    return (constraint.JointVelocityConstraint(np.column_stack([-v, v])),
+            constraint.JointAccelerationConstraint(np.column_stack([-a, a])))
+
+
+def resample(path: np.ndarray, step: float) -> np.ndarray:
+    """Points evenly spaced by joint-space arc length along the polyline (start and end kept)."""
+    path = np.asarray(path, dtype=float)
+    seg = np.linalg.norm(np.diff(path, axis=0), axis=1)
+    total = float(seg.sum())
+    if total < 1e-9:
+        return path[:1]
+    cum = np.concatenate([[0.0], np.cumsum(seg)])
+    n = max(10, int(np.ceil(total / step)) + 1)
+    targets = np.linspace(0.0, total, n)
+    return np.column_stack([np.interp(targets, cum, path[:, j]) for j in range(path.shape[1])])
+
+
 def time_path(path: np.ndarray, vmax: np.ndarray, amax: np.ndarray, dt: float = 0.01,
               gridpoints: int | None = None) -> TimedPath:
     """Time-optimal timing of ``path`` (N, dof) under symmetric limits, sampled every ``dt``."""
@@ -58,32 +82,20 @@ def time_path(path: np.ndarray, vmax: np.ndarray, amax: np.ndarray, dt: float = 
 
     import toppra as ta
     import toppra.algorithm as algo
-    import toppra.constraint as constraint
-
     logging.getLogger("toppra").setLevel(logging.WARNING)
     path = np.asarray(path, dtype=float)
-    # drop waypoints closer than 5 mrad to the last kept one: a primitive dwelling at its end
-    # leaves a cluster of near-duplicates whose noise would make the spline wiggle (and toppra crawl)
-    keep = [0]
-    for i in range(1, len(path)):
-        if np.linalg.norm(path[i] - path[keep[-1]]) > 5e-3:
-            keep.append(i)
-    if keep[-1] != len(path) - 1:  # end exactly at the goal: it replaces the last kept point
-        if len(keep) > 1:
-            keep[-1] = len(path) - 1
-        elif np.linalg.norm(path[-1] - path[0]) > 1e-9:
-            keep.append(len(path) - 1)
-    path = path[keep]
-    if len(path) < 2:
-        q = path[:1] if len(path) else np.zeros((1, len(vmax)))
-        z = np.zeros_like(q)
-        return TimedPath(np.zeros(1), q, z, z, 0.0, 0)
+    # resample uniformly by joint-space arc length: a primitive's samples cluster where it is slow
+    # (start, end) and their noise on a non-uniform spline makes large second derivatives that
+    # toppra's piecewise-constant acceleration cannot follow between grid points
+    path = resample(path, 0.02)
+    if len(path) < 2:  # nothing to move
+        z = np.zeros_like(path[:1])
+        return TimedPath(np.zeros(1), path[:1], z, z, 0.0, 0)
     seg = np.linalg.norm(np.diff(path, axis=0), axis=1)
     s = np.concatenate([[0.0], np.cumsum(seg)])
     s /= s[-1]
     spline = ta.SplineInterpolator(s, path, bc_type="clamped")
-    pc_v = constraint.JointVelocityConstraint(np.column_stack([-vmax, vmax]))
-    pc_a = constraint.JointAccelerationConstraint(np.column_stack([-amax, amax]))
+    pc_v, pc_a = _constraints(tuple(map(float, vmax)), tuple(map(float, amax)))
     n_grid = gridpoints or max(50, min(400, 4 * len(path)))
     grid = np.linspace(0.0, 1.0, n_grid + 1)
     instance = algo.TOPPRA([pc_v, pc_a], spline, gridpoints=grid, parametrizer="ParametrizeConstAccel")

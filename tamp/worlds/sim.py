@@ -91,6 +91,15 @@ class SimWorld:
         self.speech: list[str] = []
         self._models: dict[str, object] = {}
         self._grasp = {t.params[0] for t in self.tests if t.kind == "attached"}
+        self._warm_up()
+
+    def _warm_up(self) -> None:
+        """Import the motion stack and load every primitive now, so steps time only their own work."""
+        import ruckig  # noqa: F401
+        import toppra  # noqa: F401  (its import alone takes seconds: it pulls in matplotlib)
+
+        for name, _ in self.domain.primitives:
+            self._primitive(name)
 
     # ------------------------------------------------------------------ observation
     def _sensed(self) -> SensedWorld:
@@ -215,11 +224,11 @@ class SimWorld:
         def in_reach() -> bool:
             if target not in person_points:
                 return True
-            pos = s.frames()[target][:3, 3]
+            pos = self._frame_of(target)[:3, 3]
             return any(w.contains(pos) for w in s.scene.workspaces) if s.scene.workspaces else True
 
         nominal[0] = 4.0 * factor  # reaction times are fractions of a nominal motion; refined below
-        out = run_primitive(self.robot, self._primitive(action.primitive.name), target, s.frames, factor, offset,
+        out = run_primitive(self.robot, self._primitive(action.primitive.name), target, self._frame_of, factor, offset,
                             on_tick, in_reach, self.track)
         if not fired["done"]:  # the motion ended before the reaction's moment: the person reacts now
             self._react(reaction.name, events)
@@ -236,6 +245,14 @@ class SimWorld:
             events.append(out.reason)
         status = {"done": StepStatus.DONE, "aborted": StepStatus.DONE, "stopped": StepStatus.STOPPED}.get(out.status, StepStatus.FAILED)
         return status, out.reason, out.stats
+
+    def _frame_of(self, name: str) -> np.ndarray:
+        s = self.session
+        if s.person is not None and name in s.person.frames:
+            return s.person.frames[name]
+        if name in s.objects:
+            return s.object_pose(name)
+        return s.frames()[name]
 
     def _grasp_params(self, action, adds: bool) -> list[str]:
         """Parameters the action grasps (an outcome adds an ``attached`` predicate) or releases (all delete it)."""

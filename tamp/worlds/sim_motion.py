@@ -19,7 +19,7 @@ import numpy as np
 
 log = logging.getLogger(__name__)
 
-IK_STRIDE = 3  # solve IK every few primitive samples; toppra re-times the densified joint path anyway
+IK_STRIDE = 5  # solve IK every few primitive samples; toppra re-times the densified joint path anyway
 RETARGET_MOVE = 0.01  # m the target must move before the goal is re-solved
 
 
@@ -54,7 +54,7 @@ def nearest_heading(current: float, wanted: float) -> float:
     return current + math.remainder(best - current, 2 * math.pi)
 
 
-def run_primitive(robot, model, target_name: str, frames_now: Callable[[], dict], duration_factor: float,
+def run_primitive(robot, model, target_name: str, frame_of: Callable[[str], np.ndarray], duration_factor: float,
                   held_offset: np.ndarray | None, on_tick: Callable[[float], None], in_reach: Callable[[], bool],
                   track: bool) -> MotionOutcome:
     """Generate, plan and execute one primitive toward ``target_name``; see the module docstring."""
@@ -63,8 +63,7 @@ def run_primitive(robot, model, target_name: str, frames_now: Callable[[], dict]
     session = robot.session
     q0 = session.robot.q()
     tool0 = session.robot.tool_pose()
-    frames = frames_now()
-    target = frames[target_name]
+    target = frame_of(target_name)
     offset = np.zeros(3) if held_offset is None else held_offset
     # the primitive moves the tool; when carrying something, the target is where the tool must be
     target_pos = target[:3, 3] + offset
@@ -96,7 +95,7 @@ def run_primitive(robot, model, target_name: str, frames_now: Callable[[], dict]
         nonlocal last_target
         if state["aborted"]:
             return None
-        now = frames_now()[target_name]
+        now = frame_of(target_name)
         moved = float(np.linalg.norm(now[:3, 3] - last_target))
         if moved < RETARGET_MOVE:
             return None
