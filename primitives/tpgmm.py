@@ -5,9 +5,10 @@ that frame, ``A_j^-1 (x - b_j)``. A point's likelihood under k is the product ov
 frames. For new frames the per-frame Gaussians are mapped to the world and multiplied
 (product of Gaussians, closed form) into one Gaussian per state.
 
-Covariance regularisation is a fixed inverse-Wishart-type prior ``exp(-tr(Psi Sigma^-1)/2)``
-with ``Psi = reg * N/K * I``: the M-step then gives ``(scatter + Psi) / N_k`` (about
-``Sigma + reg I``) and the EM objective (log-likelihood + log-prior) provably never
+Covariance regularisation is a fixed inverse-Wishart-type prior ``exp(-tr(Psi_j Sigma_kj^-1)/2)``
+with ``Psi_j = reg * N/K * diag(var_j)`` (``var_j``: the data's variance per dimension in frame j,
+so ``reg`` is unit-free): the M-step then gives ``(scatter + Psi_j) / N_k`` (about
+``Sigma + reg diag(var)``) and the EM objective (log-likelihood + log-prior) provably never
 decreases, which :attr:`TPGMMParams.history` records.
 """
 
@@ -98,7 +99,7 @@ def init_kmeans(Xl: np.ndarray, n_states: int, rng: np.random.Generator, iters: 
     return labels
 
 
-def _m_step(Xl: np.ndarray, gamma: np.ndarray, psi: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def _m_step(Xl: np.ndarray, gamma: np.ndarray, psi: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Priors, means and MAP covariances from responsibilities gamma (K, N)."""
     P, N, D = Xl.shape
     Nk = gamma.sum(axis=1) + 1e-300  # (K,)
@@ -107,11 +108,11 @@ def _m_step(Xl: np.ndarray, gamma: np.ndarray, psi: float) -> tuple[np.ndarray, 
     # scatter = sum_n g_kn x x^T - N_k mu mu^T, by batched matmuls
     wx = gamma[:, None, :, None] * Xl[None]  # (K, P, N, D)
     scatter = np.matmul(np.swapaxes(wx, -1, -2), Xl[None]) - Nk[:, None, None, None] * np.einsum("kpd,kpe->kpde", mu, mu)
-    sigma = (scatter + psi * np.eye(D)) / Nk[:, None, None, None]
+    sigma = (scatter + psi[None]) / Nk[:, None, None, None]
     return priors, mu, sigma
 
 
-def fit_tpgmm(Xl: np.ndarray, starts: Sequence[int], n_states: int, reg: float = 1e-4,
+def fit_tpgmm(Xl: np.ndarray, starts: Sequence[int], n_states: int, reg: float = 1e-3,
               init: str = "time", max_iter: int = 200, tol: float = 1e-4,
               rng: np.random.Generator | None = None) -> TPGMMParams:
     """EM for a TP-GMM. ``Xl`` (P, N, D) holds all demonstrations seen from every frame,
@@ -127,7 +128,8 @@ def fit_tpgmm(Xl: np.ndarray, starts: Sequence[int], n_states: int, reg: float =
         raise ValueError(f"init must be 'time' or 'kmeans', got {init!r}")
     gamma = np.zeros((n_states, N))
     gamma[labels, np.arange(N)] = 1.0
-    psi = reg * N / n_states
+    var = np.maximum(Xl.var(axis=1), 1e-12 * np.maximum(Xl.var(axis=1).max(), 1e-300))  # (P, D)
+    psi = reg * N / n_states * np.einsum("pd,de->pde", var, np.eye(D))  # (P, D, D)
     priors, mu, sigma = _m_step(Xl, gamma, psi)
     history, lls = [], []
     for it in range(max_iter):
@@ -135,7 +137,7 @@ def fit_tpgmm(Xl: np.ndarray, starts: Sequence[int], n_states: int, reg: float =
         norm = logsumexp(logp, axis=0)
         ll = float(norm.sum())
         inv = np.linalg.inv(sigma)
-        log_prior = -0.5 * psi * float(np.trace(inv, axis1=-2, axis2=-1).sum())
+        log_prior = -0.5 * float(np.einsum("pde,kped->", psi, inv))
         history.append(ll + log_prior)
         lls.append(ll)
         # converged when the objective gains less than ``tol`` nats per sample

@@ -79,7 +79,7 @@ class TPHSMM:
 
     kind = "tp-hsmm"
 
-    def __init__(self, n_states: int = 6, reg: float = 1e-5, init: str = "time", control_weight: float = 1.0,
+    def __init__(self, n_states: int = 6, reg: float = 1e-4, init: str = "time", control_weight: float = 1e-2,
                  max_iter: int = 200, tol: float = 1e-4, n_pos: int | None = None, seed: int = 0):
         if n_states < 1:
             raise ValueError("n_states must be >= 1")
@@ -90,6 +90,7 @@ class TPHSMM:
         self.layout: Layout | None = None
         self.dt: float = 0.01
         self.frame_names: tuple[str, ...] = ()
+        self.scale: tuple[float, float] = (1.0, 1.0)  # motion size L and duration T of the demos
 
     def hyper(self) -> dict:
         return {"n_states": self.n_states, "reg": self.reg, "init": self.init, "control_weight": self.control_weight,
@@ -109,6 +110,9 @@ class TPHSMM:
         starts = np.cumsum([0] + [v.shape[1] for v in views[:-1]])
         Xl = np.concatenate(views, axis=1)
         self.dt = float(np.median([d.dt for d in demos]))
+        n = self.layout.n_pos
+        size = np.mean([np.sqrt(np.mean(np.sum((d.x[:, :n] - d.x[:, :n].mean(0)) ** 2, axis=1))) for d in demos])
+        self.scale = (float(max(size, 1e-12)), float(np.median([d.t[-1] - d.t[0] for d in demos])))
         self.params = fit_tpgmm(Xl, starts, self.n_states, self.reg, self.init, self.max_iter, self.tol,
                                 np.random.default_rng(self.seed))
         seqs = self._decode(views)
@@ -188,11 +192,18 @@ class TPHSMM:
         prec = np.linalg.inv(cov)
         # accelerations scale with 1 / duration_scale^2: weighting them by duration_scale^4 keeps the
         # tracking / effort trade-off, hence the path, the same at every speed
-        xs, _ = lqt_riccati(sys, mean[seq], prec[seq], self.control_weight * duration_scale ** 4, x0)
+        xs, _ = lqt_riccati(sys, mean[seq], prec[seq], self.effort_weight(duration_scale), x0)
         n = lay.n_pos
         q = xs[:, 2 * n:] if lay.n_extra else None
         t = t0 + dt * np.arange(seq.shape[0])
         return Trajectory(t, xs[:, :n].copy(), xs[:, n:2 * n].copy(), q, seq)
+
+    def effort_weight(self, duration_scale: float = 1.0) -> float:
+        """The LQT control weight R: ``control_weight`` is relative to the demonstrations' motion size L
+        and duration T (R = control_weight * T^4 / L^2, so the effort term is unit-free: accelerations
+        scale as L / T^2), times duration_scale^4 so the path is the same at every speed."""
+        size, duration = self.scale
+        return self.control_weight * (duration * duration_scale) ** 4 / size ** 2
 
     def generate(self, frames: Sequence[Frame], start: np.ndarray, duration_scale: float = 1.0,
                  n_steps: int | None = None, dt: float | None = None) -> Trajectory:

@@ -104,8 +104,8 @@ def fit_spec(demos: DemoSet, spec: Mapping, name: str = "?", domain_dir: Path = 
         if demos.n_frames == 0:
             raise _spec_error(domain_dir, spec, "model", f"primitive {name}: a tp-hsmm needs task frames, the demos have none",
                               "use model: promp, or record frames with the demonstrations")
-        return TPHSMM(n_states=int(spec.get("states", 6)), reg=float(spec.get("reg", 1e-5)),
-                      init=str(spec.get("init", "time")), control_weight=float(spec.get("control_weight", 1.0)),
+        return TPHSMM(n_states=int(spec.get("states", 6)), reg=float(spec.get("reg", 1e-4)),
+                      init=str(spec.get("init", "time")), control_weight=float(spec.get("control_weight", 1e-2)),
                       seed=int(spec.get("seed", 0))).fit(demos)
     names = [k for k, _ in demos.fields]
     observed = [str(o) for o in spec.get("observed", [k for k in names if k != "position"])]

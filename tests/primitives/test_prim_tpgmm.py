@@ -30,8 +30,13 @@ def test_em_plain_loglik_never_decreases_with_tiny_regularisation():
 
 def test_regularisation_bounds_covariances_from_below():
     Xl, starts = _views(reach_2d(4, np.random.default_rng(3)))
-    p = fit_tpgmm(Xl, starts, 6, reg=1e-3)
-    assert np.linalg.eigvalsh(p.sigma).min() > 1e-4  # about reg * N / (K * N_k) at least
+    reg, K = 1e-2, 6
+    p = fit_tpgmm(Xl, starts, K, reg=reg)
+    # Sigma_kj = (scatter + reg N/K diag(var_j)) / N_k >= reg / K diag(var_j), since N_k <= N
+    floor = reg / K * np.einsum("pd,de->pde", Xl.var(axis=1), np.eye(Xl.shape[2]))
+    assert np.linalg.eigvalsh(p.sigma - floor[None]).min() > -1e-12
+    unreg = fit_tpgmm(Xl, starts, K, reg=1e-9)
+    assert np.linalg.eigvalsh(unreg.sigma - floor[None]).min() < 0  # the floor is the regulariser's doing
 
 
 def test_product_of_two_gaussians_matches_closed_form():
