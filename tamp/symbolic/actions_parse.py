@@ -12,7 +12,7 @@ from ..yamlsource import Pos, YList, YMap, position_of
 from .conditions_parse import Scope, parse_atom_list, parse_condition
 from .model import TRUE, Action, Outcome, PrimitiveBinding, Prob
 from .probability_parse import check_distribution, parse_prob
-from .sections import check_keys, describe, misspelled, pos_in, want_map, want_name, want_number, want_text
+from .sections import check_keys, describe, flow_split, misspelled, pos_in, want_map, want_name, want_number, want_text
 
 ACTION_KEYS = ("params", "pre", "outcomes", "reward", "primitive", "speech", "inform", "description")
 OUTCOME_KEYS = ("name", "p", "add", "del", "why", "person")
@@ -47,6 +47,8 @@ def read_action(name: str, node: Any, pos: Pos | None, ctx: Context, c: Collecto
     if node is None:
         return None
     before = len(c.errors)
+    if flow_split(node, c, what):
+        return None
     check_keys(node, ACTION_KEYS, c, what)
     params, broken = _params(node, ctx, c, what)
     scope = ctx.scope(params, broken, what)
@@ -162,6 +164,8 @@ def _outcome(index: int, key_name: str | None, spec: Any, pos: Pos | None, scope
     if spec is None:
         return None
     before = len(c.errors)
+    if flow_split(spec, c, f"outcome {index} of {what}"):
+        return None
     check_keys(spec, OUTCOME_KEYS, c, f"outcome {index} of {what}")
     if key_name is not None and "name" in spec:
         c.error(spec.where_key("name"), f"outcome '{key_name}' of {what} is named by its key, so name: is not used here",

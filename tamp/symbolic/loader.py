@@ -21,7 +21,7 @@ from .dump import dump_symbolic  # noqa: F401 (re-export)
 from .conditions import holds
 from .model import And, SpeedPreference, SymbolicDomain, VerbosityPreference
 from .reachability import never_applicable, unreachable_goal_atoms
-from .sections import (check_keys, freeze, misspelled, name_list, suggested_name, want_int, want_list, want_map,
+from .sections import (check_keys, flow_split, freeze, misspelled, name_list, suggested_name, want_int, want_list, want_map,
                        want_name, want_number, want_text)
 from .users import load_user  # noqa: F401 (re-export)
 
@@ -258,8 +258,10 @@ def _primitives(node: YMap, c: Collector) -> list[tuple[str, Any]]:
     out = []
     for key, spec in (raw or {}).items():
         pname = want_name(key, raw.where_key(key), c, "a primitive name")
-        spec = want_map(spec, raw.where(key), c, f"the learning spec of primitive '{key}'", "{demos: demos/<name>, model: tp-hsmm, states: 6}") \
-            if spec is not None else YMap()
+        if spec is None:
+            spec = YMap()
+            spec.pos = raw.where_key(key)
+        spec = want_map(spec, raw.where(key), c, f"the learning spec of primitive '{key}'", "{demos: demos/<name>, model: tp-hsmm, states: 6}")
         if pname is not None and spec is not None and _primitive_spec_ok(pname, spec, c):
             out.append((pname, freeze(spec)))
     return out
@@ -318,6 +320,9 @@ def _sensing(node: YMap, ctx: Context, c: Collector) -> list[tuple[str, str]]:
     if "sensing" not in node:
         return []
     raw = want_map(node["sensing"], node.where("sensing"), c, "sensing:", "{near(f): distance(gripper, f) < 0.10}")
+    if raw is not None and flow_split(raw, c, "sensing:", "write sensing: as a block mapping, one test per line:\n"
+                                                          "        sensing:\n          fitted(s, f): within(s, f, 0.03)"):
+        return []
     objects = ctx.objects
     scope = Scope(ctx.predicates, objects, {}, "sensing:", True, ctx.broken_predicates, ctx.broken_terms,
                   ctx.any_predicate, ctx.any_term)

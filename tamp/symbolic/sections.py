@@ -28,6 +28,27 @@ ALIASES = {"precondition": "pre", "preconditions": "pre", "precond": "pre", "eff
            "initial": "init", "goals": "goal", "name": "domain"}
 
 
+def _unbalanced(value: Any) -> bool:
+    return isinstance(value, str) and value.count("(") != value.count(")")
+
+
+def flow_split(node: YMap, c: Collector, where: str, fix: str | None = None) -> bool:
+    """Report (once) a flow mapping ``{add: fitted(s, f)}`` that YAML split at the atom's comma.
+
+    Returns True when it did, so the caller skips the mapping instead of reporting its debris.
+    """
+    bad = [k for k, v in node.items() if _unbalanced(k) or _unbalanced(v)]
+    # the debris of a split is a key without a value ("f)"); without one this is an ordinary typo
+    if not bad or not any(v is None and _unbalanced(k) for k, v in node.items()):
+        return False
+    pieces = [str(k) if v is None else f"{k}: {v}" for k, v in node.items()]
+    c.error(node.where_key(bad[0]), f"a YAML flow mapping {{...}} in {where} split an atom at its comma: it reads as "
+                                    f"{', '.join(repr(p) for p in pieces)}",
+            fix or "quote atoms that contain commas (add: [\"fitted(s, f)\"]) or write the mapping as a block, "
+                   "one key per line:\n        add:\n          - fitted(s, f)")
+    return True
+
+
 def check_keys(node: YMap, known: Iterable[str], c: Collector, where: str) -> None:
     known = list(known)
     for key in node:

@@ -252,3 +252,18 @@ def test_goal_already_true_and_never_applicable_actions_are_warned():
     assert any("action 'ask' can never be applied" in m for m in messages), messages
     assert any("action 'fit' can never be applied" in m for m in messages), messages
     assert any("the goal needs fitted(shoe, right_foot)" in m for m in messages), messages
+
+
+def test_json_schema_and_loader_agree_on_the_keys():
+    from tamp.symbolic.actions_parse import ACTION_KEYS, OUTCOME_KEYS, PRIMITIVE_KEYS
+    from tamp.symbolic.loader import LIMIT_KEYS, REQUIRED, SPEED_KEYS, TOP_KEYS, VERBOSITY_KEYS
+
+    props = SCHEMA["properties"]
+    assert set(props) == set(TOP_KEYS) and set(SCHEMA["required"]) == set(REQUIRED)
+    assert set(SCHEMA["$defs"]["action"]["properties"]) == set(ACTION_KEYS)
+    assert set(SCHEMA["$defs"]["outcome"]["properties"]) == set(OUTCOME_KEYS)
+    primitive_forms = SCHEMA["$defs"]["action"]["properties"]["primitive"]["oneOf"]
+    assert set(primitive_forms[1]["properties"]) == set(PRIMITIVE_KEYS)
+    assert set(props["limits"]["properties"]) == set(LIMIT_KEYS)
+    assert set(props["preferences"]["properties"]["speed"]["properties"]) == set(SPEED_KEYS)
+    assert set(props["preferences"]["properties"]["verbosity"]["properties"]) == set(VERBOSITY_KEYS)
