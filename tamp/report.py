@@ -67,5 +67,6 @@ def policy_lines(domain: Any, user: Any, policy: Any, table: list[dict]) -> list
         lines.append(f"    do {label}" + (f" [{style}]" if style else "") +
                      f"   value {row['value']:.3f}, P(goal) {row['goal_probability']:.3f}")
         for out in row.get("outcomes", []):
-            lines.append(f"      {out['p']:.2f}  {out['name']}: {out.get('why') or ''}".rstrip())
+            why = out.get("why") or ""
+            lines.append(f"      {out['p']:.2f}  {out['name']}" + (f": {why}" if why and why != out["name"] else ""))
     return lines
