@@ -70,7 +70,7 @@ def load_symbolic(node: Any, source: Path) -> tuple[SymbolicDomain, list[Problem
                   frozenset(broken_preds), frozenset(broken_objects), preds_broken, objects_broken)
     actions = _actions(node, ctx, c)
     scope = ctx.scope({}, set(), "the domain's objects")
-    init = [a for a in parse_atom_list(node.get("init"), scope, c, "init:", node.where("init"))]
+    init = parse_atom_list(node.get("init"), scope, c, "init:", node.where("init"))
     for atom in {a for a in init if init.count(a) > 1}:
         c.warning(node.where("init"), f"init: lists {atom} more than once", "list each atom once")
     goal = None
