@@ -34,32 +34,48 @@ class FeatureMap:
     def dim(self) -> int:
         return len(self.names)
 
+    def cell_table(self) -> np.ndarray:
+        """(cells, 4 + 2L) per-cell quantities whose class averages give the features:
+        x, y, x^2, y^2, |x - x_L|, |y - y_L| for each landmark L."""
+        c = self.coords
+        parts = [c, c * c] + [np.abs(c - lm) for lm in self.landmarks]
+        return np.concatenate(parts, axis=1)
+
     def __call__(self, placements: np.ndarray) -> np.ndarray:
         """(B, N) cell indices (HELD allowed) -> (B, d) features."""
         p = np.atleast_2d(np.asarray(placements, dtype=np.int64))
+        table = self.__dict__.get("_table")
+        if table is None:
+            table = self.cell_table()
+            object.__setattr__(self, "_table", table)  # cache on the frozen instance
         present = (p != HELD).astype(float)
-        xy = self.coords[np.where(p == HELD, 0, p)]  # (B, N, 2)
+        z = table[np.where(p == HELD, 0, p)] * present[..., None]  # (B, N, Q)
         counts = present @ self.onehot  # (B, C)
-        safe = np.maximum(counts, 1.0)
-        w = present[..., None] * xy  # (B, N, 2)
-        mean = np.einsum("bnk,nc->bck", w, self.onehot) / safe[..., None]
-        sq = np.einsum("bnk,nc->bck", w * xy, self.onehot) / safe[..., None]
-        disp = np.sqrt(np.maximum(sq - mean ** 2, 0.0))
-        parts = [mean, disp]
-        for lm in self.landmarks:
-            d = present[..., None] * np.abs(xy - lm)
-            parts.append(np.einsum("bnk,nc->bck", d, self.onehot) / safe[..., None])
-        per_class = np.concatenate(parts, axis=2)  # (B, C, 4 + 2L)
-        per_class = np.where((counts > 0)[..., None], per_class, ABSENT)
+        sums = np.matmul(self.onehot.T, z)  # (B, C, Q): one product for every class average
+        avg = sums / np.maximum(counts, 1.0)[..., None]
+        mean = avg[..., 0:2]
+        disp = np.sqrt(np.maximum(avg[..., 2:4] - mean ** 2, 0.0))
+        per_class = np.concatenate([mean, disp, avg[..., 4:]], axis=2)  # (B, C, 4 + 2L)
+        complete = bool((counts > 0).all())
+        if not complete:
+            per_class = np.where((counts > 0)[..., None], per_class, ABSENT)
         feats = [per_class.reshape(p.shape[0], -1)]
         if self.pairs:
-            a = np.array([i for i, _ in self.pairs])
-            b = np.array([j for _, j in self.pairs])
+            a, b = self._pair_index
             inter = np.abs(mean[:, a, :] - mean[:, b, :])  # (B, P, 2)
-            both = (counts[:, a] > 0) & (counts[:, b] > 0)
-            inter = np.where(both[..., None], inter, ABSENT)
+            if not complete:
+                both = (counts[:, a] > 0) & (counts[:, b] > 0)
+                inter = np.where(both[..., None], inter, ABSENT)
             feats.append(inter.reshape(p.shape[0], -1))
         return np.concatenate(feats, axis=1)
+
+    @property
+    def _pair_index(self) -> tuple[np.ndarray, np.ndarray]:
+        cached = self.__dict__.get("_pairs_ix")
+        if cached is None:
+            cached = (np.array([i for i, _ in self.pairs]), np.array([j for _, j in self.pairs]))
+            object.__setattr__(self, "_pairs_ix", cached)
+        return cached
 
 
 def feature_names(classes: tuple[str, ...], landmark_names: tuple[str, ...]) -> tuple[str, ...]:

@@ -46,6 +46,10 @@ class TidyingDomain:
     _profiles: dict = field(default_factory=dict, compare=False, repr=False)
     _active: _Active = field(default_factory=_Active, compare=False, repr=False)
 
+    action_names: tuple[str, ...] = ("move", "pick", "place")
+    max_steps: int = 60
+    max_replans: int = 10
+
     @property
     def scene(self) -> Scene:
         return self.parts.scene
@@ -109,13 +113,18 @@ class TidyingDomain:
 
     # ------------------------------------------------------------------ worlds and events
     def worlds(self) -> tuple[str, ...]:
-        return ("symbolic",)
+        return ("symbolic", "sim")
 
-    def make_world(self, config: WorldConfig) -> SymbolicTidyWorld:
-        if config.name != "symbolic":
-            raise InputError.at(self.source, None, None, f"world '{config.name}' is not available for tidying",
-                                "use --world symbolic (the pybullet tidying world is not built yet)")
+    def make_world(self, config: WorldConfig) -> Any:
         tag = getattr(config.user, "name", "tidying")
+        if config.name == "sim":
+            from .sim_world import SimTidyWorld
+
+            return SimTidyWorld(self.scene, self.init, config.rng, tuple(config.events), config.snapshot_dir, tag,
+                                config.gui)
+        if config.name != "symbolic":
+            raise InputError.at(self.source, None, None, f"unknown world '{config.name}'{did_you_mean(config.name, self.worlds())}",
+                                "use --world symbolic or --world sim")
         return SymbolicTidyWorld(self.scene, self.init, tuple(config.events), config.snapshot_dir, tag)
 
     def adapter(self, user: Any) -> None:

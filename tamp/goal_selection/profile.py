@@ -130,10 +130,9 @@ def _loo(h: np.ndarray, x: np.ndarray, a: np.ndarray, b: np.ndarray, pbar: np.nd
     # dL/dK_ij = 2 r_i (a_j B_i - b_j A_i) / (A_i + B_i)^2 ; dK_ij/dh_d = K_ij (x_id - x_jd)^2 / h_d^3
     coef = (2.0 * r / (A + B) ** 2)[:, None] * (np.outer(B, a) - np.outer(A, b))
     gk = coef * k
-    grad = np.empty_like(h)
-    for d in range(len(h)):
-        diff = x[:, d][:, None] - x[:, d][None, :]
-        grad[d] = (gk * diff * diff).sum() / h[d] ** 3
+    # sum_ij gk_ij (x_id - x_jd)^2 expanded into matrix products (no n x n x d array)
+    x2 = x * x
+    grad = (gk.sum(1) @ x2 + gk.sum(0) @ x2 - 2.0 * ((gk @ x) * x).sum(0)) / h ** 3
     return loss, grad
 
 

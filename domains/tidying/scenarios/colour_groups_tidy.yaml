@@ -6,6 +6,6 @@ seed: 4
 events: []
 expect:
   goal: reached
-  actions_exclude: [fly]
+  actions_include: [place]
   steps: {max: 20}
   replans: {max: 0}

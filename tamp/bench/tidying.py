@@ -1,0 +1,199 @@
+"""Tidying goal selection (seed 004): the profile acquisition curve (Fig. 6), planning speed and
+quality on 4 objects x 45 cells (unrestricted annealing vs exhaustive search and vs the best of 20
+long annealing runs; restricted A* vs breadth-first search), and the command test set.
+
+Every baseline (exhaustive enumeration, BFS, long annealing runs) is measured in the same run.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import replace
+from pathlib import Path
+
+import numpy as np
+
+DOMAIN = Path(__file__).resolve().parents[2] / "domains" / "tidying" / "domain.yaml"
+PAPER_USERS = ("top_right", "pink_bottom_left")
+USERS = PAPER_USERS + ("colour_groups",)
+
+
+def _median(xs: list[float]) -> float:
+    return float(np.median(xs)) if xs else float("nan")
+
+
+def _acquisition(domain, quick: bool) -> dict:
+    from ..goal_selection.acquisition import AcquisitionConfig, acquire, success_rate, test_scenes
+
+    base = domain.scene.with_objects(())
+    n_tests = 4 if quick else max(domain.parts.learning.test_scenes, 13)
+    limit = 2 if quick else domain.parts.learning.interactions
+    anneal = domain.parts.planner.annealing
+    out = {}
+    for name in (USERS[:1] if quick else USERS):
+        user = domain.load_user(DOMAIN.parent / "users" / f"{name}.yaml")
+        tests = test_scenes(base, n_tests, np.random.default_rng(1000 + user.seed))
+        t0 = time.perf_counter()
+        acq = acquire(user, base, np.random.default_rng([7, user.seed]), domain.parts.profile, anneal,
+                      tests=tests, until_good=False, max_interactions=limit)
+        first = next((k + 1 for k, f in enumerate(acq.curve) if f >= user.target_fraction), None)
+        wide = test_scenes(base, n_tests, np.random.default_rng(2000 + user.seed),
+                           AcquisitionConfig(test_objects=(3, 6)))
+        out[name] = {
+            "description": user.description,
+            "test_scenes": n_tests,
+            "success_by_interactions": [round(f, 3) for f in acq.curve],
+            "instructions_per_interaction": acq.instructions,
+            "first_interaction_at_target": first,
+            "target_fraction": user.target_fraction,
+            "success_after_last_on_3_to_6_objects": round(success_rate(user, acq.profile, wide,
+                                                                       np.random.default_rng(5), anneal), 3),
+            "selected_features": acq.profile.selected()[:10],
+            "labelled_states": int(len(acq.dataset.labels)),
+            "seconds": round(time.perf_counter() - t0, 2),
+        }
+    return out
+
+
+def _instances(domain, n_objects: int, count: int, seed: int):
+    from ..goal_selection.acquisition import random_scene
+
+    base = domain.scene.with_objects(())
+    base = replace(base, grid=replace(base.grid, obstacles=frozenset()))  # the paper's 45 free cells
+    rng = np.random.default_rng(seed)
+    return [random_scene(base, n_objects, rng, ("block", "basket"), unique=True) for _ in range(count)]
+
+
+def _profile(domain, name: str):
+    return domain.profile_for(domain.load_user(DOMAIN.parent / "users" / f"{name}.yaml"))
+
+
+def _unrestricted(domain, quick: bool) -> dict:
+    from ..goal_selection.acquisition import select_goal
+    from ..goal_selection.annealing import exhaustive
+    from ..goal_selection.features import feature_map
+
+    anneal = domain.parts.planner.annealing
+    long_run = replace(anneal, restarts=32, iterations=400 if quick else 4000)
+    out: dict = {"config": {"restarts": anneal.restarts, "iterations": anneal.iterations},
+                 "long_runs": 3 if quick else 20, "long_run_iterations": long_run.iterations}
+    ratios3, times3, ex_times, ratios4, times4 = [], [], [], [], []
+    for name in PAPER_USERS:
+        prof = _profile(domain, name)
+        for scene, state in _instances(domain, 3, 1 if quick else 3, 11):
+            t0 = time.perf_counter()
+            best, n = exhaustive(prof, feature_map(scene), scene.grid.free_cells(), 3)
+            ex_times.append(time.perf_counter() - t0)
+            t0 = time.perf_counter()
+            goal, _ = select_goal(prof, scene, state, np.random.default_rng(len(ratios3)), anneal)
+            times3.append(time.perf_counter() - t0)
+            ratios3.append(goal.value / best.value)
+            out["exhaustive_states_3x45"] = n
+        for scene, state in _instances(domain, 4, 1 if quick else 3, 12):
+            t0 = time.perf_counter()
+            goal, _ = select_goal(prof, scene, state, np.random.default_rng(100 + len(ratios4)), anneal)
+            times4.append(time.perf_counter() - t0)
+            ref = max(select_goal(prof, scene, state, np.random.default_rng(500 + r), long_run)[0].value
+                      for r in range(out["long_runs"]))
+            ratios4.append(goal.value / ref)
+    free = 45
+    out.update({
+        "states_4x45": free * (free - 1) * (free - 2) * (free - 3),
+        "median_seconds_3x45": round(_median(times3), 4),
+        "median_exhaustive_seconds_3x45": round(_median(ex_times), 4),
+        "min_value_ratio_vs_exhaustive_3x45": round(min(ratios3), 5),
+        "median_seconds_4x45": round(_median(times4), 4),
+        "min_value_ratio_vs_best_of_long_runs_4x45": round(min(ratios4), 5),
+        "instances": {"3x45": len(ratios3), "4x45": len(ratios4)},
+        "paper_seconds": 8.0,
+    })
+    return out
+
+
+def _restricted(domain, quick: bool) -> dict:
+    from ..goal_selection.acquisition import select_goal
+    from ..goal_selection.features import feature_map
+    from ..goal_selection.restricted import astar, bfs_depth
+
+    cfg = domain.parts.planner
+    out: dict = {}
+    t_astar4, len4, found4 = [], [], []
+    t_astar3, t_bfs3, ratios, bfs_states = [], [], [], []
+    for name in PAPER_USERS:
+        prof = _profile(domain, name)
+        for n_obj, count, seed in ((3, 1 if quick else 3, 21), (4, 1 if quick else 4, 22)):
+            for scene, state in _instances(domain, n_obj, count, seed):
+                fmap = feature_map(scene)
+                goal, _ = select_goal(prof, scene, state, np.random.default_rng(seed), cfg.annealing)
+                tau = min(cfg.threshold, (1 - cfg.slack) * goal.value)
+                t0 = time.perf_counter()
+                res = astar(prof, scene, fmap, state.cells, tau, cfg.max_states)
+                dt = time.perf_counter() - t0
+                if n_obj == 4:
+                    t_astar4.append(dt)
+                    len4.append(len(res.path))
+                    found4.append(res.found)
+                    continue
+                t_astar3.append(dt)
+                t0 = time.perf_counter()
+                depth, visited = bfs_depth(prof, scene, fmap, state.cells, tau)
+                t_bfs3.append(time.perf_counter() - t0)
+                bfs_states.append(visited)
+                if depth:
+                    ratios.append(len(res.path) / depth)
+    out.update({
+        "median_seconds_4x45": round(_median(t_astar4), 4),
+        "path_relocations_4x45": len4,
+        "found_4x45": all(found4),
+        "median_seconds_3x45": round(_median(t_astar3), 4),
+        "median_bfs_seconds_3x45": round(_median(t_bfs3), 4),
+        "speedup_vs_bfs_3x45": round(_median(t_bfs3) / max(_median(t_astar3), 1e-9), 2),
+        "max_path_ratio_vs_bfs_3x45": round(max(ratios), 4) if ratios else None,
+        "bfs_states_visited_3x45": bfs_states,
+        "primitive_steps_per_relocation": 4,
+        "paper": "breadth-first search took several minutes on 4 x 45",
+    })
+    return out
+
+
+def _commands(domain) -> dict:
+    from ..goal_selection.commands import parse
+    from ..yamlsource import load_file
+
+    data = load_file(domain.parts.commands)
+    ok = sum(1 for item in data["phrasings"]
+             if [c.as_dict() for c in parse(item["say"], domain.scene.classes).clauses] == [dict(s) for s in item["slots"]])
+    clear = sum(1 for text in data["garbled"]
+                if not (p := parse(text, domain.scene.classes)).ok and p.reply)
+    return {"phrasings": len(data["phrasings"]), "parsed_right": ok,
+            "garbled": len(data["garbled"]), "clear_replies": clear}
+
+
+def run(quick: bool = False) -> dict:
+    from ..kinds import load_domain
+
+    domain = load_domain(DOMAIN)
+    t0 = time.perf_counter()
+    result = {
+        "benchmark": "tidying",
+        "quick": quick,
+        "commands": _commands(domain),
+        "unrestricted": _unrestricted(domain, quick),
+        "restricted": _restricted(domain, quick),
+        "acquisition": _acquisition(domain, quick),
+    }
+    acq = result["acquisition"]
+    un, re_ = result["unrestricted"], result["restricted"]
+    result["checks"] = {
+        "paper_profiles_90pct_within_13": all((acq[u]["first_interaction_at_target"] or 99) <= 13
+                                              for u in PAPER_USERS if u in acq),
+        "unrestricted_under_0.5s": un["median_seconds_4x45"] < 0.5,
+        "unrestricted_within_1pct": min(un["min_value_ratio_vs_exhaustive_3x45"],
+                                        un["min_value_ratio_vs_best_of_long_runs_4x45"]) >= 0.99,
+        "restricted_under_2s": re_["median_seconds_4x45"] < 2.0,
+        "restricted_within_10pct": (re_["max_path_ratio_vs_bfs_3x45"] or 99) <= 1.1,
+        "commands_50": result["commands"]["parsed_right"] >= 50,
+        "garbled_20": result["commands"]["clear_replies"] >= 20,
+    }
+    result["seconds"] = round(time.perf_counter() - t0, 1)
+    return result
