@@ -21,9 +21,11 @@ from __future__ import annotations
 import logging
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Mapping, Sequence
+from typing import Any, Mapping
 
 import numpy as np
+
+from .frames import Frame, pose_frame, quat_left_matrix, rotation_quaternion, yaw_frame  # noqa: F401 (re-exported)
 
 log = logging.getLogger(__name__)
 
@@ -45,64 +47,6 @@ class DemoFileError(ValueError):
         if fix:
             text += f" (fix: {fix})"
         super().__init__(text)
-
-
-@dataclass(frozen=True, eq=False)
-class Frame:
-    """A task frame: ``world = A @ local + b``; ``A`` (D, D) invertible, ``b`` (D,)."""
-
-    A: np.ndarray
-    b: np.ndarray
-
-    def __post_init__(self) -> None:
-        A = np.array(self.A, dtype=float)
-        b = np.array(self.b, dtype=float).reshape(-1)
-        if A.ndim != 2 or A.shape[0] != A.shape[1] or A.shape[0] != b.shape[0]:
-            raise ValueError(f"Frame needs A (D, D) and b (D,), got A {A.shape} and b {b.shape}")
-        A.setflags(write=False)
-        b.setflags(write=False)
-        object.__setattr__(self, "A", A)
-        object.__setattr__(self, "b", b)
-
-    @property
-    def dim(self) -> int:
-        return self.b.shape[0]
-
-    def lifted(self, dim: int) -> "Frame":
-        """This frame acting on a state of ``dim`` = k * own dim (position, velocity, ...).
-
-        Position gets the full transform; every further block is rotated only.
-        """
-        d = self.dim
-        if dim == d:
-            return self
-        if dim % d:
-            raise ValueError(f"cannot lift a {d}-D frame to a {dim}-D state (not a multiple)")
-        A = np.kron(np.eye(dim // d), self.A)
-        b = np.concatenate([self.b, np.zeros(dim - d)])
-        return Frame(A, b)
-
-    def to_local(self, x: np.ndarray) -> np.ndarray:
-        """Points (..., D) expressed in this frame."""
-        return np.linalg.solve(self.A, (np.asarray(x) - self.b).T).T
-
-    def to_world(self, x_local: np.ndarray) -> np.ndarray:
-        return np.asarray(x_local) @ self.A.T + self.b
-
-
-def yaw_frame(position: Sequence[float], yaw: float, dim: int | None = None) -> Frame:
-    """A frame rotated by ``yaw`` about the vertical axis at ``position`` (2-D or 3-D),
-    lifted to ``dim`` (e.g. 6 for 3-D position + velocity)."""
-    p = np.asarray(position, dtype=float)
-    c, s = np.cos(yaw), np.sin(yaw)
-    if p.shape[0] == 2:
-        R = np.array([[c, -s], [s, c]])
-    elif p.shape[0] == 3:
-        R = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
-    else:
-        raise ValueError("yaw_frame needs a 2-D or 3-D position")
-    f = Frame(R, p)
-    return f.lifted(dim) if dim else f
 
 
 def _as_frame_arrays(frames: Any, T: int, D: int) -> tuple[np.ndarray, np.ndarray]:

@@ -75,11 +75,13 @@ def lqt_riccati(sys: Integrator, mu: np.ndarray, Q: np.ndarray, r: float, x0: np
     for t in range(T - 2, -1, -1):
         H = ZT @ P @ Z
         Hxu = H[:na, na:]
-        _, K, info = dposv(H[na:, na:] + Rm, Hxu.T)  # Cholesky solve: H_uu + R is positive definite
-        if info:
-            raise np.linalg.LinAlgError(f"LQT step {t}: control Hessian not positive definite (info {info})")
+        Huu = H[na:, na:] + Rm
+        _, K, info = dposv(Huu, Hxu.T)  # Cholesky solve: H_uu + R is positive definite in exact arithmetic
+        if info:  # lost to round-off (very tight states): fall back to a general solve
+            K = np.linalg.lstsq(Huu, Hxu.T, rcond=None)[0]
         Ks[t] = K
         P = Qa[t] + H[:na, :na] - Hxu @ K
+        P = 0.5 * (P + P.T)
     xs = np.empty((T, n))
     us = np.empty((T - 1, m))
     x = np.append(np.asarray(x0, dtype=float), 1.0)

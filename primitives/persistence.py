@@ -49,7 +49,7 @@ def save_model(model: Model, path: str | Path, extra: Mapping[str, Any] | None =
                   "dur_mean": d.mean, "dur_std": d.std, "trans": d.trans, "init": d.init}
         lay = model.layout
         meta.update(hyper=model.hyper(), dt=model.dt, frame_names=list(model.frame_names),
-                    layout=[lay.n_pos, lay.has_velocity, lay.n_extra], scale=list(model.scale))
+                    layout=[lay.n_pos, lay.has_velocity, lay.n_extra, lay.orientation], scale=list(model.scale))
     elif isinstance(model, InteractionProMP):
         arrays = _promp_arrays(model.promp)
         meta.update(promp=_promp_meta(model.promp), observed=list(model.observed), controlled=list(model.controlled))
@@ -92,7 +92,7 @@ def load_model(path: str | Path) -> Model:
             m = TPHSMM(**h)
             m.params = TPGMMParams(a["priors"], a["mu"], a["sigma"], a["history"], a["loglik"])
             m.durations = DurationModel(a["dur_mean"], a["dur_std"], a["trans"], a["init"])
-            m.layout = Layout(int(meta["layout"][0]), bool(meta["layout"][1]), int(meta["layout"][2]))
+            m.layout = Layout(int(meta["layout"][0]), bool(meta["layout"][1]), int(meta["layout"][2]), bool(meta["layout"][3]))
             m.dt = float(meta["dt"])
             m.frame_names = tuple(meta["frame_names"])
             m.scale = (float(meta["scale"][0]), float(meta["scale"][1]))

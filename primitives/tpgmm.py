@@ -56,7 +56,7 @@ def gauss_logpdf(X: np.ndarray, mu: np.ndarray, sigma: np.ndarray) -> np.ndarray
     return -0.5 * (np.sum(z * z, axis=0) + X.shape[1] * LOG2PI) - np.sum(np.log(np.diag(L)))
 
 
-def _state_logpdf(Xl: np.ndarray, mu: np.ndarray, sigma: np.ndarray) -> np.ndarray:
+def state_logpdf(Xl: np.ndarray, mu: np.ndarray, sigma: np.ndarray) -> np.ndarray:
     """Sum over frames of log N: Xl (P, N, D), mu (K, P, D), sigma (K, P, D, D) -> (K, N)."""
     K, P, D = mu.shape
     L = np.linalg.cholesky(sigma)  # (K, P, D, D)
@@ -133,7 +133,7 @@ def fit_tpgmm(Xl: np.ndarray, starts: Sequence[int], n_states: int, reg: float =
     priors, mu, sigma = _m_step(Xl, gamma, psi)
     history, lls = [], []
     for it in range(max_iter):
-        logp = _state_logpdf(Xl, mu, sigma) + np.log(priors + 1e-300)[:, None]
+        logp = state_logpdf(Xl, mu, sigma) + np.log(priors + 1e-300)[:, None]
         norm = logsumexp(logp, axis=0)
         ll = float(norm.sum())
         inv = np.linalg.inv(sigma)
@@ -150,7 +150,7 @@ def fit_tpgmm(Xl: np.ndarray, starts: Sequence[int], n_states: int, reg: float =
 
 
 def responsibilities(params: TPGMMParams, Xl: np.ndarray) -> np.ndarray:
-    logp = _state_logpdf(Xl, params.mu, params.sigma) + np.log(params.priors + 1e-300)[:, None]
+    logp = state_logpdf(Xl, params.mu, params.sigma) + np.log(params.priors + 1e-300)[:, None]
     return np.exp(logp - logsumexp(logp, axis=0))
 
 

@@ -12,7 +12,7 @@ from scipy.special import logsumexp
 from .demos import DemoSet, Demonstration, Frame
 from .hsmm import DurationModel, learn_durations, state_sequence, forward_variable
 from .lqt import integrator, lqt_riccati
-from .tpgmm import TPGMMParams, combine_frames, fit_tpgmm, _state_logpdf
+from .tpgmm import TPGMMParams, combine_frames, fit_tpgmm, state_logpdf
 
 log = logging.getLogger(__name__)
 
@@ -39,6 +39,7 @@ class Layout:
     n_pos: int
     has_velocity: bool
     n_extra: int = 0
+    orientation: bool = False  # the extra dims are a unit quaternion (w, x, y, z)
 
     @property
     def dim(self) -> int:
@@ -53,7 +54,10 @@ def layout_of(demos: DemoSet | Sequence[Demonstration], n_pos: int | None = None
         if pos.start != 0 or (vel is not None and (vel.start != pos.stop or vel.stop - vel.start != pos.stop)):
             raise ValueError("fields must start with position, then velocity of the same size, then other blocks")
         n = pos.stop
-        return Layout(n, vel is not None, D - n * (2 if vel is not None else 1))
+        extra = D - n * (2 if vel is not None else 1)
+        ori = demos.block("orientation")
+        is_quat = ori is not None and extra == 4 and ori.stop - ori.start == 4
+        return Layout(n, vel is not None, extra, is_quat)
     if n_pos is not None:
         has_vel = 2 * n_pos <= D and n_pos != D
         return Layout(n_pos, has_vel, D - n_pos * (2 if has_vel else 1))
@@ -123,7 +127,7 @@ class TPHSMM:
         """Viterbi state sequence per demonstration under an HMM whose transitions come from the
         responsibilities (so a one-sample flicker does not count as a state visit)."""
         K = self.n_states
-        logb = [_state_logpdf(v, self.params.mu, self.params.sigma) for v in views]  # (K, T)
+        logb = [state_logpdf(v, self.params.mu, self.params.sigma) for v in views]  # (K, T)
         hard = [np.argmax(lb, axis=0) for lb in logb]
         counts = np.full((K, K), 1e-3)
         for h in hard:
@@ -168,12 +172,16 @@ class TPHSMM:
         dt = self.dt if dt is None else float(dt)
         return self.durations.scaled(duration_scale * self.dt / dt), dt
 
-    def _initial_state(self, start: np.ndarray) -> np.ndarray:
+    def _initial_state(self, start: np.ndarray, first_mean: np.ndarray) -> np.ndarray:
+        """Integrator state from a position, the model's state layout, or the full integrator state.
+        Given a position only, velocity starts at zero and extra dims (orientation) at the first
+        state's mean."""
         lay = self.layout
         start = np.asarray(start, dtype=float).reshape(-1)
         x0 = np.zeros(2 * lay.n_pos + lay.n_extra)
         if start.shape[0] == lay.n_pos:
             x0[:lay.n_pos] = start
+            x0[2 * lay.n_pos:] = first_mean[lay.dim - lay.n_extra:]
         elif start.shape[0] == 2 * lay.n_pos + lay.n_extra or start.shape[0] == lay.dim:
             if lay.has_velocity or start.shape[0] == 2 * lay.n_pos + lay.n_extra:
                 x0[:2 * lay.n_pos] = start[:2 * lay.n_pos]
@@ -195,6 +203,8 @@ class TPHSMM:
         xs, _ = lqt_riccati(sys, mean[seq], prec[seq], self.effort_weight(duration_scale), x0)
         n = lay.n_pos
         q = xs[:, 2 * n:] if lay.n_extra else None
+        if q is not None and lay.orientation:  # tracked component-wise, handed out as unit quaternions
+            q = q / np.linalg.norm(q, axis=1, keepdims=True)
         t = t0 + dt * np.arange(seq.shape[0])
         return Trajectory(t, xs[:, :n].copy(), xs[:, n:2 * n].copy(), q, seq)
 
@@ -217,7 +227,7 @@ class TPHSMM:
         T = int(n_steps) if n_steps else dm.expected_steps()
         seq = state_sequence(dm, T)
         mean, cov = self.state_gaussians(frames, duration_scale)
-        return self._track(seq, mean, cov, self._initial_state(start), dt, duration_scale=duration_scale)
+        return self._track(seq, mean, cov, self._initial_state(start, mean[seq[0]]), dt, duration_scale=duration_scale)
 
     def generate_online(self, frames: Sequence[Frame], current: np.ndarray, elapsed: float,
                         duration_scale: float = 1.0, n_steps: int | None = None, dt: float | None = None) -> Trajectory:
@@ -232,9 +242,9 @@ class TPHSMM:
             k = total - 2  # past the nominal end: hold the final state for a short tail
         seq = np.argmax(forward_variable(dm, total), axis=1)[k:]
         mean, cov = self.state_gaussians(frames, duration_scale)
-        return self._track(seq, mean, cov, self._initial_state(current), dt, t0=k * dt, duration_scale=duration_scale)
+        return self._track(seq, mean, cov, self._initial_state(current, mean[seq[0]]), dt, t0=k * dt, duration_scale=duration_scale)
 
     def log_likelihood(self, demo: Demonstration) -> float:
         self._check_fitted()
-        logp = _state_logpdf(demo.local(), self.params.mu, self.params.sigma) + np.log(self.params.priors)[:, None]
+        logp = state_logpdf(demo.local(), self.params.mu, self.params.sigma) + np.log(self.params.priors)[:, None]
         return float(logsumexp(logp, axis=0).sum())

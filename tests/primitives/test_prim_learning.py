@@ -1,6 +1,5 @@
 """tamp.learning: fit every primitive, cache by demonstration hash, clear errors, pictures."""
 
-import shutil
 from pathlib import Path
 
 import numpy as np

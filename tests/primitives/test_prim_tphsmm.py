@@ -91,3 +91,41 @@ def test_fit_rejects_demos_without_frames():
     d = Demonstration(np.arange(10) * 0.1, np.zeros((10, 2)), ())
     with pytest.raises(ValueError, match="at least one task frame"):
         TPHSMM(2).fit(DemoSet((d, d)))
+
+
+def test_orientation_quaternions_follow_the_target_frame():
+    from primitives import pose_frame
+    from primitives.demos import rotation_quaternion
+
+    rng = np.random.default_rng(8)
+    fields = (("position", 3), ("velocity", 3), ("orientation", 4))
+
+    def qmul(a, b):
+        w1, x1, y1, z1 = a
+        w2, x2, y2, z2 = b
+        return np.array([w1 * w2 - x1 * x2 - y1 * y2 - z1 * z2, w1 * x2 + x1 * w2 + y1 * z2 - z1 * y2,
+                         w1 * y2 - x1 * z2 + y1 * w2 + z1 * x2, w1 * z2 + x1 * y2 - y1 * x2 + z1 * w2])
+
+    def rz(a):
+        return np.array([[np.cos(a), -np.sin(a), 0], [np.sin(a), np.cos(a), 0], [0, 0, 1]])
+
+    q_local_end = np.array([np.cos(0.2), 0.0, np.sin(0.2), 0.0])  # tilted 0.4 rad about y in the target frame
+    t = np.arange(60) * 0.02
+    demos = []
+    for _ in range(6):
+        start, goal, yaw = rng.uniform(-0.3, 0.3, 3), rng.uniform(0.4, 0.8, 3), rng.uniform(-1, 1)
+        s = (10 * (t / t[-1]) ** 3 - 15 * (t / t[-1]) ** 4 + 6 * (t / t[-1]) ** 5)[:, None]
+        x = start * (1 - s) + goal * s
+        q_end = qmul(rotation_quaternion(rz(yaw)), q_local_end)
+        q = np.array([1.0, 0, 0, 0]) * (1 - s) + q_end * s
+        q /= np.linalg.norm(q, axis=1, keepdims=True)
+        demos.append(Demonstration(t, np.hstack([x, np.gradient(x, t, axis=0), q]),
+                                   [pose_frame(np.eye(3), start, fields), pose_frame(rz(yaw), goal, fields)]))
+    m = TPHSMM(5).fit(DemoSet(tuple(demos), fields, ("start", "target")))
+    assert m.layout.orientation and m.layout.n_extra == 4
+    new_yaw = 0.6
+    tr = m.generate([pose_frame(np.eye(3), np.zeros(3), fields), pose_frame(rz(new_yaw), [0.6, 0.6, 0.6], fields)],
+                    np.r_[np.zeros(6), 1.0, 0, 0, 0])
+    expect = qmul(rotation_quaternion(rz(new_yaw)), q_local_end)
+    assert np.allclose(np.linalg.norm(tr.q, axis=1), 1.0)
+    assert abs(abs(tr.q[-1] @ expect) - 1.0) < 1e-3
