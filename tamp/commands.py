@@ -35,8 +35,9 @@ def _validate_one(path: Path) -> list[str]:
 
         scenario = load_scenario(path)
         return [f"ok   {path}  (scenario '{scenario.name}', world {scenario.world}, seed {scenario.seed})"]
-    if path.parent.name == "users" and (path.parent.parent / "domain.yaml").exists():
-        domain = load_domain(path.parent.parent / "domain.yaml")
+    home = _domain_of_user_file(path)
+    if home is not None:
+        domain = load_domain(home)
         user = domain.load_user(path)
         return [f"ok   {path}  (user '{getattr(user, 'name', path.stem)}' for {domain.name})"]
     domain = load_domain(path)
@@ -45,12 +46,23 @@ def _validate_one(path: Path) -> list[str]:
     return lines
 
 
+def _domain_of_user_file(path: Path) -> Path | None:
+    """users/x.yaml belongs to ../domain.yaml; scenarios/users/x.yaml to ../../domain.yaml."""
+    if path.parent.name != "users":
+        return None
+    for folder in (path.parent.parent, path.parent.parent.parent):
+        if (folder / "domain.yaml").exists():
+            return folder / "domain.yaml"
+    return None
+
+
 def _expand(paths: list[Path]) -> list[Path]:
     files: list[Path] = []
     for path in paths:
         if path.is_dir():
             files += [path / "domain.yaml"] if (path / "domain.yaml").exists() else []
             files += sorted((path / "users").glob("*.yaml")) + sorted((path / "scenarios").glob("*.yaml"))
+            files += sorted((path / "scenarios" / "users").glob("*.yaml"))
             if not files:
                 raise InputError.at(path, None, None, "no domain.yaml in this folder", "give a domain file or a domain folder")
         else:

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import statistics
 import time
 from pathlib import Path
@@ -35,7 +36,11 @@ def _timings(domain, user, repeats: int) -> dict:
     replan_states = [s for s in others if s != model.init] or [model.init]
     replan = statistics.median(
         _median_ms(lambda s=s: planner.solve(s), max(3, repeats // 5)) for s in replan_states[:10])
+    # a changed user model needs a new planner: grounding and the policy are redone
+    other = dataclasses.replace(user, speed=model.speed.levels[0] if user.speed != model.speed.levels[0] else model.speed.levels[-1])
+    new_user = _median_ms(lambda: SymbolicPlanner(model, other).solve(model.init), repeats)
     return {"policy_from_scratch_ms": round(scratch, 3), "decide_ms": round(decide, 5), "replan_ms": round(replan, 3),
+            "replan_after_user_change_ms": round(new_user, 3),
             "policy_states": len(states), "value": round(policy.stats.value, 6),
             "goal_probability": round(policy.stats.goal_probability, 6), "method": policy.stats.method}
 

@@ -1,6 +1,6 @@
 name: dead end - the person never puts the foot back; stop within budget with a reason
 domain: ../domain.yaml
-user: ../users/never_complies.yaml
+user: users/never_complies.yaml
 world: symbolic
 seed: 15
 events:
