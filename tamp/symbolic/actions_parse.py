@@ -12,7 +12,7 @@ from ..yamlsource import Pos, YList, YMap, position_of
 from .conditions_parse import Scope, parse_atom_list, parse_condition
 from .model import TRUE, Action, Outcome, PrimitiveBinding, Prob
 from .probability_parse import check_distribution, parse_prob
-from .sections import check_keys, describe, flow_split, misspelled, pos_in, want_map, want_name, want_number, want_text
+from .sections import check_keys, describe, flow_split, misspelled, want_map, want_name, want_number, want_text
 
 ACTION_KEYS = ("params", "pre", "outcomes", "reward", "primitive", "speech", "inform", "description")
 OUTCOME_KEYS = ("name", "p", "add", "del", "why", "person")

@@ -8,7 +8,6 @@ Warnings (an unreachable goal, an unused parameter, ...) are returned.
 from __future__ import annotations
 
 import logging
-import os
 from pathlib import Path
 from typing import Any
 
@@ -21,9 +20,12 @@ from .dump import dump_symbolic  # noqa: F401 (re-export)
 from .conditions import holds
 from .model import And, SpeedPreference, SymbolicDomain, VerbosityPreference
 from .reachability import never_applicable, unreachable_goal_atoms
-from .sections import (check_keys, flow_split, freeze, misspelled, name_list, suggested_name, want_int, want_list, want_map,
+from .sensing_parse import read_sensing
+from .sections import (check_keys, freeze, misspelled, name_list, suggested_name, want_int, want_list, want_map,
                        want_name, want_number, want_text)
 from .users import load_user  # noqa: F401 (re-export)
+
+__all__ = ["load_symbolic", "load_user", "parse_atom", "parse_literal", "parse_condition", "dump_symbolic", "Scope"]
 
 log = logging.getLogger(__name__)
 
@@ -79,7 +81,7 @@ def load_symbolic(node: Any, source: Path) -> tuple[SymbolicDomain, list[Problem
             if node["goal"] is not None else None
         if node["goal"] is None or goal == And(()):
             c.error(node.where("goal"), "goal: is empty", "list the atoms that must hold at the end, e.g.\n        - fitted(shoe, right_foot)")
-    sensing = _sensing(node, ctx, c)
+    sensing = read_sensing(node, ctx, c)
     limits = _limits(node, c)
     scene = _scene(node, source, c)
     if goal is None and not c.errors:  # only reachable through a bug in the silencing of repeated problems
@@ -316,32 +318,6 @@ def _actions(node: YMap, ctx: Context, c: Collector) -> list:
     return actions
 
 
-def _sensing(node: YMap, ctx: Context, c: Collector) -> list[tuple[str, str]]:
-    if "sensing" not in node:
-        return []
-    raw = want_map(node["sensing"], node.where("sensing"), c, "sensing:", "{near(f): distance(gripper, f) < 0.10}")
-    if raw is not None and flow_split(raw, c, "sensing:", "write sensing: as a block mapping, one test per line:\n"
-                                                          "        sensing:\n          fitted(s, f): within(s, f, 0.03)"):
-        return []
-    objects = ctx.objects
-    scope = Scope(ctx.predicates, objects, {}, "sensing:", True, ctx.broken_predicates, ctx.broken_terms,
-                  ctx.any_predicate, ctx.any_term)
-    out = []
-    for key, test in (raw or {}).items():
-        atom = parse_atom(key, scope, c, pos=raw.where_key(key))
-        text = want_text(test, raw.where(key), c, f"the sensing test of '{key}'")
-        if text is not None and not text.strip():
-            c.error(raw.where(key), f"the sensing test of '{key}' is empty", "write a test such as distance(gripper, f) < 0.1")
-            continue
-        if atom is None or text is None:
-            continue
-        for var in atom.terms:
-            if var not in objects and var not in text:
-                c.warning(raw.where(key), f"the sensing test of '{key}' does not mention '{var}'", f"use {var} in the test")
-        out.append((str(atom), text.strip()))
-    return out
-
-
 def _limits(node: YMap, c: Collector) -> dict[str, Any]:
     out: dict[str, Any] = {}
     if "limits" not in node:
@@ -390,8 +366,3 @@ def _warn_unreachable(domain: SymbolicDomain, node: YMap, c: Collector) -> None:
         c.warning(node.where("goal"), f"the goal needs {atom}, but no action can ever make it true (it is not in init: "
                                       "and no reachable outcome adds it, even ignoring deletes)",
                   f"add an action outcome with add: [{atom.predicate}(...)], put it in init:, or fix the goal")
-
-
-def relpath_from(source: Path, path: Path) -> str:
-    """``path`` relative to the domain file's folder (how scene: is written)."""
-    return os.path.relpath(path, source.parent)

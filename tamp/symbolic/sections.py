@@ -14,13 +14,6 @@ from .conditions_parse import NAME, _describe
 describe = _describe
 
 
-def pos_in(node: Any, key: Any = None) -> Pos | None:
-    """Position of ``node[key]`` (or of ``node``)."""
-    if isinstance(node, (YMap, YList)):
-        return node.where(key) if key is not None else node.pos
-    return position_of(node)
-
-
 # Words from PDDL and other planners that authors reach for, and what this format calls them.
 ALIASES = {"precondition": "pre", "preconditions": "pre", "precond": "pre", "effects": "outcomes",
            "effect": "outcomes", "delete": "del", "remove": "del", "parameters": "params", "prob": "p",

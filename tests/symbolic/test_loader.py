@@ -267,3 +267,31 @@ def test_json_schema_and_loader_agree_on_the_keys():
     assert set(props["limits"]["properties"]) == set(LIMIT_KEYS)
     assert set(props["preferences"]["properties"]["speed"]["properties"]) == set(SPEED_KEYS)
     assert set(props["preferences"]["properties"]["verbosity"]["properties"]) == set(VERBOSITY_KEYS)
+
+
+GOOD_TESTS = ["distance(gripper, f) < 0.10", "not distance(gripper, f) >= 0.2", "attached(f)", "inside(fitting, f)",
+              "within(f, f_rest, 0.02)", "not within(f, gripper, 0.05)"]
+BAD_TESTS = ["distanse(gripper, f) < 0.1", "distance(gripper, f)", "attached(f) < 3", "within(f, gripper, far)",
+             "inside(f)", "the gripper is near f", "distance(gripper, f) < near"]
+
+
+@pytest.mark.parametrize("test", GOOD_TESTS + BAD_TESTS)
+def test_sensing_grammar_matches_the_sim_worlds_parser(test: str):
+    """The loader accepts exactly the tests tamp.worlds.sensing can evaluate (so validate catches them early)."""
+    import dataclasses
+
+    from tamp.worlds.sensing import parse_sensing
+
+    text = MINI + f"sensing:\n  near(f): {test}\n"
+    try:
+        d, _ = _load_text(text)
+        loader_ok = True
+    except InputError:
+        loader_ok = False
+    shoe, _ = load_symbolic(load_file(SHOE), SHOE)
+    try:
+        parse_sensing(dataclasses.replace(shoe, sensing=(("near(f)", test),)))
+        sim_ok = True
+    except InputError:
+        sim_ok = False
+    assert loader_ok == sim_ok == (test in GOOD_TESTS)
