@@ -104,8 +104,8 @@ def load_model(path: str | Path) -> Model:
             if kind == "promp":
                 return p
             return InteractionProMP(p, tuple(meta["observed"]), tuple(meta["controlled"]))
-    except KeyError as exc:
-        raise ModelFormatError(f"{path}: {kind} model lacks {exc}; refit it") from None
+    except (KeyError, IndexError, TypeError, ValueError) as exc:
+        raise ModelFormatError(f"{path}: {kind} model is incomplete ({type(exc).__name__}: {exc}); refit it") from None
     raise ModelFormatError(f"{path}: unknown model kind {kind!r}")
 
 

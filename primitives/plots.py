@@ -55,7 +55,8 @@ def plot_demos(demos: DemoSet, path: Path, title: str) -> Path:
             ax.plot(d.x[0, dims[0]], d.x[0, dims[1]], "o", color=colors[i], ms=4)
             for j, f in enumerate(d.frames):
                 _frame_marker(ax, Frame(f.A[:n, :n], f.b[:n]), dims, "k" if j else "grey")
-        ax.set(title=f"{title}: demonstrations ({name})", xlabel=xl, ylabel=yl, aspect="equal")
+        ax.set(title=f"{title}: demonstrations ({name})", xlabel=xl, ylabel=yl)
+        ax.set_aspect("equal", adjustable="datalim")
         ax.grid(alpha=0.3)
     axes[0][0].plot([], [], "o", color="grey", label="start frame")
     axes[0][0].plot([], [], "o", color="k", label="target frame (arrow: x axis)")
@@ -86,7 +87,8 @@ def plot_states(model: TPHSMM, demos: DemoSet, path: Path, title: str) -> Path:
                 _ellipse(ax, model.params.mu[k, j, dd], model.params.sigma[k, j][np.ix_(dd, dd)], colors[k])
                 ax.text(*model.params.mu[k, j, dd], str(k), fontsize=8, ha="center", va="center")
             ax.set(title=f"{title}: states in frame '{names[j]}' ({vname})", xlabel=xl.replace("[m]", "(local) [m]"),
-                   ylabel=yl.replace("[m]", "(local) [m]"), aspect="equal")
+                   ylabel=yl.replace("[m]", "(local) [m]"))
+            ax.set_aspect("equal", adjustable="datalim")
             ax.grid(alpha=0.3)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
@@ -129,7 +131,8 @@ def plot_reproductions(model: TPHSMM, demos: DemoSet, path: Path, title: str, rn
             ax.plot(*tr.x[0, list(dims)], "o", color=colors[c], ms=4)
             _frame_marker(ax, Frame(frames[-1].A[:n, :n], frames[-1].b[:n]), dims, colors[c])
     for ax, (dims, vname, xl, yl) in zip(axes[0], views):
-        ax.set(title=f"{title}: reproductions in new frames ({vname})", xlabel=xl, ylabel=yl, aspect="equal")
+        ax.set(title=f"{title}: reproductions in new frames ({vname})", xlabel=xl, ylabel=yl)
+        ax.set_aspect("equal", adjustable="datalim")
         ax.grid(alpha=0.3)
     ax = axes[0][-1]
     frames, start = cases[0]
@@ -161,7 +164,8 @@ def plot_interaction(model: InteractionProMP, demos: DemoSet, path: Path, title:
             ax.plot(m[:, dims[0]], m[:, dims[1]], color=col, lw=2, label=f"conditioned on person {i}")
             arm = d.x[0, obs].reshape(-1, 3)
             ax.plot(arm[:, dims[0]], arm[:, dims[1]], "o-", color=col, ms=5, lw=3, alpha=0.5)
-        ax.set(title=f"{title}: robot path given the arm ({vname})", xlabel=xl, ylabel=yl, aspect="equal")
+        ax.set(title=f"{title}: robot path given the arm ({vname})", xlabel=xl, ylabel=yl)
+        ax.set_aspect("equal", adjustable="datalim")
         ax.grid(alpha=0.3)
     axes[0].legend(fontsize=7, loc="best")
     ax = axes[2]

@@ -44,6 +44,13 @@ class LearnResult:
     demo_hash: str
     plots: tuple[Path, ...] = ()
 
+    def __str__(self) -> str:
+        what = f"fitted in {self.seconds:.2f} s" if self.refit else "cached model is current"
+        text = f"{self.name}: {self.model}, {self.n_demos} demonstrations, {what} -> {self.cache}"
+        if self.plots:
+            text += f" (plots: {', '.join(p.name for p in self.plots)})"
+        return text
+
 
 def _spec_error(domain_dir: Path, spec: Mapping, key: str | None, message: str, fix: str) -> InputError:
     pos = spec.where(key) if isinstance(spec, YMap) else None
@@ -78,13 +85,24 @@ def _load(demo_dir: Path) -> DemoSet:
         raise InputError(Problem(exc.file, pos[0] if pos else None, pos[1] if pos else None, exc.message, exc.fix)) from None
 
 
+def _tphsmm(spec: Mapping) -> TPHSMM:
+    """The unfitted model a tp-hsmm spec asks for (defaults filled in)."""
+    return TPHSMM(n_states=int(spec.get("states", 6)), reg=float(spec.get("reg", 1e-4)),
+                  init=str(spec.get("init", "time")), control_weight=float(spec.get("control_weight", 1e-2)),
+                  seed=int(spec.get("seed", 0)))
+
+
 def demo_hash(demo_dir: Path, spec: Mapping) -> str:
-    """Hash of the demonstration files, the spec and the model format: any change means refit."""
+    """Hash of the demonstration files, the spec with its defaults resolved and the model format:
+    any change means refit."""
     h = hashlib.sha256()
     for f in sorted(p for p in demo_dir.iterdir() if p.is_file() and p.suffix in (".yaml", ".npz")):
         h.update(f.name.encode())
         h.update(f.read_bytes())
-    h.update(json.dumps({str(k): _plain(v) for k, v in spec.items()}, sort_keys=True).encode())
+    resolved = {str(k): _plain(v) for k, v in spec.items()}
+    if spec.get("model", "tp-hsmm") == "tp-hsmm":
+        resolved["hyper"] = _tphsmm(spec).hyper()
+    h.update(json.dumps(resolved, sort_keys=True).encode())
     h.update(str(FORMAT_VERSION).encode())
     return h.hexdigest()[:16]
 
@@ -104,9 +122,7 @@ def fit_spec(demos: DemoSet, spec: Mapping, name: str = "?", domain_dir: Path = 
         if demos.n_frames == 0:
             raise _spec_error(domain_dir, spec, "model", f"primitive {name}: a tp-hsmm needs task frames, the demos have none",
                               "use model: promp, or record frames with the demonstrations")
-        return TPHSMM(n_states=int(spec.get("states", 6)), reg=float(spec.get("reg", 1e-4)),
-                      init=str(spec.get("init", "time")), control_weight=float(spec.get("control_weight", 1e-2)),
-                      seed=int(spec.get("seed", 0))).fit(demos)
+        return _tphsmm(spec).fit(demos)
     names = [k for k, _ in demos.fields]
     observed = [str(o) for o in spec.get("observed", [k for k in names if k != "position"])]
     missing = [o for o in observed if demos.block(o) is None]
