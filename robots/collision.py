@@ -137,6 +137,18 @@ class CollisionChecker:
                 return ("the person's " if person else "") + name
         return "nothing"
 
+    def person_segment_distance(self, name: str, horizon: float = 0.2) -> float:
+        """Distance from the robot (and what it holds) to one person segment, capped at ``horizon``."""
+        import pybullet as p
+
+        s = self.session
+        body = s.person.bodies[name]
+        best = horizon
+        for m in [s.robot.body] + [s.objects[h] for h in s.held]:
+            for pt in p.getClosestPoints(m, body, best, physicsClientId=s.client):
+                best = min(best, pt[8])
+        return best
+
     def person_distance(self, include_contacts: bool = False, horizon: float = 1.0) -> float:
         """Smallest distance between the robot (and what it holds) and the person, capped at ``horizon``.
 

@@ -91,9 +91,12 @@ class Robot:
         return result
 
     def execute_path(self, path: np.ndarray, duration_factor: float, on_tick: Tick | None = None,
-                     retarget: Retarget | None = None) -> MotionResult:
+                     retarget: Retarget | None = None, on_plan: Callable[[float], None] | None = None) -> MotionResult:
+        """Time ``path`` with toppra and execute it; ``on_plan`` hears the planned duration first."""
         vmax, amax = scaled_limits(self.session.scene.robot.limits, duration_factor)
         timed = time_path(path, vmax, amax, self.session.dt)
+        if on_plan is not None:
+            on_plan(timed.duration)
         res = self.execute(timed, duration_factor, on_tick, retarget)
         res.timing["toppra_s"] = timed.solve_time
         return res
@@ -127,7 +130,10 @@ class Robot:
             if on_tick is not None:
                 on_tick(t)
             # every tick: anything within 0.2 m exactly; every 10th tick: the true clearance up to 1 m
-            dist = self.checker.person_distance(horizon=1.0 if k % 10 == 0 else 0.2)
+            horizon = 1.0 if k % 10 == 0 else 0.2
+            dist = self.checker.person_distance(horizon=horizon)
+            if dist >= horizon:  # nothing within the horizon: unknown beyond it, not "at" it
+                dist = float("inf") if horizon < 1.0 else horizon
             bad = self.monitor.check(t, q, robot.tool_pose()[:3, 3], dist)
             if bad and self.stop_on_violation:
                 result.status, result.reason = "stopped", bad[0].describe()

@@ -88,6 +88,7 @@ class SafetyMonitor:
         s.joint_path_length += float(np.linalg.norm(h[3] - h[2]))
         self._last_tool = tool
         s.duration = t
-        s.min_person_distance = min(s.min_person_distance, person_distance)
+        if np.isfinite(person_distance):
+            s.min_person_distance = min(s.min_person_distance, person_distance)
         s.violations += out
         return out

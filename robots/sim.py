@@ -176,8 +176,24 @@ class SimSession:
         if self.scene.robot.gripper.kind == "fingers":
             self.robot.set_gripper(self.scene.robot.gripper.open)
         if onto_person_frame and self.person is not None:
+            # the object settles on the body point where it sits (the foot slides into the shoe)
             frame = self.person.frames[onto_person_frame]
-            self.carried_by_person[name] = (onto_person_frame, np.linalg.inv(frame) @ self.object_pose(name))
+            rel = np.linalg.inv(frame) @ self.object_pose(name)
+            rel[:3, 3] = 0.0
+            self.carried_by_person[name] = (onto_person_frame, rel)
+            self.set_object_pose(name, frame @ rel)
+
+    def drop(self, name: str) -> None:
+        """Let a free object fall straight down onto whatever is below it (kinematically)."""
+        import pybullet as p
+
+        pose = self.object_pose(name)
+        lo, hi = p.getAABB(self.objects[name], physicsClientId=self.client)
+        below = pose[:3, 3] - np.array([0.0, 0.0, pose[2, 3] - lo[2] + 1e-3])
+        hits = p.rayTest(below.tolist(), [below[0], below[1], -1.0], physicsClientId=self.client)
+        floor = max(0.0, hits[0][3][2]) if hits and hits[0][0] >= 0 else 0.0
+        pose[2, 3] -= lo[2] - floor
+        self.set_object_pose(name, pose)
 
     def release_from_person(self, name: str, drop_to: np.ndarray | None = None) -> None:
         self.carried_by_person.pop(name, None)

@@ -80,8 +80,9 @@ class PersonSim:
             self.target, self.rate, self.fidget = current.with_(right_hip_pitch=-0.1, right_knee=1.45, right_ankle=0.0), 1.2, 0.0
         elif name == "shift_foot":  # the foot moves a few cm and keeps fidgeting
             side = 1.0 if self.rng.random() < 0.5 else -1.0
-            self.target = current.with_(right_hip_yaw=current.right_hip_yaw + side * float(self.rng.uniform(0.06, 0.1)))
-            self.rate, self.fidget = 0.6, 0.05
+            # a few cm from where the foot rests (not from wherever it is: shifts do not add up)
+            self.target = current.with_(right_hip_yaw=self.nominal.right_hip_yaw + side * float(self.rng.uniform(0.05, 0.08)))
+            self.rate, self.fidget = 0.6, 0.04
         elif name == "comply":  # the foot goes back on the rest
             self.target, self.rate, self.fidget = self.nominal, 1.0, 0.0
         elif name == "keep_still":

@@ -30,6 +30,7 @@ WORDS_PER_SECOND = 2.5
 SETTLE = 0.5  # s the person is watched after answering an ask (stillness is judged over it)
 PULLED_OFF = np.array([-0.14, 0.0, -0.02])  # where a pulled-off shoe hangs, in the foot frame (toward the toes)
 GRASP_REACH = 0.05  # m between tool and object for a grasp to close on it
+RELEASE_SLACK = 0.02  # m beyond the fit tolerance at which a released shoe still stays on the foot
 
 
 def _scene_path(domain: SymbolicDomain) -> Path:
@@ -141,10 +142,13 @@ class SimWorld:
             reaction = self.person.sample(self.domain, action, step.args, step.speed, step.verbosity, self.user)
         status, reason, motion = StepStatus.DONE, "", {}
         if action.is_motion:
+            # where held objects sit before the robot speaks: a shoe on the foot stays on the foot
+            # even if the foot fidgets while the robot announces the release
+            seated = {obj: self._fitted_on(obj, slack=RELEASE_SLACK) for obj in self.session.held}
             if step.utterance:
                 self._speak(step.utterance, events)
                 self.rest = self.session.frames()
-            status, reason, motion = self._motion(action, binding, step, reaction, events)
+            status, reason, motion = self._motion(action, binding, step, reaction, events, seated)
         else:
             text = step.utterance or (action.speech or "").format(**binding)
             if text:
@@ -182,7 +186,7 @@ class SimWorld:
             self._models[name] = load_primitive(Path(self.domain.source).parent, name, specs[name])
         return self._models[name]
 
-    def _motion(self, action, binding, step: Step, reaction, events: list[str]):
+    def _motion(self, action, binding, step: Step, reaction, events: list[str], seated: dict[str, str | None]):
         from .sim_motion import run_primitive
 
         s = self.session
@@ -194,15 +198,26 @@ class SimWorld:
         releases = [binding.get(p, p) for p in self._grasp_params(action, adds=False)]
         checker = self.robot.checker
         person_points = set(s.person.bodies) if s.person is not None else set()
-        # declared contacts: the body point dressed and the segment it hangs from (foot and shin);
-        # the gripper and the shoe may touch them, the arm links may not
-        checker.contacts = ({target} | {s.person.parent_segment(target)}) & person_points if target in person_points else set()
-        checker.held_contacts = set(checker.contacts)
+        # declared contacts: the body point dressed and the segment it hangs from (foot and shin),
+        # the body point an object to grasp sits on, and segments the gripper starts next to
+        # (it is leaving them). The gripper and a held object may touch them; the arm links may not.
+        contacts: set[str] = set()
+        if s.person is not None:
+            points = {target} if target in person_points else set()
+            if target in s.carried_by_person:
+                points.add(s.carried_by_person[target][0])
+            contacts = {x for p in points for x in (p, s.person.parent_segment(p))} & person_points
+            checker.contacts = set()
+            contacts |= {n for n in person_points if checker.person_segment_distance(n) < checker.person_margin}
+        checker.contacts = contacts
+        checker.held_contacts = set(contacts)
         checker.ignore = ({target} & set(s.objects)) | set(releases) | {o for o in s.carried_by_person}
         for obj in releases:
             if obj in s.held:
-                on_person = self._fitted_on(obj)
+                on_person = seated.get(obj) or self._fitted_on(obj, slack=RELEASE_SLACK)
                 s.detach(obj, onto_person_frame=on_person)
+                if on_person is None:
+                    s.drop(obj)
                 events.append(f"release {obj}" + (f" onto {on_person}" if on_person else ""))
                 if reaction is not None and reaction.name == "pull_shoe_off":
                     self._pull_off(obj, events)
@@ -227,9 +242,11 @@ class SimWorld:
             pos = self._frame_of(target)[:3, 3]
             return any(w.contains(pos) for w in s.scene.workspaces) if s.scene.workspaces else True
 
-        nominal[0] = 4.0 * factor  # reaction times are fractions of a nominal motion; refined below
+        def on_plan(duration: float) -> None:  # reaction moments are fractions of the planned motion
+            nominal[0] = duration
+
         out = run_primitive(self.robot, self._primitive(action.primitive.name), target, self._frame_of, factor, offset,
-                            on_tick, in_reach, self.track)
+                            on_tick, in_reach, self.track, on_plan)
         if not fired["done"]:  # the motion ended before the reaction's moment: the person reacts now
             self._react(reaction.name, events)
             self._idle(1.0)
@@ -267,8 +284,8 @@ class SimWorld:
                 out += [a.terms[0] for a in deleted]
         return list(dict.fromkeys(out))
 
-    def _fitted_on(self, obj: str) -> str | None:
-        """The body point ``obj`` sits on (within a fitting test's tolerance), if any."""
+    def _fitted_on(self, obj: str, slack: float = 0.0) -> str | None:
+        """The body point ``obj`` sits on (within a fitting test's tolerance plus ``slack``), if any."""
         s = self.session
         if s.person is None:
             return None
@@ -276,7 +293,7 @@ class SimWorld:
         for t in self.tests:
             if t.kind == "within" and not t.args[1].endswith("_rest"):
                 for name, frame in s.person.frames.items():
-                    if np.linalg.norm(frame[:3, 3] - pos) <= float(t.args[2]):
+                    if np.linalg.norm(frame[:3, 3] - pos) <= float(t.args[2]) + slack:
                         return name
         return None
 
@@ -348,7 +365,10 @@ class SimWorld:
             if value:
                 s.attach(names[0])
             else:
-                s.detach(names[0], self._fitted_on(names[0]))
+                on_person = self._fitted_on(names[0], slack=RELEASE_SLACK)
+                s.detach(names[0], on_person)
+                if on_person is None:
+                    s.drop(names[0])
         elif test.kind == "inside" and self.person is not None:
             self._react("comply" if value else "retract_foot", events)
             self._idle(2.0)

@@ -21,6 +21,7 @@ log = logging.getLogger(__name__)
 
 IK_STRIDE = 5  # solve IK every few primitive samples; toppra re-times the densified joint path anyway
 RETARGET_MOVE = 0.01  # m the target must move before the goal is re-solved
+TOWARD = 0.2  # m: a primitive ending this close to its target frame is a motion toward it
 
 
 @dataclass
@@ -56,7 +57,7 @@ def nearest_heading(current: float, wanted: float) -> float:
 
 def run_primitive(robot, model, target_name: str, frame_of: Callable[[str], np.ndarray], duration_factor: float,
                   held_offset: np.ndarray | None, on_tick: Callable[[float], None], in_reach: Callable[[], bool],
-                  track: bool) -> MotionOutcome:
+                  track: bool, on_plan: Callable[[float], None] | None = None) -> MotionOutcome:
     """Generate, plan and execute one primitive toward ``target_name``; see the module docstring."""
     from primitives import yaw_frame
 
@@ -90,10 +91,13 @@ def run_primitive(robot, model, target_name: str, frame_of: Callable[[str], np.n
     last_target = target[:3, 3].copy()
     final_local = np.linalg.inv(target) @ tool_pose(traj.x[-1], h1)  # the goal tool pose relative to the target
     state = {"aborted": False, "retargets": 0}
+    # only a motion that ends at its target follows it (or stops when it leaves the workspace);
+    # one that moves away from it (a retreat) just completes
+    toward = float(np.linalg.norm(traj.x[-1] - target_pos)) < TOWARD
 
     def retarget(t: float):
         nonlocal last_target
-        if state["aborted"]:
+        if state["aborted"] or not toward:
             return None
         now = frame_of(target_name)
         moved = float(np.linalg.norm(now[:3, 3] - last_target))
@@ -124,7 +128,7 @@ def run_primitive(robot, model, target_name: str, frame_of: Callable[[str], np.n
 
     from robots.timing import densify
 
-    result = robot.execute_path(densify(path), duration_factor, tick, retarget)
+    result = robot.execute_path(densify(path), duration_factor, tick, retarget, on_plan)
     stats = result.stats.to_json()
     stats.update({"retargets": result.retargets, "primitive_steps": n, "planner": result.planner or "primitive",
                   **{k: round(v, 6) for k, v in result.timing.items()}})
