@@ -147,6 +147,8 @@ def _describe(exc: yaml.YAMLError) -> tuple[str, str]:
                 f"YAML tag {tag} is not allowed (tamp only reads plain data, never objects)",
                 "remove the tag and write the value as plain YAML",
             )
+        if "duplicate key" in text:
+            return text, "remove or rename one of the two entries"
         return text, "check the YAML at this place"
     if "found character '\\t'" in str(exc):
         return "a tab character is used for indentation", "indent with spaces, not tabs"
