@@ -49,7 +49,7 @@ class DemoFileError(ValueError):
         super().__init__(text)
 
 
-def _as_frame_arrays(frames: Any, T: int, D: int) -> tuple[np.ndarray, np.ndarray]:
+def frame_arrays(frames: Any, T: int, D: int) -> tuple[np.ndarray, np.ndarray]:
     """Normalise frames to arrays A (P, T, D, D), b (P, T, D)."""
     if isinstance(frames, tuple) and len(frames) == 2 and isinstance(frames[0], np.ndarray) and frames[0].ndim in (3, 4):
         A, b = (np.asarray(frames[0], float), np.asarray(frames[1], float))
@@ -99,7 +99,7 @@ class Demonstration:
             x = x[:, None]
         if x.ndim != 2 or x.shape[0] != t.shape[0]:
             raise ValueError(f"x must be (T, D) with T = len(t) = {t.shape[0]}, got {x.shape}")
-        A, b = _as_frame_arrays(self.frames, x.shape[0], x.shape[1])
+        A, b = frame_arrays(self.frames, x.shape[0], x.shape[1])
         for name, arr in (("t", t), ("x", x), ("A", A), ("b", b)):
             arr.setflags(write=False)
             object.__setattr__(self, name, arr)

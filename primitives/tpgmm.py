@@ -176,3 +176,17 @@ def combine_frames(params: TPGMMParams, frames: Sequence[Frame]) -> tuple[np.nda
     cov = np.linalg.inv(lam.sum(axis=1))
     mean = np.einsum("kde,kpef,kpf->kd", cov, lam, mw)
     return mean, 0.5 * (cov + np.swapaxes(cov, -1, -2))
+
+
+def combine_frames_per_step(params: TPGMMParams, A: np.ndarray, b: np.ndarray, seq: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Moving task parameters: A (P, T, D, D), b (P, T, D) and the state per step seq (T,) ->
+    the product of Gaussians of the active state at every step, (T, D) and (T, D, D)."""
+    mu = params.mu[seq]  # (T, P, D)
+    sigma = params.sigma[seq]  # (T, P, D, D)
+    At = np.swapaxes(A, 0, 1)  # (T, P, D, D)
+    mw = np.einsum("tpde,tpe->tpd", At, mu) + np.swapaxes(b, 0, 1)
+    sw = At @ sigma @ np.swapaxes(At, -1, -2)
+    lam = np.linalg.inv(sw)
+    cov = np.linalg.inv(lam.sum(axis=1))
+    mean = np.einsum("tde,tpef,tpf->td", cov, lam, mw)
+    return mean, 0.5 * (cov + np.swapaxes(cov, -1, -2))

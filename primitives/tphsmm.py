@@ -12,7 +12,8 @@ from scipy.special import logsumexp
 from .demos import DemoSet, Demonstration, Frame
 from .hsmm import DurationModel, learn_durations, state_sequence, forward_variable
 from .lqt import integrator, lqt_riccati
-from .tpgmm import TPGMMParams, combine_frames, fit_tpgmm, state_logpdf
+from .demos import frame_arrays
+from .tpgmm import TPGMMParams, combine_frames, combine_frames_per_step, fit_tpgmm, state_logpdf
 
 log = logging.getLogger(__name__)
 
@@ -159,6 +160,9 @@ class TPHSMM:
         the slower motion follows the same path."""
         self._check_fitted()
         mean, cov = combine_frames(self.params, frames)
+        return self._speed(mean, cov, duration_scale)
+
+    def _speed(self, mean: np.ndarray, cov: np.ndarray, duration_scale: float) -> tuple[np.ndarray, np.ndarray]:
         lay = self.layout
         if lay.has_velocity and duration_scale != 1.0:
             v = slice(lay.n_pos, 2 * lay.n_pos)
@@ -193,14 +197,33 @@ class TPHSMM:
             raise ValueError(f"start must be the position ({lay.n_pos},) or the state ({lay.dim},), got {start.shape}")
         return x0
 
-    def _track(self, seq: np.ndarray, mean: np.ndarray, cov: np.ndarray, x0: np.ndarray, dt: float,
+    def _references(self, frames, seq: np.ndarray, duration_scale: float) -> tuple[np.ndarray, np.ndarray]:
+        """Per-step reference means (T, D) and precisions (T, D, D). ``frames``: P constant
+        :class:`Frame` s, or per frame a pair (A (T, D, D), b (T, D)) for moving task parameters."""
+        if all(isinstance(f, Frame) for f in frames):
+            mean, cov = self.state_gaussians(frames, duration_scale)
+            return mean[seq], np.linalg.inv(cov)[seq]
+        A, b = frame_arrays(list(frames), seq.shape[0], self.layout.dim)
+        if A.shape[0] != self.params.n_frames:
+            raise ValueError(f"the model has {self.params.n_frames} frames, {A.shape[0]} given")
+        mean, cov = combine_frames_per_step(self.params, A, b, seq)
+        mean, cov = self._speed(mean, cov, duration_scale)
+        return mean, np.linalg.inv(cov)
+
+    def _steps(self, frames, n_steps: int | None, dm: DurationModel) -> int:
+        if n_steps:
+            return int(n_steps)
+        moving = [f for f in frames if not isinstance(f, Frame)]
+        return int(np.asarray(moving[0][1]).shape[0]) if moving else dm.expected_steps()
+
+    def _track(self, seq: np.ndarray, mean: np.ndarray, prec: np.ndarray, x0: np.ndarray, dt: float,
                t0: float = 0.0, duration_scale: float = 1.0) -> Trajectory:
+        """LQT along per-step references ``mean`` (T, D) with precisions ``prec`` (T, D, D)."""
         lay = self.layout
         sys = integrator(lay.n_pos, dt, lay.has_velocity, lay.n_extra)
-        prec = np.linalg.inv(cov)
         # accelerations scale with 1 / duration_scale^2: weighting them by duration_scale^4 keeps the
         # tracking / effort trade-off, hence the path, the same at every speed
-        xs, _ = lqt_riccati(sys, mean[seq], prec[seq], self.effort_weight(duration_scale), x0)
+        xs, _ = lqt_riccati(sys, mean, prec, self.effort_weight(duration_scale), x0)
         n = lay.n_pos
         q = xs[:, 2 * n:] if lay.n_extra else None
         if q is not None and lay.orientation:  # tracked component-wise, handed out as unit quaternions
@@ -219,15 +242,17 @@ class TPHSMM:
                  n_steps: int | None = None, dt: float | None = None) -> Trajectory:
         """A motion for new task frames from ``start`` (position or full state).
 
+        ``frames``: one :class:`Frame` per model frame, or per frame a pair (A (T, D, D), b (T, D))
+        of moving task parameters (the product of Gaussians is then taken at every step).
+
         ``duration_scale`` multiplies the duration means and stds (speed level); ``n_steps``
         defaults to the expected duration of the most likely state path.
         """
         self._check_fitted()
         dm, dt = self._timing(duration_scale, dt)
-        T = int(n_steps) if n_steps else dm.expected_steps()
-        seq = state_sequence(dm, T)
-        mean, cov = self.state_gaussians(frames, duration_scale)
-        return self._track(seq, mean, cov, self._initial_state(start, mean[seq[0]]), dt, duration_scale=duration_scale)
+        seq = state_sequence(dm, self._steps(frames, n_steps, dm))
+        mean, prec = self._references(frames, seq, duration_scale)
+        return self._track(seq, mean, prec, self._initial_state(start, mean[0]), dt, duration_scale=duration_scale)
 
     def generate_online(self, frames: Sequence[Frame], current: np.ndarray, elapsed: float,
                         duration_scale: float = 1.0, n_steps: int | None = None, dt: float | None = None) -> Trajectory:
@@ -236,13 +261,14 @@ class TPHSMM:
         horizon and the state sequence taken from the elapsed step on."""
         self._check_fitted()
         dm, dt = self._timing(duration_scale, dt)
-        total = int(n_steps) if n_steps else dm.expected_steps()
+        total = self._steps(frames, n_steps, dm)
         k = int(round(elapsed / dt))
         if k >= total - 1:
             k = total - 2  # past the nominal end: hold the final state for a short tail
-        seq = np.argmax(forward_variable(dm, total), axis=1)[k:]
-        mean, cov = self.state_gaussians(frames, duration_scale)
-        return self._track(seq, mean, cov, self._initial_state(current, mean[seq[0]]), dt, t0=k * dt, duration_scale=duration_scale)
+        seq = np.argmax(forward_variable(dm, total), axis=1)
+        mean, prec = self._references(frames, seq, duration_scale)
+        return self._track(seq[k:], mean[k:], prec[k:], self._initial_state(current, mean[k]), dt, t0=k * dt,
+                           duration_scale=duration_scale)
 
     def log_likelihood(self, demo: Demonstration) -> float:
         self._check_fitted()

@@ -129,3 +129,19 @@ def test_orientation_quaternions_follow_the_target_frame():
     expect = qmul(rotation_quaternion(rz(new_yaw)), q_local_end)
     assert np.allclose(np.linalg.norm(tr.q, axis=1), 1.0)
     assert abs(abs(tr.q[-1] @ expect) - 1.0) < 1e-3
+
+
+def test_moving_frames_per_step(reach):
+    m = TPHSMM(6).fit(reach)
+    d = reach[0]
+    T = 200
+    still = [(np.repeat(f.A[None], T, 0), np.repeat(f.b[None], T, 0)) for f in d.frames]
+    a = m.generate(d.frames, d.x[0, :2], n_steps=T)
+    b = m.generate(still, d.x[0, :2])
+    assert np.allclose(a.x, b.x)
+    drift = np.linspace(0, 1, T)[:, None] * np.array([0.0, 0.1, 0.0, 0.0])  # the target slides 10 cm
+    moving = [still[0], (still[1][0], still[1][1] + drift)]
+    c = m.generate(moving, d.x[0, :2])
+    # follows the target (a small lag: the model's final velocity is zero in the target frame)
+    assert np.linalg.norm(c.x[-1] - (d.frames[1].b[:2] + [0.0, 0.1])) < 0.02
+    assert c.x[-1, 1] - a.x[-1, 1] > 0.08
