@@ -138,6 +138,7 @@ class SimSession:
 
         self.scene = scene
         self.dt = dt
+        self.gui = gui
         self.client = p.connect(p.GUI if gui else p.DIRECT)
         p.setTimeStep(dt, physicsClientId=self.client)
         p.setGravity(0, 0, -9.81, physicsClientId=self.client)
@@ -211,7 +212,12 @@ class SimSession:
                 self.set_object_pose(name, self.person.frames[frame] @ rel)
 
     def advance(self, dt: float | None = None) -> None:
-        self.time += self.dt if dt is None else dt
+        step = self.dt if dt is None else dt
+        self.time += step
+        if self.gui:  # let a person watching follow the motion in real time
+            import time
+
+            time.sleep(step)
 
     # ------------------------------------------------------------------ frames and pictures
     def frames(self) -> dict[str, np.ndarray]:

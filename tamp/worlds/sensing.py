@@ -6,7 +6,7 @@ sensing:
   near(f): distance(gripper, f) < 0.10     # metres between frame origins; <, <=, >, >=
   reachable(f): inside(fitting, f)         # f's origin is inside the scene's workspace box
   fitted(s, f): within(s, f, 0.03)         # the origins are within 3 cm
-  still(f): within(f, f_rest, 0.02)        # <param>_rest: that frame at the start of the step
+  still(f): within(f, f_rest, 0.02)        # <param>_rest: that frame half a second before (the world's window)
 ```
 
 Names in a test are the pattern's parameters (bound to objects when grounding),

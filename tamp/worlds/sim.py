@@ -11,7 +11,7 @@ from __future__ import annotations
 import logging
 import math
 import time
-from collections import Counter
+from collections import Counter, deque
 from dataclasses import replace
 from pathlib import Path
 
@@ -27,7 +27,8 @@ from .sensing import SensedWorld, check_names, parse_sensing, sense
 log = logging.getLogger(__name__)
 
 WORDS_PER_SECOND = 2.5
-SETTLE = 0.5  # s the person is watched after answering an ask (stillness is judged over it)
+SETTLE = 0.5  # s the robot waits after the person answered an ask
+STILL_WINDOW = 0.5  # s: "<param>_rest" in a sensing test is that frame this long before the observation
 PULLED_OFF = np.array([-0.14, 0.0, -0.02])  # where a pulled-off shoe hangs, in the foot frame (toward the toes)
 GRASP_REACH = 0.05  # m between tool and object for a grasp to close on it
 RELEASE_SLACK = 0.02  # m beyond the fit tolerance at which a released shoe still stays on the foot
@@ -83,7 +84,13 @@ class SimWorld:
         # predicates without a test keep their symbolic value, updated by the sampled outcome's effects
         self.unsensed = frozenset(a for a in domain.init if a.predicate not in sensed)
         self._sensed_predicates = sensed
-        self.rest = self.session.frames()
+        # "<param>_rest" frames: where those body points / objects were STILL_WINDOW seconds ago
+        types = dict(domain.predicates)
+        self._rest_names = sorted({o for t in self.tests for i, a in enumerate(t.args)
+                                   if a.endswith("_rest") and a[:-5] in t.params
+                                   for o in domain.objects_of(types[t.predicate][t.params.index(a[:-5])])})
+        self._history: deque = deque(maxlen=max(1, int(round(STILL_WINDOW / self.session.dt))) + 1)
+        self._record()
         self.executions: Counter[str] = Counter()
         self.steps = 0
         self.fired: set[int] = set()
@@ -105,7 +112,12 @@ class SimWorld:
     # ------------------------------------------------------------------ observation
     def _sensed(self) -> SensedWorld:
         s = self.session
-        return SensedWorld(s.frames(), self.rest, set(s.held), {w.name: w for w in s.scene.workspaces})
+        rest = self._history[0] if self._history else {}
+        return SensedWorld(s.frames(), rest, set(s.held), {w.name: w for w in s.scene.workspaces})
+
+    def _record(self) -> None:
+        if self._rest_names:
+            self._history.append({n: self._frame_of(n).copy() for n in self._rest_names})
 
     def observe(self) -> Observation:
         world = self._sensed()
@@ -117,6 +129,7 @@ class SimWorld:
         if self.person is not None:
             self.person.advance(self.session.dt)
         self.session.sync()
+        self._record()
 
     def _idle(self, seconds: float) -> None:
         """Let simulated time pass with the robot still (speech, waiting for the person)."""
@@ -136,7 +149,6 @@ class SimWorld:
         action = self.domain.action(step.action)
         binding = binding_of(action, step.args)
         events: list[str] = []
-        self.rest = self.session.frames()
         reaction = None
         if self.person is not None:
             reaction = self.person.sample(self.domain, action, step.args, step.speed, step.verbosity, self.user)
@@ -147,7 +159,6 @@ class SimWorld:
             seated = {obj: self._fitted_on(obj, slack=RELEASE_SLACK) for obj in self.session.held}
             if step.utterance:
                 self._speak(step.utterance, events)
-                self.rest = self.session.frames()
             status, reason, motion = self._motion(action, binding, step, reaction, events, seated)
         else:
             text = step.utterance or (action.speech or "").format(**binding)
@@ -160,7 +171,6 @@ class SimWorld:
                         break
                     self.session.advance()
                     self._tick()
-            self.rest = self.session.frames()
             self._idle(SETTLE)
         self._update_unsensed(action, step, reaction)
         self.executions[step.action] += 1

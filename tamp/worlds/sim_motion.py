@@ -55,6 +55,41 @@ def nearest_heading(current: float, wanted: float) -> float:
     return current + math.remainder(best - current, 2 * math.pi)
 
 
+def _collision_free(robot, path: np.ndarray) -> tuple[np.ndarray | None, str, str]:
+    """(path, planner used, why not): the primitive's joint path with every colliding stretch replaced by an OMPL transit.
+
+    A stretch of invalid waypoints is bridged from the last valid waypoint before it to the
+    first valid one after it; the primitive's shape is kept everywhere else.
+    """
+    from robots.transit import plan_transit
+
+    valid = [robot.checker.valid(q) for q in path]
+    if not valid[0]:
+        return None, "", "the robot starts in collision with " + robot.checker.blocking()
+    if all(valid):
+        return path, "primitive", ""
+    out, k, planner = [path[0]], 1, "primitive"
+    while k < len(path):
+        if valid[k]:
+            out.append(path[k])
+            k += 1
+            continue
+        j = k
+        while j < len(path) and not valid[j]:
+            j += 1
+        if j == len(path):
+            robot.checker.valid(path[-1])
+            return None, "", f"the primitive ends in collision with {robot.checker.blocking()}"
+        res = plan_transit(robot.checker.valid, out[-1], path[j], robot.lower, robot.upper, robot.rng,
+                           robot.planner, robot.plan_time)
+        if not res.success:
+            return None, "", f"the primitive's path collides and {res.reason}"
+        out.extend(res.path[1:])
+        planner = f"primitive+{res.planner}"
+        k = j + 1
+    return np.array(out), planner, ""
+
+
 def run_primitive(robot, model, target_name: str, frame_of: Callable[[str], np.ndarray], duration_factor: float,
                   held_offset: np.ndarray | None, on_tick: Callable[[float], None], in_reach: Callable[[], bool],
                   track: bool, on_plan: Callable[[float], None] | None = None) -> MotionOutcome:
@@ -79,13 +114,11 @@ def run_primitive(robot, model, target_name: str, frame_of: Callable[[str], np.n
     qs, why = robot.ik_path(poses, q0)
     if qs is None:
         return MotionOutcome("failed", why)
-    path = np.vstack([q0, qs])
-    for k, q in enumerate(path):
-        if not robot.checker.valid(q):
-            what = robot.checker.blocking()
-            session.robot.set_q(q0)
-            session.sync()
-            return MotionOutcome("failed", f"the primitive's path collides with {what} at waypoint {k} of {len(path)}")
+    path, planner, why = _collision_free(robot, np.vstack([q0, qs]))
+    if path is None:
+        session.robot.set_q(q0)
+        session.sync()
+        return MotionOutcome("failed", why)
     session.robot.set_q(q0)
     session.sync()
     last_target = target[:3, 3].copy()
@@ -130,7 +163,7 @@ def run_primitive(robot, model, target_name: str, frame_of: Callable[[str], np.n
 
     result = robot.execute_path(densify(path), duration_factor, tick, retarget, on_plan)
     stats = result.stats.to_json()
-    stats.update({"retargets": result.retargets, "primitive_steps": n, "planner": result.planner or "primitive",
+    stats.update({"retargets": result.retargets, "primitive_steps": n, "planner": planner,
                   **{k: round(v, 6) for k, v in result.timing.items()}})
     status = result.status
     if status == "done" and state["aborted"]:
