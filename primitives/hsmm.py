@@ -86,12 +86,13 @@ def duration_pmf(model: DurationModel, d_max: int) -> np.ndarray:
     return pmf / np.maximum(pmf.sum(axis=1, keepdims=True), 1e-300)
 
 
-def forward_variable(model: DurationModel, n_steps: int) -> np.ndarray:
-    """alpha (T, K): probability of being in each state at each step, from durations only.
+def _forward(model: DurationModel, n_steps: int, first: tuple[int, np.ndarray] | None = None):
+    """begin (T, K), alpha (T, K) and survival (K, T).
 
     ``begin[t, i]`` is the probability that state i starts at step t; it lasts d steps with
     probability pmf_i(d), then hands over through ``trans``. A final state (no outgoing
-    transition) is absorbing.
+    transition) is absorbing. ``first = (i, residual pmf)``: the motion is already in state i
+    and stays there for r = 1, 2, ... more steps with the given probabilities.
     """
     K, T = model.n_states, n_steps
     pmf = duration_pmf(model, T)  # (K, T): d = 1..T
@@ -100,17 +101,59 @@ def forward_variable(model: DurationModel, n_steps: int) -> np.ndarray:
     surv[final] = 1.0
     trans = model.trans
     begin = np.zeros((T, K))
-    begin[0] = model.init
+    first_end = np.zeros(T)  # P(the first, already running segment ends at step t)
+    if first is None:
+        begin[0] = model.init
+    else:
+        i, residual = first
+        first_end[:residual.shape[0]] = residual[:T]
+        if final[i]:
+            first_end[:] = 0.0
     pmf_t = pmf.T  # (d, K)
     for t in range(1, T):
         # ended at t-1: started at s = t-d (d = 1..t) and lasted exactly d
         ended = (begin[t - 1::-1] * pmf_t[:t]).sum(axis=0)
+        if first is not None:
+            ended[first[0]] += first_end[t - 1]
         begin[t] = ended @ trans
     # occupied at t: started at t - s and lasted at least s + 1 steps (a convolution per state)
     alpha = np.stack([np.convolve(begin[:, k], surv[k])[:T] for k in range(K)], axis=1)
+    if first is not None:
+        alpha[:, first[0]] += 1.0 - np.concatenate([[0.0], np.cumsum(first_end)[:-1]])
+    return begin, alpha, surv
+
+
+def forward_variable(model: DurationModel, n_steps: int) -> np.ndarray:
+    """alpha (T, K): probability of being in each state at each step, from durations only."""
+    _, alpha, _ = _forward(model, n_steps)
     return alpha / np.maximum(alpha.sum(axis=1, keepdims=True), 1e-300)
 
 
 def state_sequence(model: DurationModel, n_steps: int) -> np.ndarray:
     """Most likely state per step from the forward variable."""
     return np.argmax(forward_variable(model, n_steps), axis=1)
+
+
+def time_in_state(model: DurationModel, step: int, state: int) -> int:
+    """Expected number of steps already spent in ``state`` at ``step`` (0: just entered),
+    from the duration-only forward pass."""
+    begin, _, surv = _forward(model, step + 1)
+    s = np.arange(step + 1)
+    w = begin[step - s, state] * surv[state, s]  # started s steps ago and still running
+    return int(round(float(w @ s / w.sum()))) if w.sum() > 1e-12 else 0
+
+
+def resume_sequence(model: DurationModel, state: int, spent: int, n_steps: int | None = None) -> np.ndarray:
+    """State sequence from now on, being in ``state`` for ``spent`` steps already: the first
+    segment lasts the residual duration (the duration given that it exceeded ``spent``)."""
+    d_max = int(np.ceil(model.mean.max() + 6 * model.std.max())) + spent + 2
+    pmf = duration_pmf(model, d_max)[state]
+    tail = pmf[spent:]
+    residual = tail / tail.sum() if tail.sum() > 1e-12 else np.eye(1, tail.shape[0])[0]
+    if n_steps is None:
+        rest = DurationModel(model.mean, model.std, model.trans, np.eye(model.n_states)[state])
+        path = rest.expected_path()
+        n_steps = max(2, int(round(residual @ np.arange(1, residual.shape[0] + 1) +
+                                   sum(model.mean[k] for k in path[1:]))))
+    _, alpha, _ = _forward(model, n_steps, (state, residual))
+    return np.argmax(alpha, axis=1)

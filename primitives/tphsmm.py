@@ -10,10 +10,10 @@ import numpy as np
 from scipy.special import logsumexp
 
 from .demos import DemoSet, Demonstration, Frame
-from .hsmm import DurationModel, learn_durations, state_sequence, forward_variable
+from .hsmm import DurationModel, forward_variable, learn_durations, resume_sequence, state_sequence, time_in_state
 from .lqt import integrator, lqt_riccati
 from .demos import frame_arrays
-from .tpgmm import TPGMMParams, combine_frames, combine_frames_per_step, fit_tpgmm, state_logpdf
+from .tpgmm import TPGMMParams, combine_frames, combine_frames_per_step, fit_tpgmm, gauss_logpdf, state_logpdf
 
 log = logging.getLogger(__name__)
 
@@ -256,19 +256,29 @@ class TPHSMM:
 
     def generate_online(self, frames: Sequence[Frame], current: np.ndarray, elapsed: float,
                         duration_scale: float = 1.0, n_steps: int | None = None, dt: float | None = None) -> Trajectory:
-        """The rest of a motion that started ``elapsed`` seconds ago, from the current state,
-        for the (possibly moved) frames: the forward variable is re-evaluated over the whole
-        horizon and the state sequence taken from the elapsed step on."""
+        """The rest of a motion that started ``elapsed`` seconds ago, from the current state, for the
+        (possibly moved) frames. The current HSMM state is re-estimated from the duration model's
+        forward variable at the elapsed step and the likelihood of the current state; the time
+        already spent in it gives the residual duration, and the sequence continues from there
+        (so a motion that was held up resumes where it is, not where the clock says)."""
         self._check_fitted()
         dm, dt = self._timing(duration_scale, dt)
-        total = self._steps(frames, n_steps, dm)
-        k = int(round(elapsed / dt))
-        if k >= total - 1:
-            k = total - 2  # past the nominal end: hold the final state for a short tail
-        seq = np.argmax(forward_variable(dm, total), axis=1)
-        mean, prec = self._references(frames, seq, duration_scale)
-        return self._track(seq[k:], mean[k:], prec[k:], self._initial_state(current, mean[k]), dt, t0=k * dt,
-                           duration_scale=duration_scale)
+        k = max(0, int(round(elapsed / dt)))
+        prior = forward_variable(dm, k + 1)[k]
+        mean, cov = self.state_gaussians([f if isinstance(f, Frame) else Frame(np.asarray(f[0])[0], np.asarray(f[1])[0])
+                                          for f in frames], duration_scale)
+        x = self._initial_state(current, mean[int(np.argmax(prior))])
+        lay = self.layout
+        y = np.concatenate([x[:lay.n_pos], x[lay.n_pos:2 * lay.n_pos] if lay.has_velocity else [], x[2 * lay.n_pos:]])
+        loglik = np.array([gauss_logpdf(y[None], mean[i], cov[i])[0] for i in range(self.n_states)])
+        post = np.log(prior + 1e-12) + loglik
+        state = int(np.argmax(post))
+        spent = time_in_state(dm, k, state) if prior[state] > 1e-6 else 0
+        moving = [f for f in frames if not isinstance(f, Frame)]
+        rest = int(n_steps) - k if n_steps else (int(np.asarray(moving[0][1]).shape[0]) if moving else None)
+        seq = resume_sequence(dm, state, spent, rest)
+        ref_mean, ref_prec = self._references(frames, seq, duration_scale)
+        return self._track(seq, ref_mean, ref_prec, x, dt, t0=k * dt, duration_scale=duration_scale)
 
     def log_likelihood(self, demo: Demonstration) -> float:
         self._check_fitted()

@@ -30,3 +30,16 @@ def test_scaled_durations_scale_the_state_sequence():
     slow = runs(state_sequence(dm.scaled(1.6), 160))
     assert abs(slow[0][1] - 32) <= 1 and abs(slow[1][1] - 48) <= 1
     assert dm.scaled(1.6).expected_steps() == 160
+
+
+def test_time_in_state_and_residual_durations():
+    from primitives.hsmm import resume_sequence, time_in_state
+
+    dm = DurationModel(np.array([20.0, 30.0, 50.0]), np.array([2.0, 3.0, 5.0]),
+                       np.array([[0, 1.0, 0], [0, 0, 1.0], [0, 0, 0]]), np.array([1.0, 0, 0]))
+    assert abs(time_in_state(dm, 30, 1) - 10) <= 1  # state 1 began at about step 20
+    seq = resume_sequence(dm, 1, 10)
+    r = runs(seq)
+    assert [s for s, _ in r] == [1, 2]
+    assert abs(r[0][1] - 20) <= 1  # 30 expected in total, 10 already spent
+    assert abs(len(seq) - 70) <= 2

@@ -145,3 +145,19 @@ def test_moving_frames_per_step(reach):
     # follows the target (a small lag: the model's final velocity is zero in the target frame)
     assert np.linalg.norm(c.x[-1] - (d.frames[1].b[:2] + [0.0, 0.1])) < 0.02
     assert c.x[-1, 1] - a.x[-1, 1] > 0.08
+
+
+def test_a_held_up_motion_resumes_where_it_is_not_where_the_clock_says(reach):
+    m = TPHSMM(6).fit(reach)
+    d = reach[0]
+    full = m.generate(d.frames, d.x[0, :2])
+    held = m.generate_online(d.frames, np.r_[d.x[0, :2], 0.0, 0.0], elapsed=0.8)  # still at the start after 0.8 s
+    assert held.states[0] == full.states[0]
+    assert len(held.t) > 0.9 * len(full.t)  # the whole motion is still to come
+    assert np.linalg.norm(held.x[-1] - full.x[-1]) < 0.005
+
+    def arc(x, n=200):
+        s = np.r_[0, np.cumsum(np.linalg.norm(np.diff(x, axis=0), axis=1))]
+        return np.stack([np.interp(np.linspace(0, s[-1], n), s, x[:, j]) for j in range(x.shape[1])], 1)
+
+    assert np.sqrt(np.mean(np.sum((arc(held.x) - arc(full.x)) ** 2, 1))) < 0.01
