@@ -216,11 +216,15 @@ def _online(n_states: int) -> dict:
     moved = [d.frames[0], Frame(d.frames[1].A, d.frames[1].b + np.r_[0.0, 0.03, 0.0, 0.0, 0.0, 0.0])]
     rest = model.generate_online(moved, np.r_[full.x[k], full.dx[k]], elapsed=full.t[k])
     goal = model.generate(moved, d.x[0, :3]).x[-1]
-    t0 = time.perf_counter()
-    model.generate_online(moved, np.r_[full.x[k], full.dx[k]], elapsed=full.t[k])
+    replan_s = _median_s(lambda: model.generate_online(moved, np.r_[full.x[k], full.dx[k]], elapsed=full.t[k]), 5)
+    # held up: still at the start when 40% of the time has passed -> the whole motion is still to come
+    held = model.generate_online(d.frames, np.r_[d.x[0, :3], np.zeros(3)], elapsed=full.t[k])
     return {"elapsed_s": round(float(full.t[k]), 3), "remaining_steps": int(rest.t.shape[0]),
             "total_s": round(float(rest.t[-1]), 3), "final_error_to_moved_goal_m": round(float(np.linalg.norm(rest.x[-1] - goal)), 5),
-            "replan_s": round(time.perf_counter() - t0, 5)}
+            "replan_s": round(replan_s, 5),
+            "held_up": {"remaining_steps": int(held.t.shape[0]), "nominal_steps": int(full.t.shape[0]),
+                        "path_rmse_vs_nominal_m": round(_rms(_arc(held.x), _arc(full.x)), 5),
+                        "final_error_m": round(float(np.linalg.norm(held.x[-1] - full.x[-1])), 5)}}
 
 
 def run(quick: bool = False) -> dict:
