@@ -29,7 +29,8 @@ profile:                      # kernel beta regression
   bandwidth: {min: 0.02, max: 5.0}
 planner:
   method: unrestricted        # or restricted (A* over pick-and-place moves)
-  threshold: 0.5
+  threshold: 0.5             # warn when the best placement found is rated below this
+  slack: 0.02                # goal: V within 2% of the best placement found
   annealing: {restarts: 24, iterations: 600, t_start: 0.05, t_end: 0.0005}
   max_states: 200000
 learning:

@@ -39,6 +39,7 @@ def _acquisition(domain, quick: bool) -> dict:
         first = next((k + 1 for k, f in enumerate(acq.curve) if f >= user.target_fraction), None)
         wide = test_scenes(base, n_tests, np.random.default_rng(2000 + user.seed),
                            AcquisitionConfig(test_objects=(3, 6)))
+        wide_curve = [success_rate(user, prof, wide, np.random.default_rng(5), anneal) for prof in acq.profiles]
         out[name] = {
             "description": user.description,
             "test_scenes": n_tests,
@@ -46,8 +47,7 @@ def _acquisition(domain, quick: bool) -> dict:
             "instructions_per_interaction": acq.instructions,
             "first_interaction_at_target": first,
             "target_fraction": user.target_fraction,
-            "success_after_last_on_3_to_6_objects": round(success_rate(user, acq.profile, wide,
-                                                                       np.random.default_rng(5), anneal), 3),
+            "success_by_interactions_3_to_6_objects": [round(f, 3) for f in wide_curve],
             "selected_features": acq.profile.selected()[:10],
             "labelled_states": int(len(acq.dataset.labels)),
             "seconds": round(time.perf_counter() - t0, 2),
@@ -125,7 +125,7 @@ def _restricted(domain, quick: bool) -> dict:
             for scene, state in _instances(domain, n_obj, count, seed):
                 fmap = feature_map(scene)
                 goal, _ = select_goal(prof, scene, state, np.random.default_rng(seed), cfg.annealing)
-                tau = min(cfg.threshold, (1 - cfg.slack) * goal.value)
+                tau = (1 - cfg.slack) * goal.value  # the domain's goal test
                 t0 = time.perf_counter()
                 res = astar(prof, scene, fmap, state.cells, tau, cfg.max_states)
                 dt = time.perf_counter() - t0

@@ -126,6 +126,7 @@ class Acquired:
     curve: list[float]
     instructions: list[int]
     interactions: int
+    profiles: list[Profile] = field(default_factory=list)  # after each interaction
 
 
 def acquire(user: SimUser, base: Scene, rng: np.random.Generator, profile_config: ProfileConfig = ProfileConfig(),
@@ -138,6 +139,7 @@ def acquire(user: SimUser, base: Scene, rng: np.random.Generator, profile_config
     profile = fit_profile(data, names, profile_config)
     curve: list[float] = []
     spoken: list[int] = []
+    history: list[Profile] = []
     limit = max_interactions or user.interactions
     k = 0
     for k in range(1, limit + 1):
@@ -147,6 +149,7 @@ def acquire(user: SimUser, base: Scene, rng: np.random.Generator, profile_config
         cells = np.array([r[0] for r in inter.records])
         data = data.extend(fmap(cells), np.array([r[1] for r in inter.records], float))
         profile = fit_profile(data, names, profile_config)
+        history.append(profile)
         spoken.append(len(inter.instructions))
         if tests is not None:
             curve.append(success_rate(user, profile, tests, rng, anneal_config))
@@ -154,4 +157,4 @@ def acquire(user: SimUser, base: Scene, rng: np.random.Generator, profile_config
                      curve[-1])
             if until_good and curve[-1] >= user.target_fraction:
                 break
-    return Acquired(profile, data, curve, spoken, k)
+    return Acquired(profile, data, curve, spoken, k, history)

@@ -189,7 +189,12 @@ class TidyPlanner:
         t0 = time.perf_counter()
         rng = np.random.default_rng([cfg.seed] + [c + 1 for c in state.cells] + [state.robot])
         goal, evaluated = select_goal(self.profile, scene, state, rng, cfg.annealing)
-        tau = min(cfg.threshold, (1.0 - cfg.slack) * goal.value)
+        # The goal: a placement the profile rates (almost) as well as the best one found. A looser
+        # test (any V above a fixed threshold) would stop with objects still out of place.
+        tau = (1.0 - cfg.slack) * goal.value
+        if goal.value < cfg.threshold:
+            log.warning("the best placement found has V = %.2f < threshold %.2f: the profile knows little "
+                        "about this user yet", goal.value, cfg.threshold)
         self.domain._active.profile, self.domain._active.tau = self.profile, tau
         method = cfg.method
         if not state.held and self.domain.value(state, self.profile) >= tau:

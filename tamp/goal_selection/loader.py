@@ -24,8 +24,8 @@ METHODS = ("unrestricted", "restricted")
 @dataclass(frozen=True)
 class PlannerConfig:
     method: str = "unrestricted"
-    threshold: float = 0.5  # is_goal: V above min(threshold, (1 - slack) * best V found)
-    slack: float = 0.02
+    threshold: float = 0.5  # below this best V the profile is reported as not knowing the user yet
+    slack: float = 0.02  # is_goal: V >= (1 - slack) * the best V found for the current scene
     annealing: AnnealConfig = AnnealConfig()
     max_states: int = 200_000
     seed: int = 0
@@ -205,7 +205,7 @@ def parse_domain(node: YMap, source: Path) -> DomainParts:
     if pconf.h_min >= pconf.h_max:
         c.error(bw.where("min"), "bandwidth min must be below max", "e.g. bandwidth: {min: 0.02, max: 5.0}")
     pl = _map(c, node, "planner")
-    _check_keys(c, pl, ("method", "threshold", "annealing", "max_states", "seed"), "planner")
+    _check_keys(c, pl, ("method", "threshold", "slack", "annealing", "max_states", "seed"), "planner")
     method = pl.get("method", "unrestricted")
     if method not in METHODS:
         c.error(pl.where("method"), f"unknown planner method {method!r}{did_you_mean(method, METHODS)}",
@@ -216,7 +216,8 @@ def parse_domain(node: YMap, source: Path) -> DomainParts:
     aconf = AnnealConfig(restarts=_int(c, an, "restarts", 24), iterations=_int(c, an, "iterations", 600),
                          t_start=_num(c, an, "t_start", 0.05), t_end=_num(c, an, "t_end", 0.0005),
                          shaping=_num(c, an, "shaping", 0.01))
-    plconf = PlannerConfig(method=str(method), threshold=_num(c, pl, "threshold", 0.5, 0.0, 1.0), annealing=aconf,
+    plconf = PlannerConfig(method=str(method), threshold=_num(c, pl, "threshold", 0.5, 0.0, 1.0),
+                           slack=_num(c, pl, "slack", 0.02, 0.0, 0.5), annealing=aconf,
                            max_states=_int(c, pl, "max_states", 200_000), seed=_int(c, pl, "seed", 0, lo=0))
     le = _map(c, node, "learning")
     _check_keys(c, le, ("interactions", "test_scenes", "seed"), "learning")

@@ -7,5 +7,5 @@ events: []
 expect:
   goal: reached
   actions_include: [pick, place]
-  steps: {max: 20}
+  steps: {min: 12, max: 20}
   replans: {max: 0}
