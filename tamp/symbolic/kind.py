@@ -8,6 +8,7 @@ from typing import Any
 from ..contracts import WorldConfig
 from ..errors import InputError
 from .model import Atom, SymbolicDomain, UserModel
+from .planner import SymbolicPlanner
 
 
 class SymbolicKind:
@@ -47,8 +48,6 @@ class Symbolic:
     def planner(self, user: UserModel):
         # one planner per user model, so grounding is done once and replans are cheap
         if user not in self._planners:
-            from .planner import SymbolicPlanner
-
             self._planners[user] = SymbolicPlanner(self.model, user)
         return self._planners[user]
 
