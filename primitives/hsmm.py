@@ -86,6 +86,23 @@ def duration_pmf(model: DurationModel, d_max: int) -> np.ndarray:
     return pmf / np.maximum(pmf.sum(axis=1, keepdims=True), 1e-300)
 
 
+def _topological(trans: np.ndarray) -> list[int] | None:
+    """States in an order where every transition goes forward, or None if there is a cycle."""
+    K = trans.shape[0]
+    edges = trans > 0
+    indeg = edges.sum(axis=0)
+    ready = [k for k in range(K) if indeg[k] == 0]
+    order = []
+    while ready:
+        k = ready.pop()
+        order.append(k)
+        for j in np.flatnonzero(edges[k]):
+            indeg[j] -= 1
+            if indeg[j] == 0:
+                ready.append(int(j))
+    return order if len(order) == K else None
+
+
 def _forward(model: DurationModel, n_steps: int, first: tuple[int, np.ndarray] | None = None):
     """begin (T, K), alpha (T, K) and survival (K, T).
 
@@ -109,13 +126,24 @@ def _forward(model: DurationModel, n_steps: int, first: tuple[int, np.ndarray] |
         first_end[:residual.shape[0]] = residual[:T]
         if final[i]:
             first_end[:] = 0.0
-    pmf_t = pmf.T  # (d, K)
-    for t in range(1, T):
-        # ended at t-1: started at s = t-d (d = 1..t) and lasted exactly d
-        ended = (begin[t - 1::-1] * pmf_t[:t]).sum(axis=0)
-        if first is not None:
-            ended[first[0]] += first_end[t - 1]
-        begin[t] = ended @ trans
+    order = _topological(trans)
+    if order is not None:
+        # acyclic transitions (the usual left-to-right model): each state's start times are a sum
+        # of its predecessors' end times, themselves a convolution of start times and durations
+        for j in order:
+            for i in np.flatnonzero(trans[:, j] > 0):
+                ended = np.convolve(begin[:, i], pmf[i])[:T - 1]
+                if first is not None and i == first[0]:
+                    ended = ended + first_end[:T - 1]
+                begin[1:, j] += trans[i, j] * ended
+    else:
+        pmf_t = pmf.T  # (d, K)
+        for t in range(1, T):
+            # ended at t-1: started at s = t-d (d = 1..t) and lasted exactly d
+            ended = (begin[t - 1::-1] * pmf_t[:t]).sum(axis=0)
+            if first is not None:
+                ended[first[0]] += first_end[t - 1]
+            begin[t] = ended @ trans
     # occupied at t: started at t - s and lasted at least s + 1 steps (a convolution per state)
     alpha = np.stack([np.convolve(begin[:, k], surv[k])[:T] for k in range(K)], axis=1)
     if first is not None:

@@ -81,17 +81,18 @@ def lqt_riccati(sys: Integrator, mu: np.ndarray, Q: np.ndarray, r: float, x0: np
             K = np.linalg.lstsq(Huu, Hxu.T, rcond=None)[0]
         Ks[t] = K
         P = Qa[t] + H[:na, :na] - Hxu @ K
-        P = 0.5 * (P + P.T)
-    xs = np.empty((T, n))
-    us = np.empty((T - 1, m))
+        if t % 16 == 0:  # keep P symmetric against round-off without paying for it every step
+            P = 0.5 * (P + P.T)
+    # forward pass with the closed-loop matrices, built in one batched product
+    Acl = Z[:, :na][None] - Z[:, na:][None] @ Ks  # (T-1, na, na)
+    xa = np.empty((T, na))
     x = np.append(np.asarray(x0, dtype=float), 1.0)
+    xa[0] = x
     for t in range(T - 1):
-        xs[t] = x[:n]
-        u = -Ks[t] @ x
-        us[t] = u
-        x = Z[:, :na] @ x + Z[:, na:] @ u
-    xs[-1] = x[:n]
-    return xs, us
+        x = Acl[t] @ x
+        xa[t + 1] = x
+    us = -np.einsum("tmn,tn->tm", Ks, xa[:-1])
+    return xa[:, :n].copy(), us
 
 
 def lqt_batch(sys: Integrator, mu: np.ndarray, Q: np.ndarray, r: float, x0: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

@@ -16,6 +16,7 @@
 
 from __future__ import annotations
 
+import os
 import statistics
 import time
 from pathlib import Path
@@ -34,13 +35,17 @@ DEFAULT_FACTORS = {"slow": 1.6, "medium": 1.0, "quick": 0.6}
 CHECKED = ("approach_foot", "insert_shoe")
 
 
-def _median_s(fn: Callable[[], object], repeats: int) -> float:
+def _times(fn: Callable[[], object], repeats: int) -> list[float]:
     times = []
     for _ in range(repeats):
         t0 = time.perf_counter()
         fn()
         times.append(time.perf_counter() - t0)
-    return statistics.median(times)
+    return times
+
+
+def _median_s(fn: Callable[[], object], repeats: int) -> float:
+    return statistics.median(_times(fn, repeats))
 
 
 def _resample(x: np.ndarray, n: int) -> np.ndarray:
@@ -169,7 +174,8 @@ def _timings(repeats: int) -> dict:
     fit_s = _median_s(lambda: TPHSMM(6).fit(demos), repeats)
     model = TPHSMM(6).fit(demos)
     d = demos[0]
-    gen_s = _median_s(lambda: model.generate(d.frames, d.x[0, :3], n_steps=200), repeats * 5)
+    gen_times = _times(lambda: model.generate(d.frames, d.x[0, :3], n_steps=200), repeats * 5)
+    gen_s = statistics.median(gen_times)
 
     # baseline for synthesis: the same tracking problem as one least-squares solve
     mean, cov = model.state_gaussians(d.frames)
@@ -187,9 +193,10 @@ def _timings(repeats: int) -> dict:
     arm = strap[0].x[0, :9]
     cond_s = _median_s(lambda: ip.condition(None, arm, 0.0), repeats * 20)
 
-    out = {"fit_s": round(fit_s, 4), "fit_setup": "10 demos x 200 steps x 3 frames, D = 6 (3-D pos + vel), K = 6",
+    out = {"machine_load_1min": round(os.getloadavg()[0], 2) if hasattr(os, "getloadavg") else None,
+           "fit_s": round(fit_s, 4), "fit_setup": "10 demos x 200 steps x 3 frames, D = 6 (3-D pos + vel), K = 6",
            "em_iterations": int(model.params.history.shape[0]),
-           "generate_s": round(gen_s, 5), "lqt_riccati_s": round(riccati_s, 5), "lqt_batch_baseline_s": round(batch_s, 5),
+           "generate_s": round(gen_s, 5), "generate_min_s": round(min(gen_times), 5), "lqt_riccati_s": round(riccati_s, 5), "lqt_batch_baseline_s": round(batch_s, 5),
            "lqt_speedup_vs_batch": round(batch_s / riccati_s, 1),
            "promp_condition_s": round(cond_s, 6), "promp_size": f"{ip.promp.dim} dims x {ip.promp.n_basis} basis"}
     try:  # a reference EM (no task parameters): sklearn's full-covariance GMM on the stacked frame views

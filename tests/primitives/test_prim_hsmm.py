@@ -43,3 +43,22 @@ def test_time_in_state_and_residual_durations():
     assert [s for s, _ in r] == [1, 2]
     assert abs(r[0][1] - 20) <= 1  # 30 expected in total, 10 already spent
     assert abs(len(seq) - 70) <= 2
+
+
+def test_acyclic_shortcut_equals_the_step_by_step_recursion(monkeypatch):
+    import primitives.hsmm as hsmm
+
+    rng = np.random.default_rng(0)
+    trans = np.array([[0, .6, .4, 0, 0], [0, 0, 0, 1, 0], [0, 0, 0, .5, .5], [0, 0, 0, 0, 1], [0, 0, 0, 0, 0.]])
+    dm = DurationModel(rng.uniform(10, 30, 5), rng.uniform(1, 4, 5), trans, np.array([.8, .2, 0, 0, 0]))
+    residual = np.r_[np.zeros(19), 0.5, np.zeros(4), 0.5]
+    fast = [hsmm._forward(dm, 150), hsmm._forward(dm, 150, (1, residual))]
+    monkeypatch.setattr(hsmm, "_topological", lambda trans: None)
+    slow = [hsmm._forward(dm, 150), hsmm._forward(dm, 150, (1, residual))]
+    for f, s in zip(fast, slow):
+        assert np.allclose(f[0], s[0]) and np.allclose(f[1], s[1])
+
+
+def test_cyclic_transitions_alternate():
+    dm = DurationModel(np.array([10.0, 10.0]), np.array([1.0, 1.0]), np.array([[0, 1.0], [1.0, 0]]), np.array([1.0, 0]))
+    assert [s for s, _ in runs(state_sequence(dm, 50))] == [0, 1, 0, 1, 0]
