@@ -56,6 +56,8 @@ def frame_arrays(frames: Any, T: int, D: int) -> tuple[np.ndarray, np.ndarray]:
     else:
         As, bs = [], []
         for f in frames:
+            if not isinstance(f, Frame) and np.asarray(f[0]).ndim == 2:  # a constant (A, b) pair
+                f = Frame(f[0], f[1])
             if isinstance(f, Frame):
                 f = f.lifted(D) if f.dim != D else f
                 As.append(np.broadcast_to(f.A, (T, D, D)))
@@ -153,8 +155,9 @@ class DemoSet:
         for i, d in enumerate(demos):
             if d.dim != D or d.n_frames != P:
                 raise ValueError(f"demonstration {i} has D={d.dim}, P={d.n_frames}; demonstration 0 has D={D}, P={P}")
-        fields = tuple((str(k), int(v)) for k, v in (self.fields or (("position", D),)))
-        if sum(v for _, v in fields) != D:
+        # no fields: the layout is unknown (the TP-HSMM then detects position + velocity itself)
+        fields = tuple((str(k), int(v)) for k, v in self.fields)
+        if fields and sum(v for _, v in fields) != D:
             raise ValueError(f"fields {dict(fields)} add up to {sum(v for _, v in fields)}, the data has D={D}")
         object.__setattr__(self, "fields", fields)
         names = tuple(self.frame_names) or tuple(f"frame{j}" for j in range(P))
@@ -320,7 +323,7 @@ def save_demos(demos: DemoSet, folder: str | Path, extra: Mapping[str, Any] | No
     man: dict[str, Any] = {"format": FORMAT, "format_version": FORMAT_VERSION}
     man.update({k: v for k, v in dict(demos.meta).items() if k not in ("format", "format_version", "data")})
     man.update(dict(extra or {}))
-    man.update({"n_demos": len(demos), "fields": dict(demos.fields), "frames": list(demos.frame_names), "data": DATA})
+    man.update({"n_demos": len(demos), "fields": dict(demos.fields or (("state", demos.dim),)), "frames": list(demos.frame_names), "data": DATA})
     (folder / MANIFEST).write_text(_dump_manifest(man), encoding="utf-8")
     return folder
 

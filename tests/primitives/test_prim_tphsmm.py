@@ -161,3 +161,17 @@ def test_a_held_up_motion_resumes_where_it_is_not_where_the_clock_says(reach):
         return np.stack([np.interp(np.linspace(0, s[-1], n), s, x[:, j]) for j in range(x.shape[1])], 1)
 
     assert np.sqrt(np.mean(np.sum((arc(held.x) - arc(full.x)) ** 2, 1))) < 0.01
+
+
+@pytest.mark.parametrize("wrap", ["list", "demoset_without_fields", "position_frames"])
+def test_position_and_velocity_are_detected_without_field_names(reach, wrap):
+    demos = [Demonstration(d.t, d.x, [(f.A, f.b) for f in d.frames]) for d in reach]
+    if wrap == "demoset_without_fields":
+        demos = DemoSet(tuple(demos))
+    elif wrap == "position_frames":  # 2-D frames on the 4-D state are lifted to [pos, vel]
+        demos = [Demonstration(d.t, d.x, [Frame(f.A[:2, :2], f.b[:2]) for f in d.frames]) for d in reach]
+    m = TPHSMM(6).fit(demos)
+    assert m.layout.n_pos == 2 and m.layout.has_velocity
+    frames = [Frame(f.A[:2, :2], f.b[:2]) for f in reach[0].frames]
+    tr = m.generate(frames, reach[0].x[0])
+    assert np.linalg.norm(tr.x[-1] - reach[0].x[-1, :2]) < 0.005
