@@ -26,3 +26,17 @@ def test_shipped_files_are_reproduced_by_the_generated_by_command(tmp_path):
     write("shoe", tmp_path, seed=1, n=10)
     again = load_demos(tmp_path / "approach_foot")
     assert all(np.allclose(x.x, y.x) for x, y in zip(shipped, again))
+
+
+def test_primitives_import_neither_tamp_nor_robots_nor_heavy_modules():
+    import ast
+
+    for path in (REPO / "primitives").glob("*.py"):
+        for node in ast.walk(ast.parse(path.read_text())):
+            names = [a.name for a in node.names] if isinstance(node, ast.Import) else (
+                [node.module or ""] if isinstance(node, ast.ImportFrom) and node.level == 0 else [])
+            for name in names:
+                top = name.split(".")[0]
+                assert top not in ("tamp", "robots", "sklearn", "pybullet"), f"{path.name} imports {name}"
+                if top in ("matplotlib", "yaml"):  # allowed only inside functions
+                    assert node.col_offset > 0, f"{path.name} imports {name} at module level"
