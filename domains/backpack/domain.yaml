@@ -19,14 +19,15 @@ execute:                              # the execution action: the strap motion
   primitive: {kind: interaction-promp, demos: data/demos.npz, condition_on: pose}
 cost: {C: 1, failed: 5, request: 1, success: -1}   # multiples of C: 5C failed, C per request, -C success
 discount: 0.9
-features: {kind: random-fourier, p: 150, gamma: 0.5}
+features: {kind: random-fourier, p: 150, gamma: 0.25}   # gamma of the RBF kernel on standardised poses
 learning:
   iterations: 30000                   # stage 2: Q-learning updates on simulated experience
   step_size: 0.5
   exploration: 0.3                    # epsilon-greedy
   max_steps: 10                       # actions per episode before it counts as a failure
-  online_step_size: 0.2               # stage 3: refinement with the person
-  planning_steps: 20
+  online_step_size: 0.3               # stage 3: refinement with the person (eq. 2 on real steps)
+  planning_steps: 50                  # Dyna planning updates per real step, with the adapted model
+  exact_execute: true                 # Q(x, EXECUTE) = its cost from the classifier (false: approximate it, as the paper)
   seed: 0
 models:
   kde: {bandwidths: [0.005, 0.01, 0.02, 0.03, 0.05, 0.08], folds: 5}

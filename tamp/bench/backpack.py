@@ -24,17 +24,20 @@ def run(quick: bool = False, plot: bool = False, out: Path | None = None) -> dic
     domain = load_domain(DOMAIN)
     spec = domain.spec
     ps = (10, 150) if quick else (10, 50, 100, 150)
-    seeds = range(2) if quick else range(10)
+    # evaluation seeds start at 1000, away from the seeds 0-3 used to choose step size and kernel width
+    seeds = range(1000, 1002) if quick else range(1000, 1010)
     iterations = 5000 if quick else spec.learning.iterations
     every = 2500
     episodes = 300 if quick else 2500
     costs = CostModel.of(spec)
     curves: dict[int, list[list[dict]]] = {p: [] for p in ps}
-    finals, train_seconds, stage1s, baselines = [], [], {}, []
+    finals, stage1s, baselines = [], {}, []
+    # stage 1 (P and c) is fitted once from the recorded data, as in the paper; the runs differ in the
+    # stage-2 seed (random features, exploration, simulated responses)
+    s1 = fit_stage1(spec, int(np.random.default_rng(spec.learning.seed).integers(2 ** 31)))
+    sim = Simulator.of(s1)
     for seed in seeds:
-        s1 = fit_stage1(spec, int(np.random.default_rng(seed).integers(2 ** 31)))
         stage1s[seed] = s1
-        sim = Simulator.of(s1)
         for p in ps:
             points: list[dict] = []
 
@@ -45,17 +48,15 @@ def run(quick: bool = False, plot: bool = False, out: Path | None = None) -> dic
             t = train_policy(spec, seed, p=p, iterations=iterations, stage1=s1, every=every, on_checkpoint=checkpoint)
             curves[p].append(points)
             if p == 150:
-                train_seconds.append(t.report["train_cpu_seconds"] - 0.0)
                 finals.append((t, evaluate_model(t.q, sim, costs, episodes, spec.learning.max_steps,
                                                  np.random.default_rng(20_000 + seed))))
         # baseline: EXECUTE at once from the same start poses
         starts = sim.start(episodes, np.random.default_rng(20_000 + seed))
         ok = s1.classifier.predict(starts)
         baselines.append(float(np.mean(np.where(ok, -costs.success, -costs.failed) / costs.C)))
-    # checkpoint timing is excluded: train_cpu_seconds covers the learning loop and its evaluations,
-    # so time a clean run separately for the training-time claim
+    # the curves' runs include their checkpoint evaluations; time one clean run for the training-time claim
     t0 = time.process_time()
-    train_policy(spec, 0, p=150, iterations=iterations, stage1=stage1s[0])
+    train_policy(spec, seeds[0], p=150, iterations=iterations, stage1=stage1s[seeds[0]])
     clean_seconds = time.process_time() - t0
     rewards = np.array([f[1].summary()["reward"] for f in finals])
     actions = np.array([f[1].summary()["actions"] for f in finals])
@@ -79,10 +80,15 @@ def run(quick: bool = False, plot: bool = False, out: Path | None = None) -> dic
     best = finals[0][0]
     result["people"] = person_episodes(spec, best.q, best.stage1, 100 if quick else 500, seed=7)
     result["adaptation"] = _adaptation(spec, best, quick)
-    result["sim_check"] = _sim_check(domain, best, 10 if quick else 60)
+    result["sim_check"] = _sim_check(domain, best, 10 if quick else 100)
+    from ..request_mdp.adaptation import classifier_holdout
+
+    result["classifier_holdout_pybullet"] = classifier_holdout(spec, s1, 20 if quick else 200, seed=13)
     result["claims"] = {"reward>=-1": result["reward"]["mean"] >= -1.0, "actions<=2.5": result["actions"]["mean"] <= 2.5,
                         "success>=0.97": result["success"]["mean"] >= 0.97,
-                        "train<30s": clean_seconds < 30.0}
+                        "train<30s": clean_seconds < 30.0,
+                        "adaptation_lowers_raise_rate": result["adaptation"]["raise_rate_lowered"],
+                        "adaptation_success>=0.9": result["adaptation"]["success_kept_with_refinement"]}
     if plot:
         result["plot"] = str(_plot(result["curves"], out or Path("out") / "backpack_fig4.png"))
     return result

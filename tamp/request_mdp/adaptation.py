@@ -17,6 +17,8 @@ from .spec import Spec
 
 
 def _td(q: QFunction, x: np.ndarray, a: int, target: float, alpha: float) -> None:
+    if q.execute is not None and a == q.theta.shape[0] - 1:
+        return  # the exact EXECUTE value is not learned
     phi = q.features(x[None])[0]
     q.theta[a] += alpha * (target - float(phi @ q.theta[a])) * phi
 
@@ -110,18 +112,44 @@ def person_episodes(spec: Spec, q: QFunction, s1: Stage1, episodes: int, seed: i
 
 
 def adapt(spec: Spec, q: QFunction, s1: Stage1, person_name: str, episodes: int, evaluate: int, seed: int) -> dict:
-    """Before (frozen stage-2 policy), during (online refinement) and after (frozen refined policy)."""
+    """The frozen stage-2 policy, the first and last episodes while refining online, and the frozen
+    refined policy afterwards, all with the same simulated person."""
     person = load_people(spec)[person_name]
     rng = np.random.default_rng(seed)
     before = _summary([run_episode(spec, q, s1, person, rng) for _ in range(evaluate)])
-    refined = QFunction(q.features, q.theta.copy())
+    refined = QFunction(q.features, q.theta.copy(), q.execute)
     learner = OnlineLearner(spec, refined, s1, np.random.default_rng(seed + 1))
     during = [run_episode(spec, refined, s1, person, rng, learner) for _ in range(episodes)]
     after = _summary([run_episode(spec, refined, s1, person, rng) for _ in range(evaluate)])
     k = min(50, len(during))
-    return {"person": person_name, "before": before, "first_refinement_episodes": _summary(during[:k]),
-            "last_refinement_episodes": _summary(during[-k:]), "after": after, "refinement_episodes": episodes,
-            "raise_rate_lowered": after["raise_requests_per_episode"] < before["raise_requests_per_episode"]}
+    first = _summary(during[:k])
+    return {"person": person_name, "stage2_frozen": before, f"refining_first_{k}": first,
+            f"refining_last_{k}": _summary(during[-k:]), "after_refinement_frozen": after, "refinement_episodes": episodes,
+            "raise_rate_lowered": after["raise_requests_per_episode"] < before["raise_requests_per_episode"],
+            "success_kept_with_refinement": min(first["success"], after["success"]) >= 0.9}
+
+
+def classifier_holdout(spec: Spec, s1: Stage1, poses: int, seed: int) -> dict:
+    """Accuracy of the success classifier on fresh poses labelled by the pybullet strap check."""
+    from .datagen import primitive_check
+    from .feasibility import StrapScene
+    from .promp import InteractionProMP
+
+    person = load_people(spec)[spec.data.people[0]]
+    rng = np.random.default_rng(seed)
+    with np.load(spec.execute.demos) as a:
+        promp = InteractionProMP.from_arrays(a)
+    scene = StrapScene()
+    try:
+        xs = np.array([person.random_body(rng).pose() for _ in range(poses)])
+        truth = np.array([primitive_check(scene, promp, x).feasible for x in xs])
+    finally:
+        scene.close()
+    pred = s1.classifier.predict(xs)
+    return {"poses": poses, "feasible_fraction": round(float(truth.mean()), 4),
+            "accuracy": round(float((pred == truth).mean()), 4),
+            "precision": round(float(truth[pred].mean()), 4) if pred.any() else None,
+            "recall": round(float(pred[truth].mean()), 4) if truth.any() else None}
 
 
 def sim_agreement(domain, q: QFunction, s1: Stage1, episodes: int, seed: int) -> dict:

@@ -7,9 +7,9 @@ writes into the domain's data/ folder:
   (pose before, request, pose after), each from a fresh random start pose;
 - demos.npz: ``demos`` strap demonstrations (the person's pose and the joint path the teacher, an IK
   search along the strap path, found) and the cooperative ProMP fitted on them;
-- poses.csv: ``labelled`` poses with a feasibility label: the demonstrations' poses (successful by
-  construction) and random start poses, labelled by running the ProMP-conditioned strap motion in
-  the sim check (IK-feasible, collision-free, reaches the shoulder);
+- poses.csv: ``labelled`` poses with a feasibility label: the demonstrations' poses and random start
+  poses, all labelled by running the ProMP-conditioned strap motion in the sim check (IK-feasible,
+  collision-free, reaches the shoulder);
 - manifest.yaml: how and when the files were made.
 """
 
@@ -18,14 +18,13 @@ from __future__ import annotations
 import argparse
 import csv
 import logging
-import math
 from datetime import datetime, timezone
 from pathlib import Path
 
 import numpy as np
 import yaml
 
-from .person import Body, Person
+from .person import Person
 from .promp import InteractionProMP
 from .spec import Spec
 
@@ -58,7 +57,7 @@ def primitive_check(scene, promp: InteractionProMP, pose: np.ndarray):
     return scene.check(pose, seeds=mean)
 
 
-def generate(spec: Spec, seed: int = 0) -> dict:
+def generate(spec: Spec, seed: int = 0, command: str | None = None) -> dict:
     from .feasibility import StrapScene
 
     rng = np.random.default_rng(seed)
@@ -85,8 +84,13 @@ def generate(spec: Spec, seed: int = 0) -> dict:
                 demo_paths.append(np.array(verdict.joints))
         promp = InteractionProMP.fit(np.array(demo_poses), np.array(demo_paths))
         np.savez(spec.execute.demos, poses=np.array(demo_poses), trajectories=np.array(demo_paths), **promp.to_arrays())
-        labelled = [(p, True, "demonstration", "demonstrated") for p in demo_poses]
-        while len(labelled) < spec.data.labelled:
+        # every label comes from the motion the robot really executes (the ProMP-conditioned strap motion),
+        # also at the demonstrations' poses: a demonstrated pose the primitive cannot reproduce is a failure
+        labelled = []
+        for pose in demo_poses:
+            v = primitive_check(scene, promp, pose)
+            labelled.append((pose, v.feasible, "demonstration", v.reason))
+        while len(labelled) < spec.data.labelled:  # random start poses, as the paper's users chose them
             pose = np.array(teacher.random_body(rng).pose())
             v = primitive_check(scene, promp, pose)
             labelled.append((pose, v.feasible, "random", v.reason))
@@ -99,7 +103,7 @@ def generate(spec: Spec, seed: int = 0) -> dict:
             w.writerow([f"{v:.5f}" for v in pose] + [int(ok), src, why])
     positives = sum(1 for x in labelled if x[1])
     manifest = {
-        "generated_by": f"python -m tamp.request_mdp.datagen {spec.root.name if spec.root.name else spec.root} --seed {seed}",
+        "generated_by": command or f"python -m tamp.request_mdp.datagen domains/{spec.root.name} --seed {seed}",
         "seed": seed,
         "generated_at": datetime.now(timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ"),
         "responses": {"file": spec.data.responses.name, "people": sorted(people), "per_request": spec.data.per_request,
@@ -125,7 +129,7 @@ def main(argv: list[str] | None = None) -> int:
     args = ap.parse_args(argv)
     logging.basicConfig(level=logging.INFO, format="%(message)s")
     domain = load_domain(args.domain)
-    generate(domain.spec, args.seed)
+    generate(domain.spec, args.seed, f"python -m tamp.request_mdp.datagen {args.domain} --seed {args.seed}")
     return 0
 
 

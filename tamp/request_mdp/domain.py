@@ -53,6 +53,9 @@ class RequestPolicy:
         if not self.refine or self._last is None:
             return
         x, a = self._last
+        self._last = None
+        if self.q.execute is not None and a == len(self.spec.requests):
+            return  # the exact EXECUTE value is not learned
         phi = self.q.features(x[None])[0]
         c = self.spec.cost
         if state.executed:
@@ -60,7 +63,6 @@ class RequestPolicy:
         else:
             target = c.request * c.C + self.spec.discount * float(np.min(self.q.values(np.array(state.pose))[0]))
         self.q.theta[a] += self.spec.learning.online_step_size * (target - float(phi @ self.q.theta[a])) * phi
-        self._last = None
 
     def decide(self, state: PoseState) -> Step | None:
         self._learn(state)
@@ -94,7 +96,7 @@ class RequestPlanner:
 
         t0 = time.perf_counter()
         q, s1 = load_or_train(self.domain.spec)
-        q = QFunction(q.features, q.theta.copy())
+        q = QFunction(q.features, q.theta.copy(), q.execute)
         values = q.values(np.array(state.pose))[0]
         p = float(s1.classifier.probability(np.array(state.pose)[None])[0])
         stats = PlanStats(time.perf_counter() - t0, 0, float(values.min()), p, float("nan"), "dyna-q, random Fourier features")

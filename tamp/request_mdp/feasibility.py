@@ -160,10 +160,10 @@ class StrapScene:
                 return verdict
         return verdict
 
-    def _ik(self, pos, orn, rest) -> np.ndarray:
+    def _ik(self, pos, orn, start, rest) -> np.ndarray:
         p = self._p
         ranges = [u - l for l, u in zip(self.lower, self.upper)]
-        self.set_joints(rest)
+        self.set_joints(start)
         for _ in range(4):  # pybullet's IK stops early from a far seed; restart it from its own answer
             sol = p.calculateInverseKinematics(self.robot, EE_LINK, tuple(pos), orn, lowerLimits=self.lower,
                                                upperLimits=self.upper, jointRanges=ranges, restPoses=list(rest),
@@ -182,7 +182,8 @@ class StrapScene:
         for i, (pos, app) in enumerate(zip(targets, approaches)):
             along = targets[min(i + 1, len(targets) - 1)] - targets[max(i - 1, 0)]
             orn = _quat_from_axes(app, along)
-            qn = self._ik(pos, orn, q if seeds is None else seeds[i])
+            # with a primitive, IK starts from the last solution and is pulled toward the primitive's joints
+            qn = self._ik(pos, orn, q, q if seeds is None else seeds[i])
             at, axis = self.ee()
             err = float(np.linalg.norm(at - pos))
             ang = math.acos(float(np.clip(axis @ app, -1.0, 1.0)))

@@ -17,7 +17,7 @@ from typing import Callable
 import numpy as np
 
 from .models import FourierFeatures, Stage1, fit_stage1, fourier_features
-from .qlearn import CostModel, QFunction, Simulator, evaluate_model, new_q, train
+from .qlearn import CostModel, ExecuteCost, QFunction, Simulator, evaluate_model, new_q, train
 from .spec import Spec
 
 log = logging.getLogger(__name__)
@@ -40,8 +40,14 @@ def cache_key(spec: Spec, seed: int, p: int) -> str:
     return h.hexdigest()[:16]
 
 
+def execute_cost(spec: Spec, s1: Stage1, exact: bool | None = None) -> ExecuteCost | None:
+    exact = spec.learning.exact_execute if exact is None else exact
+    costs = CostModel.of(spec)
+    return ExecuteCost(s1.classifier, costs.success, costs.failed) if exact else None
+
+
 def train_policy(spec: Spec, seed: int, p: int | None = None, iterations: int | None = None,
-                 progress: Progress | None = None, stage1: Stage1 | None = None,
+                 progress: Progress | None = None, stage1: Stage1 | None = None, exact: bool | None = None,
                  every: int = 2500, on_checkpoint: Callable[[int, QFunction], None] | None = None) -> Trained:
     """Fit stage 1 (unless given) and run stage 2 from the generator seeded with ``seed``."""
     rng = np.random.default_rng(seed)
@@ -50,8 +56,8 @@ def train_policy(spec: Spec, seed: int, p: int | None = None, iterations: int | 
     p = p or spec.features.p
     iterations = iterations or spec.learning.iterations
     features = fourier_features(s1.starts, p, spec.features.gamma, int(rng.integers(2 ** 31)))
-    q = new_q(features, len(spec.actions))
     costs = CostModel.of(spec)
+    q = new_q(features, len(spec.actions), execute_cost(spec, s1, exact))
 
     def checkpoint(it: int, qf: QFunction) -> None:
         if progress is not None:
@@ -64,6 +70,7 @@ def train_policy(spec: Spec, seed: int, p: int | None = None, iterations: int | 
           spec.learning.max_steps, rng, callback=checkpoint, every=min(every, iterations))
     seconds = time.process_time() - t0
     report = {"seed": seed, "p": p, "iterations": iterations, "train_cpu_seconds": round(seconds, 3),
+              "exact_execute": q.execute is not None,
               "kde_bandwidths": dict(zip(s1.displacements.requests, s1.displacements.bandwidths)),
               "svm": {"C": s1.classifier.C, "gamma": s1.classifier.gamma, "cv_accuracy": round(s1.classifier.cv_accuracy, 3)}}
     return Trained(q, s1, report)
@@ -113,4 +120,5 @@ def load_or_train(spec: Spec) -> tuple[QFunction, Stage1]:
         save(path, trained)
         return trained.q, s1
     q, _ = load_q(path)
+    q.execute = execute_cost(spec, s1)
     return q, s1

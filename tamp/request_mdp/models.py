@@ -120,13 +120,15 @@ class SuccessClassifier:
 def fit_classifier(poses: np.ndarray, labels: np.ndarray, Cs: tuple[float, ...], gammas: tuple[float, ...],
                    folds: int, seed: int) -> SuccessClassifier:
     from sklearn.calibration import CalibratedClassifierCV
-    from sklearn.model_selection import GridSearchCV, StratifiedKFold
+    from sklearn.model_selection import GridSearchCV, RepeatedStratifiedKFold, StratifiedKFold
     from sklearn.svm import SVC
 
     mean, scale = poses.mean(0), np.maximum(poses.std(0), MIN_SCALE)
     z = (poses - mean) / scale
+    # with 48 labels one k-fold split is a noisy judge (it picked very different kernels for different
+    # seeds); repeating the split 10 times makes the choice of C and gamma stable
     grid = GridSearchCV(SVC(kernel="rbf"), {"C": list(Cs), "gamma": list(gammas)},
-                        cv=StratifiedKFold(folds, shuffle=True, random_state=seed))
+                        cv=RepeatedStratifiedKFold(n_splits=folds, n_repeats=10, random_state=seed))
     grid.fit(z, labels)
     best = grid.best_params_
     cal = CalibratedClassifierCV(SVC(kernel="rbf", C=best["C"], gamma=best["gamma"]), method="sigmoid",

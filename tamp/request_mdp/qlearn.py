@@ -32,13 +32,37 @@ class CostModel:
         return cls(c.C, c.failed * c.C, c.request * c.C, c.success * c.C, spec.discount)
 
 
+@dataclass(frozen=True)
+class ExecuteCost:
+    """The exact Q of the terminal EXECUTE: its cost from the success classifier's decision."""
+
+    classifier: SuccessClassifier
+    success: float
+    failed: float
+
+    def __call__(self, x: np.ndarray) -> np.ndarray:
+        return np.where(self.classifier.predict(np.atleast_2d(x)), self.success, self.failed)
+
+
 @dataclass
 class QFunction:
+    """Q(x, a) = phi(x)^T theta_a; with ``execute`` set, Q(x, EXECUTE) is that exact cost instead.
+
+    EXECUTE ends the episode, so Q*(x, EXECUTE) = c(x, EXECUTE), which the stage-1 classifier
+    already gives; approximating that step function with smooth features (the paper's choice) is what
+    makes a greedy policy execute just outside the feasible region.
+    """
+
     features: FourierFeatures
     theta: np.ndarray  # (n_actions, p); the last action is EXECUTE
+    execute: ExecuteCost | None = None
 
     def values(self, x: np.ndarray) -> np.ndarray:
-        return self.features(np.atleast_2d(x)) @ self.theta.T
+        x = np.atleast_2d(x)
+        v = self.features(x) @ self.theta.T
+        if self.execute is not None:
+            v[:, -1] = self.execute(x)
+        return v
 
     def greedy(self, x: np.ndarray) -> np.ndarray:
         return np.argmin(self.values(x), axis=1)
@@ -77,6 +101,7 @@ def train(q: QFunction, sim: Simulator, costs: CostModel, iterations: int, step_
     bw = np.array(sim.displacements.bandwidths)
     samples = sim.displacements.samples
     success = sim.classifier
+    exact = q.execute
     # a step-size sequence alpha_t = alpha / (1 + 4 t / T): large early, small at the end for convergence
     decay = 1.0 / (1.0 + 4.0 * np.arange(iterations) / iterations)
     x = restarts[0]
@@ -84,6 +109,8 @@ def train(q: QFunction, sim: Simulator, costs: CostModel, iterations: int, step_
     t_ep, n_start = 0, 1
     for it in range(iterations):
         qx = theta @ phi
+        if exact is not None:
+            qx[ex] = exact(x)[0]
         a = int(random_a[it]) if explore[it] else int(np.argmin(qx))
         if a == ex:
             ok = bool(success.predict(x[None])[0])
@@ -92,9 +119,13 @@ def train(q: QFunction, sim: Simulator, costs: CostModel, iterations: int, step_
         else:
             x2 = x + samples[a][picks[a][it]] + bw[a] * noise[it]
             phi2 = norm * np.cos(((x2 - mean) / scale) @ w + b)
-            target = costs.request + costs.discount * float(np.min(theta @ phi2))
+            q2 = theta @ phi2
+            if exact is not None:
+                q2[ex] = exact(x2)[0]
+            target = costs.request + costs.discount * float(np.min(q2))
             done = False
-        theta[a] += step_size * decay[it] * (target - qx[a]) * phi
+        if exact is None or a != ex:  # an exact EXECUTE value has nothing to learn
+            theta[a] += step_size * decay[it] * (target - qx[a]) * phi
         t_ep += 1
         if done or t_ep >= max_steps:
             x = restarts[n_start]
@@ -157,5 +188,5 @@ def evaluate_model(q: QFunction, sim: Simulator, costs: CostModel, episodes: int
     return EvalResult(-cost / costs.C, actions, success, requests, {"p_success": p_exec})
 
 
-def new_q(features: FourierFeatures, n_actions: int) -> QFunction:
-    return QFunction(features, np.zeros((n_actions, features.p)))
+def new_q(features: FourierFeatures, n_actions: int, execute: ExecuteCost | None = None) -> QFunction:
+    return QFunction(features, np.zeros((n_actions, features.p)), execute)

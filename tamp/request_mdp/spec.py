@@ -54,6 +54,7 @@ class Learning:
     online_step_size: float = 0.2
     planning_steps: int = 20  # Dyna planning updates per real step during online refinement
     seed: int = 0
+    exact_execute: bool = True  # Q(x, EXECUTE) = its classifier cost; False approximates it too (the paper)
 
 
 @dataclass(frozen=True)
@@ -218,8 +219,12 @@ def parse_spec(node: YMap, source: Path, c: Collector) -> Spec:
         c.error(fn.where("kind"), f"feature kind '{fn.get('kind')}' is not supported", "use kind: random-fourier")
     features = Features(r.number(fn, "p", 150, 1, 100_000, integer=True), r.number(fn, "gamma", 0.5, 1e-6, 1e3))
     ln = r.mapping(node, "learning", "learning: {iterations: 30000, step_size: 0.1}")
-    r.keys(ln, ("iterations", "step_size", "exploration", "max_steps", "online_step_size", "planning_steps", "seed"),
-           "learning")
+    r.keys(ln, ("iterations", "step_size", "exploration", "max_steps", "online_step_size", "planning_steps", "seed",
+                "exact_execute"), "learning")
+    exact = ln.get("exact_execute", True)
+    if not isinstance(exact, bool):
+        c.error(ln.where("exact_execute"), "exact_execute: must be true or false", "write exact_execute: true")
+        exact = True
     d = Learning()
     learning = Learning(r.number(ln, "iterations", d.iterations, 1, 10_000_000, integer=True),
                         r.number(ln, "step_size", d.step_size, 1e-6, 1.0),
@@ -227,7 +232,7 @@ def parse_spec(node: YMap, source: Path, c: Collector) -> Spec:
                         r.number(ln, "max_steps", d.max_steps, 1, 1000, integer=True),
                         r.number(ln, "online_step_size", d.online_step_size, 0.0, 1.0),
                         r.number(ln, "planning_steps", d.planning_steps, 0, 10_000, integer=True),
-                        r.number(ln, "seed", d.seed, 0, 2 ** 31, integer=True))
+                        r.number(ln, "seed", d.seed, 0, 2 ** 31, integer=True), exact)
     mn = r.mapping(node, "models", "models: {kde: {bandwidths: [...], folds: 5}, svm: {...}}")
     r.keys(mn, ("kde", "svm"), "models")
     kde = r.mapping(mn, "kde", "kde: {bandwidths: [0.01, 0.02, 0.05], folds: 5}")

@@ -1,6 +1,6 @@
-generated_by: python -m tamp.request_mdp.datagen backpack --seed 0
+generated_by: python -m tamp.request_mdp.datagen domains/backpack --seed 0
 seed: 0
-generated_at: '2026-12-14T17:04:34Z'
+generated_at: '2026-12-14T17:21:15Z'
 responses:
   file: responses.csv
   people:
@@ -20,7 +20,7 @@ demos:
 poses:
   file: poses.csv
   count: 48
-  positive: 28
-  negative: 20
+  positive: 22
+  negative: 26
   label: ProMP-conditioned strap motion is IK-feasible, collision-free and reaches
     the shoulder
