@@ -85,7 +85,8 @@ def init_kmeans(Xl: np.ndarray, n_states: int, rng: np.random.Generator, iters: 
     centers = [Z[rng.integers(Z.shape[0])]]
     for _ in range(1, n_states):
         d2 = np.min(((Z[:, None] - np.array(centers)[None]) ** 2).sum(-1), axis=1)
-        centers.append(Z[rng.choice(Z.shape[0], p=d2 / d2.sum())])
+        pick = rng.choice(Z.shape[0], p=d2 / d2.sum()) if d2.sum() > 0 else rng.integers(Z.shape[0])
+        centers.append(Z[pick])
     C = np.array(centers)
     labels = np.zeros(Z.shape[0], dtype=int)
     for _ in range(iters):

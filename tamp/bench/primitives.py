@@ -24,7 +24,8 @@ from typing import Callable
 
 import numpy as np
 
-from primitives import DemoSet, Demonstration, Frame, InteractionProMP, TPHSMM, load_demos
+from primitives import Frame, InteractionProMP, TPHSMM, load_demos
+from primitives.evaluate import by_arc_length as _arc, leave_one_out, rms as _rms, world_frame_only
 from primitives.lqt import integrator, lqt_batch, lqt_riccati
 from primitives.teacher import SHOE_PRIMITIVES, random_frames_set, reach_2d
 
@@ -48,53 +49,12 @@ def _median_s(fn: Callable[[], object], repeats: int) -> float:
     return statistics.median(_times(fn, repeats))
 
 
-def _resample(x: np.ndarray, n: int) -> np.ndarray:
-    if x.shape[0] == n:
-        return x
-    u, v = np.linspace(0, 1, x.shape[0]), np.linspace(0, 1, n)
-    return np.stack([np.interp(v, u, x[:, j]) for j in range(x.shape[1])], axis=1)
-
-
-def _arc(x: np.ndarray, n: int = 300) -> np.ndarray:
-    s = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(x, axis=0), axis=1))])
-    u = np.linspace(0.0, s[-1], n)
-    return np.stack([np.interp(u, s, x[:, j]) for j in range(x.shape[1])], axis=1)
-
-
-def _rms(a: np.ndarray, b: np.ndarray) -> float:
-    return float(np.sqrt(np.mean(np.sum((a - b) ** 2, axis=1))))
-
-
-def _world_only(demos: DemoSet) -> DemoSet:
-    """The baseline's data: one identity frame, i.e. no task parameterisation."""
-    D = demos.dim
-    eye = Frame(np.eye(D), np.zeros(D))
-    return DemoSet(tuple(Demonstration(d.t, d.x, [eye]) for d in demos), demos.fields, ("world",))
-
-
-def leave_one_out(demos: DemoSet, n_states: int, world_only: bool = False) -> dict:
-    n = demos.block("position").stop if demos.block("position") else demos.dim
-    data = _world_only(demos) if world_only else demos
-    rmse, final, spatial = [], [], []
-    for i in range(len(data)):
-        model = TPHSMM(n_states).fit(data.without(i))
-        d = data[i]
-        tr = model.generate(d.frames, d.x[0, :n])
-        x = _resample(tr.x, d.n_steps)
-        rmse.append(_rms(x, d.x[:, :n]))
-        final.append(float(np.linalg.norm(tr.x[-1] - d.x[-1, :n])))
-        spatial.append(_rms(_arc(tr.x), _arc(d.x[:, :n])))
-    r = lambda v: round(float(v), 5)  # noqa: E731
-    return {"rmse_m": r(np.mean(rmse)), "rmse_max_m": r(np.max(rmse)), "final_error_m": r(np.mean(final)),
-            "final_error_max_m": r(np.max(final)), "spatial_rmse_m": r(np.mean(spatial)), "folds": len(data)}
-
-
 def _shoe_loo(names: tuple[str, ...], n_states: int) -> dict:
     out = {}
     for name in names:
         demos = load_demos(SHOE / "demos" / name)
-        tp = leave_one_out(demos, n_states)
-        base = leave_one_out(demos, n_states, world_only=True)
+        tp = leave_one_out(demos, lambda: TPHSMM(n_states))
+        base = leave_one_out(world_frame_only(demos), lambda: TPHSMM(n_states))
         tp["baseline_world_frame"] = {k: base[k] for k in ("rmse_m", "final_error_m")}
         tp["rmse_ratio_baseline_over_tp"] = round(base["rmse_m"] / max(tp["rmse_m"], 1e-9), 2)
         if name in CHECKED:
@@ -163,7 +123,7 @@ def _speed(names: tuple[str, ...], n_states: int) -> dict:
 
 def _synthetic_2d(n_states: int) -> dict:
     demos = reach_2d(10, np.random.default_rng(7))
-    res = leave_one_out(demos, n_states)
+    res = leave_one_out(demos, lambda: TPHSMM(n_states))
     res["fit_s"] = round(_median_s(lambda: TPHSMM(n_states).fit(demos), 3), 4)
     return res
 

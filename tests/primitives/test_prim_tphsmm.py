@@ -175,3 +175,13 @@ def test_position_and_velocity_are_detected_without_field_names(reach, wrap):
     frames = [Frame(f.A[:2, :2], f.b[:2]) for f in reach[0].frames]
     tr = m.generate(frames, reach[0].x[0])
     assert np.linalg.norm(tr.x[-1] - reach[0].x[-1, :2]) < 0.005
+
+
+def test_leave_one_out_helper_and_the_world_frame_baseline(reach):
+    from primitives.evaluate import leave_one_out, world_frame_only
+
+    small = DemoSet(reach.demos[:5], reach.fields, reach.frame_names)
+    tp = leave_one_out(small, lambda: TPHSMM(5))
+    base = leave_one_out(world_frame_only(small), lambda: TPHSMM(5))
+    assert tp["folds"] == 5 and tp["final_error_m"] < 0.01
+    assert base["final_error_m"] > 5 * tp["final_error_m"]

@@ -1,0 +1,63 @@
+"""Leave-one-out generalisation of a TP-HSMM: each held-out demonstration is reproduced from its
+own frames and start only (the state sequence comes from the duration model; no peeking).
+
+RMSE is over time: the reproduction is resampled onto the demonstration's length on normalised
+time when their lengths differ. The spatial RMSE compares the two paths by arc length (timing
+ignored); the final error is between the last points.
+"""
+
+from __future__ import annotations
+
+from typing import Callable
+
+import numpy as np
+
+from .demos import DemoSet, Demonstration, Frame
+from .tphsmm import TPHSMM
+
+
+def resample(x: np.ndarray, n: int) -> np.ndarray:
+    """(T, d) -> (n, d) on normalised time."""
+    if x.shape[0] == n:
+        return x
+    u, v = np.linspace(0, 1, x.shape[0]), np.linspace(0, 1, n)
+    return np.stack([np.interp(v, u, x[:, j]) for j in range(x.shape[1])], axis=1)
+
+
+def by_arc_length(x: np.ndarray, n: int = 300) -> np.ndarray:
+    """The path (T, d) resampled at ``n`` points equally spaced along its length."""
+    s = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(x, axis=0), axis=1))])
+    u = np.linspace(0.0, s[-1], n)
+    return np.stack([np.interp(u, s, x[:, j]) for j in range(x.shape[1])], axis=1)
+
+
+def rms(a: np.ndarray, b: np.ndarray) -> float:
+    """Root mean square of the Euclidean distance between matching rows."""
+    return float(np.sqrt(np.mean(np.sum((a - b) ** 2, axis=1))))
+
+
+def world_frame_only(demos: DemoSet) -> DemoSet:
+    """The demonstrations with one identity frame: the baseline without task parameters."""
+    D = demos.dim
+    eye = Frame(np.eye(D), np.zeros(D))
+    return DemoSet(tuple(Demonstration(d.t, d.x, [eye]) for d in demos), demos.fields, ("world",))
+
+
+def leave_one_out(demos: DemoSet, make_model: Callable[[], TPHSMM] = lambda: TPHSMM(6),
+                  n_pos: int | None = None) -> dict:
+    """Mean / max RMSE, final-point error and spatial RMSE (metres, or the data's units) over folds."""
+    if n_pos is None:
+        blk = demos.block("position")
+        n_pos = blk.stop if blk is not None else None
+    rmse, final, spatial = [], [], []
+    for i in range(len(demos)):
+        model = make_model().fit(demos.without(i))
+        n = n_pos or model.layout.n_pos
+        d = demos[i]
+        tr = model.generate(d.frames, d.x[0, :n])
+        rmse.append(rms(resample(tr.x, d.n_steps), d.x[:, :n]))
+        final.append(float(np.linalg.norm(tr.x[-1] - d.x[-1, :n])))
+        spatial.append(rms(by_arc_length(tr.x), by_arc_length(d.x[:, :n])))
+    r = lambda v: round(float(v), 5)  # noqa: E731
+    return {"rmse_m": r(np.mean(rmse)), "rmse_max_m": r(np.max(rmse)), "final_error_m": r(np.mean(final)),
+            "final_error_max_m": r(np.max(final)), "spatial_rmse_m": r(np.mean(spatial)), "folds": len(demos)}
