@@ -140,6 +140,7 @@ class SimWorld:
     def _speak(self, text: str, events: list[str]) -> float:
         self.speech.append(text)
         events.append(f"say: {text}")
+        log.info("robot says: %s", text)
         seconds = max(1.0, len(text.split()) / WORDS_PER_SECOND)
         self._idle(seconds)
         return seconds

@@ -40,3 +40,17 @@ def test_scene_mistakes_name_line_and_fix(tmp_path, text, line, words):
     assert err.value.line == line, err.value.format()
     assert words in err.value.message
     assert err.value.fix
+
+
+def test_objects_may_come_from_urdf_files_shipped_with_pybullet(tmp_path):
+    from robots.sim import SimSession
+
+    path = tmp_path / "scene.yaml"
+    path.write_text("robot: iiwa\nobjects:\n  table: {urdf: pybullet_data/table/table.urdf, scale: 0.5,"
+                    " pose: {xyz: [0.8, 0, 0]}}\n  block: {shape: box, size: [0.05, 0.05, 0.05], pose: {xyz: [0.5, 0, 0.4]},"
+                    " movable: true}\n")
+    sc = load_scene(path)
+    assert sc.object("table").urdf.name == "table.urdf" and sc.person is None
+    with SimSession(sc) as s:
+        assert set(s.objects) == {"table", "block"}
+        assert abs(s.object_pose("block")[2, 3] - 0.4) < 1e-9
