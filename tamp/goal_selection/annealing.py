@@ -17,6 +17,7 @@ import numpy as np
 from .features import FeatureMap
 from .model import Placement
 from .profile import Profile
+from .threads import single_thread
 
 
 @dataclass(frozen=True)
@@ -42,6 +43,12 @@ def random_placements(rng: np.random.Generator, free: np.ndarray, n_objects: int
 def anneal(profile: Profile, fmap: FeatureMap, free: np.ndarray, n_objects: int, rng: np.random.Generator,
            config: AnnealConfig = AnnealConfig(), start: np.ndarray | None = None) -> tuple[Placement, int]:
     """Best placement found and the number of placements evaluated."""
+    with single_thread():
+        return _anneal(profile, fmap, free, n_objects, rng, config, start)
+
+
+def _anneal(profile: Profile, fmap: FeatureMap, free: np.ndarray, n_objects: int, rng: np.random.Generator,
+            config: AnnealConfig, start: np.ndarray | None) -> tuple[Placement, int]:
     b = config.restarts
     p = random_placements(rng, free, n_objects, b)
     if start is not None:

@@ -14,6 +14,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .threads import single_thread
+
 log = logging.getLogger(__name__)
 
 
@@ -149,11 +151,12 @@ def fit_profile(data: Dataset, names: tuple[str, ...], config: ProfileConfig = P
     pbar = a / (a + b)
     bounds = [(config.h_min, config.h_max)] * d
     best = None
-    for h0 in config.h_init:
-        res = minimize(_loo, np.full(d, h0), args=(x, a, b, pbar, config.alpha0, config.beta0), jac=True,
-                       method="L-BFGS-B", bounds=bounds, options={"maxiter": config.max_iter})
-        if best is None or res.fun < best.fun:
-            best = res
+    with single_thread():
+        for h0 in config.h_init:
+            res = minimize(_loo, np.full(d, h0), args=(x, a, b, pbar, config.alpha0, config.beta0), jac=True,
+                           method="L-BFGS-B", bounds=bounds, options={"maxiter": config.max_iter})
+            if best is None or res.fun < best.fun:
+                best = res
     log.debug("bandwidth fit: loss %.4f after %d iterations", best.fun, best.nit)
     return Profile(x, a, b, np.asarray(best.x), config.alpha0, config.beta0, names, float(best.fun),
                    config.selected_below)

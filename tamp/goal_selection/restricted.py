@@ -1,10 +1,11 @@
 """Restricted planner (paper Sec. 4.2), made informed: A* over the states reachable by relocating
 one object at a time (a pick-and-place), to the nearest state with V >= tau.
 
-Admissible heuristic: for every object o and cell c, an upper bound on V over *all* placements with
-o at c (interval bounds on each feature, others anywhere) says whether o may stay there in any goal
-state. h(s) = the number of objects standing where no goal state can have them; each relocation
-moves one object, so h never overestimates (and is consistent). ``bfs`` is the uninformed baseline
+Admissible heuristic: an upper bound on V over *all* placements with object o at cell c (interval
+bounds on each feature, the other objects anywhere) says whether o may stay there in any goal state;
+the same bound with two objects fixed says whether a pair may stay together. h(s) = the number of
+objects minus the largest set that may all stay; each relocation moves one object, so h never
+overestimates (and is consistent). ``bfs`` is the uninformed baseline
 that verifies optimal path lengths on small instances.
 """
 
@@ -19,6 +20,7 @@ import numpy as np
 from .features import ABSENT, FeatureMap
 from .model import Scene
 from .profile import Profile
+from .threads import single_thread
 
 
 @dataclass(frozen=True)
@@ -31,51 +33,70 @@ class SearchResult:
     found: bool
 
 
+def feature_boxes(fmap: FeatureMap, fixed: tuple[int, ...], cells: np.ndarray) -> np.ndarray:
+    """(M, d, 2) bounds of every feature over all placements with objects ``fixed`` on ``cells``
+    (M, len(fixed)) and the other objects anywhere (interval arithmetic per feature)."""
+    coords, lms = fmap.coords, fmap.landmarks
+    onehot = fmap.onehot
+    n_cls = onehot.shape[1]
+    counts = onehot.sum(0)
+    cls_of = onehot.argmax(1)
+    per = 4 + 2 * len(lms)
+    m = len(cells)
+    lo_c, hi_c = coords.min(0), coords.max(0)
+    far = np.maximum(np.abs(lms - lo_c), np.abs(lms - hi_c))  # (L, 2)
+    out = np.zeros((m, fmap.dim, 2))
+    means = []
+    for k in range(n_cls):
+        n = counts[k]
+        base = k * per
+        if n == 0:
+            out[:, base:base + per] = ABSENT
+            means.append(None)
+            continue
+        cols = [j for j, o in enumerate(fixed) if cls_of[o] == k]
+        free = n - len(cols)
+        xy = coords[cells[:, cols]] if cols else np.zeros((m, 0, 2))  # (M, k, 2)
+        s1 = xy.sum(1)
+        lo_m, hi_m = (s1 + free * lo_c) / n, (s1 + free * hi_c) / n
+        out[:, base:base + 2, 0], out[:, base:base + 2, 1] = lo_m, hi_m
+        if free == 0:
+            disp = np.sqrt(np.maximum((xy * xy).sum(1) / n - lo_m ** 2, 0.0))
+            out[:, base + 2:base + 4, 0] = out[:, base + 2:base + 4, 1] = disp
+        else:
+            out[:, base + 2:base + 4, 0] = 0.0
+            out[:, base + 2:base + 4, 1] = (hi_c - lo_c) / 2
+        for li, lm in enumerate(lms):
+            d = np.abs(xy - lm).sum(1)
+            sl = slice(base + 4 + 2 * li, base + 6 + 2 * li)
+            out[:, sl, 0] = d / n
+            out[:, sl, 1] = (d + free * far[li]) / n
+        means.append((lo_m, hi_m))
+    for p, (a, b) in enumerate(fmap.pairs):
+        sl = slice(n_cls * per + 2 * p, n_cls * per + 2 * p + 2)
+        if means[a] is None or means[b] is None:
+            out[:, sl] = ABSENT
+            continue
+        (la, ha), (lb, hb) = means[a], means[b]
+        out[:, sl, 0] = np.maximum(0.0, np.maximum(la - hb, lb - ha))
+        out[:, sl, 1] = np.maximum(ha - lb, hb - la)
+    return out
+
+
 def feature_intervals(scene: Scene, fmap: FeatureMap) -> np.ndarray:
     """(N, cells, d, 2): bounds of every feature over all placements with object o at cell c."""
-    coords = fmap.coords
-    n_obj, n_cls = fmap.onehot.shape
-    counts = fmap.onehot.sum(0)
-    lms = fmap.landmarks
-    per = 4 + 2 * len(lms)
-    d = fmap.dim
-    out = np.zeros((n_obj, len(coords), d, 2))
-    cls_of = fmap.onehot.argmax(1)
-    lo_mean, hi_mean = coords.min(0), coords.max(0)
-    for o in range(n_obj):
-        k = cls_of[o]
-        n = counts[k]
-        for cls in range(n_cls):
-            base = cls * per
-            if counts[cls] == 0:
-                out[o, :, base:base + per] = ABSENT
-                continue
-            lm_far = np.maximum(np.abs(lms - lo_mean), np.abs(lms - hi_mean))  # (L, 2)
-            lo = np.concatenate([np.tile(lo_mean, 1), [0.0, 0.0], np.zeros(2 * len(lms))])
-            hi = np.concatenate([hi_mean, (hi_mean - lo_mean) / 2, lm_far.reshape(-1)])
-            out[o, :, base:base + per, 0] = lo
-            out[o, :, base:base + per, 1] = hi
-        base = k * per
-        xy = coords  # (cells, 2): object o at each cell
-        out[o, :, base:base + 2, 0] = (xy + (n - 1) * lo_mean) / n
-        out[o, :, base:base + 2, 1] = (xy + (n - 1) * hi_mean) / n
-        if n == 1:
-            out[o, :, base + 2:base + 4] = 0.0
-        for li, lm in enumerate(lms):
-            dist = np.abs(xy - lm)
-            far = np.maximum(np.abs(lm - lo_mean), np.abs(lm - hi_mean))
-            sl = slice(base + 4 + 2 * li, base + 6 + 2 * li)
-            out[o, :, sl, 0] = dist / n
-            out[o, :, sl, 1] = (dist + (n - 1) * far) / n
-        # inter-class distances: bounded by how far the class means can be apart
-        for p, (a, b) in enumerate(fmap.pairs):
-            sl = slice(n_cls * per + 2 * p, n_cls * per + 2 * p + 2)
-            if counts[a] == 0 or counts[b] == 0:
-                out[o, :, sl] = ABSENT
-                continue
-            out[o, :, sl, 0] = 0.0
-            out[o, :, sl, 1] = hi_mean - lo_mean
-    return out
+    cells = np.arange(len(fmap.coords))[:, None]
+    return np.stack([feature_boxes(fmap, (o,), cells) for o in range(len(scene.objects))])
+
+
+def pair_allowed(profile: Profile, fmap: FeatureMap, o1: int, o2: int, tau: float) -> np.ndarray:
+    """(cells, cells): whether a goal state can have o1 at c1 and o2 at c2 at the same time."""
+    n = len(fmap.coords)
+    grid = np.stack(np.meshgrid(np.arange(n), np.arange(n), indexing="ij"), -1).reshape(-1, 2)
+    out = np.empty(len(grid), bool)
+    for s in range(0, len(grid), 512):
+        out[s:s + 512] = value_upper_bound(profile, feature_boxes(fmap, (o1, o2), grid[s:s + 512])) >= tau
+    return out.reshape(n, n)
 
 
 def value_upper_bound(profile: Profile, intervals: np.ndarray) -> np.ndarray:
@@ -99,16 +120,25 @@ def value_upper_bound(profile: Profile, intervals: np.ndarray) -> np.ndarray:
 def astar(profile: Profile, scene: Scene, fmap: FeatureMap, start: tuple[int, ...], tau: float,
           max_states: int = 200_000) -> SearchResult:
     """Shortest relocation sequence from ``start`` to a placement with V >= tau."""
+    with single_thread():
+        return _astar(profile, scene, fmap, start, tau, max_states)
+
+
+def _astar(profile: Profile, scene: Scene, fmap: FeatureMap, start: tuple[int, ...], tau: float,
+           max_states: int) -> SearchResult:
     free = scene.grid.free_cells()
     allowed = value_upper_bound(profile, feature_intervals(scene, fmap)) >= tau  # (N, cells)
     n = len(start)
     v0 = float(profile.value(fmap(np.array([start])))[0])
+    h_of = _heuristic(profile, fmap, allowed, tau, n)
 
-    def h(cells: tuple[int, ...]) -> int:
-        return sum(0 if allowed[o, c] else 1 for o, c in enumerate(cells))
+    # Successors move an object only to a cell where some goal state can have it: a move elsewhere
+    # must be undone by a second move of that object, and parking it on an allowed cell costs the
+    # same (free cells are plentiful on the table), so pruning those moves keeps paths shortest.
+    targets = [[int(c) for c in free if allowed[o, c]] for o in range(n)]
 
     tie = itertools.count()
-    heap = [(h(start), 0, -v0, next(tie), start)]
+    heap = [(int(h_of(np.array([start]))[0]), 0, -v0, next(tie), start)]
     parent: dict[tuple[int, ...], tuple[tuple[int, ...] | None, tuple[int, int] | None]] = {start: (None, None)}
     best_g = {start: 0}
     value = {start: v0}
@@ -124,22 +154,53 @@ def astar(profile: Profile, scene: Scene, fmap: FeatureMap, start: tuple[int, ..
         if generated > max_states:
             break
         occupied = set(cells)
-        moves = [(o, int(c)) for o in range(n) for c in free if c not in occupied]
+        moves = [(o, c) for o in range(n) for c in targets[o] if c not in occupied]
+        if not moves:
+            continue
         kids = np.tile(np.array(cells), (len(moves), 1))
-        for r, (o, c) in enumerate(moves):
-            kids[r, o] = c
+        kids[np.arange(len(moves)), [m[0] for m in moves]] = [m[1] for m in moves]
         vals = profile.value(fmap(kids))
-        for (o, c), row, v in zip(moves, kids, vals):
-            child = tuple(int(x) for x in row)
+        hs = h_of(kids).tolist()
+        for (o, c), row, v, hk in zip(moves, kids.tolist(), vals.tolist(), hs):
+            child = tuple(row)
             if best_g.get(child, 1 << 30) <= g + 1:
                 continue
             best_g[child] = g + 1
             parent[child] = (cells, (o, c))
-            value[child] = float(v)
+            value[child] = v
             generated += 1
-            heapq.heappush(heap, (g + 1 + h(child), -(g + 1), -float(v), next(tie), child))
+            heapq.heappush(heap, (g + 1 + hk, -(g + 1), -v, next(tie), child))
     best = max(value, key=value.get)
     return SearchResult(_path(parent, best), best, value[best], expanded, generated, False)
+
+
+def _heuristic(profile: Profile, fmap: FeatureMap, allowed: np.ndarray, tau: float, n: int,
+               max_pairwise: int = 6):
+    """h(s) = n - the largest set of objects that may all stay where they are in some goal state
+    (each allowed alone, every pair allowed together). Objects outside that set must move at
+    least once each, so h is admissible; one relocation changes it by at most one (consistent)."""
+    pairs = list(itertools.combinations(range(n), 2)) if n <= max_pairwise else []
+    ok2 = [pair_allowed(profile, fmap, a, b, tau) for a, b in pairs]
+    subsets = [s for k in range(n, -1, -1) for s in itertools.combinations(range(n), k)]
+    unary_mask = np.zeros((len(subsets), n), bool)
+    pair_mask = np.zeros((len(subsets), len(pairs)), bool)
+    sizes = np.array([len(s) for s in subsets])
+    for i, s in enumerate(subsets):
+        unary_mask[i, list(s)] = True
+        for p, (a, b) in enumerate(pairs):
+            pair_mask[i, p] = a in s and b in s
+    objs = np.arange(n)
+
+    def h(cells: np.ndarray) -> np.ndarray:
+        bad_u = ~allowed[objs, cells]  # (K, n)
+        bad = bad_u.astype(np.int32) @ unary_mask.T.astype(np.int32)  # (K, subsets) violated unaries
+        if pairs:
+            bad_p = np.stack([~ok2[p][cells[:, a], cells[:, b]] for p, (a, b) in enumerate(pairs)], 1)
+            bad = bad + bad_p.astype(np.int32) @ pair_mask.T.astype(np.int32)
+        best = np.where(bad == 0, sizes[None, :], -1).max(1)
+        return n - best
+
+    return h
 
 
 def _path(parent: dict, cells: tuple[int, ...]) -> tuple[tuple[int, int], ...]:

@@ -92,3 +92,32 @@ def test_capacity_two_picks_two_objects_before_placing(small_scene):
     actions = [s.action for s in steps if s.action != "move"]
     assert actions == ["pick", "pick", "place", "place"]
     assert rollout(scene, state, steps)[-1].cells == goal
+
+
+def test_pair_bound_holds_for_every_placement_with_two_objects_fixed(small_scene, rng):
+    from tamp.goal_selection.restricted import pair_allowed
+    prof = corner_profile(small_scene, rng)
+    fmap = feature_map(small_scene)
+    allp = np.array([p for p in np.ndindex(12, 12, 12) if len(set(p)) == 3])
+    v = prof.value(fmap(allp))
+    tau = 0.9 * v.max()
+    ok = pair_allowed(prof, fmap, 0, 2, tau)
+    good = allp[v >= tau]
+    assert len(good) > 0 and all(ok[a, c] for a, _, c in good)
+    assert not ok.all()  # the bound does prune something
+
+
+def test_heuristic_never_exceeds_the_breadth_first_distance(small_scene, rng):
+    from tamp.goal_selection.restricted import _heuristic, feature_intervals, value_upper_bound
+    prof = corner_profile(small_scene, rng)
+    fmap = feature_map(small_scene)
+    best, _ = exhaustive(prof, fmap, small_scene.grid.free_cells(), 3)
+    tau = 0.95 * best.value
+    allowed = value_upper_bound(prof, feature_intervals(small_scene, fmap)) >= tau
+    h = _heuristic(prof, fmap, allowed, tau, 3)
+    starts = random_placements(np.random.default_rng(3), small_scene.grid.free_cells(), 3, 12)
+    hs = h(starts)
+    for s, hv in zip(starts, hs):
+        depth, _ = bfs_depth(prof, small_scene, fmap, tuple(int(c) for c in s), tau)
+        assert hv <= depth
+    assert hs.max() > 0
