@@ -196,6 +196,22 @@ class DemoSet:
         rest = self.demos[:index] + self.demos[index + 1:]
         return DemoSet(rest, self.fields, self.frame_names, self.meta, self.source)
 
+    def with_velocity(self) -> "DemoSet":
+        """Position-only demonstrations with the velocity (finite differences in time) appended;
+        the frames are lifted so they rotate the velocity too."""
+        if self.fields and [k for k, _ in self.fields] != ["position"]:
+            raise ValueError(f"with_velocity needs position-only demonstrations, the fields are {dict(self.fields)}")
+        D = self.dim
+        out = []
+        for d in self.demos:
+            v = np.gradient(d.x, d.t, axis=0)
+            A = np.zeros(d.A.shape[:2] + (2 * D, 2 * D))
+            A[..., :D, :D] = d.A
+            A[..., D:, D:] = d.A
+            b = np.concatenate([d.b, np.zeros_like(d.b)], axis=-1)
+            out.append(Demonstration(d.t, np.hstack([d.x, v]), (A, b)))
+        return DemoSet(tuple(out), (("position", D), ("velocity", D)), self.frame_names, self.meta, self.source)
+
 
 # ----------------------------------------------------------------------------- files
 

@@ -102,3 +102,14 @@ def test_per_step_frames_are_kept_and_stored_per_step(tmp_path):
     assert np.allclose(back[0].b, d.b)
     with pytest.raises(ValueError, match="Frame needs"):
         Frame(np.eye(2), np.zeros(3))
+
+
+def test_with_velocity_appends_derivatives_and_lifts_frames():
+    full = reach_2d(2, np.random.default_rng(9))
+    pos_only = DemoSet(tuple(Demonstration(d.t, d.x[:, :2], [Frame(f.A[:2, :2], f.b[:2]) for f in d.frames])
+                             for d in full), (("position", 2),), full.frame_names)
+    again = pos_only.with_velocity()
+    assert again.fields == (("position", 2), ("velocity", 2))
+    assert np.allclose(again[0].x, full[0].x) and np.allclose(again[0].A, full[0].A) and np.allclose(again[0].b, full[0].b)
+    with pytest.raises(ValueError, match="position-only"):
+        full.with_velocity()
