@@ -23,7 +23,7 @@ def _median(xs: list[float]) -> float:
 
 
 def _acquisition(domain, quick: bool) -> dict:
-    from ..goal_selection.acquisition import AcquisitionConfig, acquire, success_rate, test_scenes
+    from ..goal_selection.acquisition import AcquisitionConfig, acquire, success_rate, held_out_scenes
 
     base = domain.scene.with_objects(())
     n_tests = 4 if quick else max(domain.parts.learning.test_scenes, 13)
@@ -32,12 +32,12 @@ def _acquisition(domain, quick: bool) -> dict:
     out = {}
     for name in (USERS[:1] if quick else USERS):
         user = domain.load_user(DOMAIN.parent / "users" / f"{name}.yaml")
-        tests = test_scenes(base, n_tests, np.random.default_rng(1000 + user.seed))
+        tests = held_out_scenes(base, n_tests, np.random.default_rng(1000 + user.seed))
         t0 = time.perf_counter()
         acq = acquire(user, base, np.random.default_rng([7, user.seed]), domain.parts.profile, anneal,
                       tests=tests, until_good=False, max_interactions=limit)
         first = next((k + 1 for k, f in enumerate(acq.curve) if f >= user.target_fraction), None)
-        wide = test_scenes(base, n_tests, np.random.default_rng(2000 + user.seed),
+        wide = held_out_scenes(base, n_tests, np.random.default_rng(2000 + user.seed),
                            AcquisitionConfig(test_objects=(3, 6)))
         wide_curve = [success_rate(user, prof, wide, np.random.default_rng(5), anneal) for prof in acq.profiles]
         out[name] = {

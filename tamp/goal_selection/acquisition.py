@@ -105,7 +105,7 @@ def interact(user: SimUser, scene: Scene, state: TidyState, profile: Profile | N
     return Interaction(tuple(records), tuple(spoken), accepted, scene)
 
 
-def test_scenes(base: Scene, count: int, rng: np.random.Generator,
+def held_out_scenes(base: Scene, count: int, rng: np.random.Generator,
                 config: AcquisitionConfig = AcquisitionConfig()) -> list[tuple[Scene, TidyState]]:
     lo, hi = config.test_objects
     return [random_scene(base, int(rng.integers(lo, hi + 1)), rng, config.shapes, unique=False)

@@ -1,0 +1,82 @@
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from tamp.goal_selection.acquisition import AcquisitionConfig, acquire, interact, random_scene, success_rate, held_out_scenes
+from tamp.goal_selection.annealing import AnnealConfig
+from tamp.goal_selection.model import Grid, Scene, corner_landmarks
+from tamp.goal_selection.users import Rule, SimUser
+
+FAST = AnnealConfig(restarts=16, iterations=300)
+
+
+@pytest.fixture
+def base() -> Scene:
+    grid = Grid(9, 5, corner_landmarks(9, 5), frozenset({22}))
+    return Scene(grid, (), ("pink", "yellow", "blue"), 1)
+
+
+TOP_RIGHT = SimUser("top_right", "", (Rule("all", near="top_right"),))
+PINK = SimUser("pink", "", (Rule("pink", near="bottom_left"), Rule("others", near="top_right")))
+GROUPS = SimUser("groups", "", (Rule("all", clustered=True, within=1),))
+
+
+def test_judge_applies_rules_in_order_with_others(base):
+    rng = np.random.default_rng(0)
+    scene, state = random_scene(base, 4, rng, ("block", "basket"), unique=True)
+    g = scene.grid
+    cells = [g.cell(8, 4), g.cell(7, 4), g.cell(8, 3), g.cell(7, 3)]
+    pinks = [i for i, o in enumerate(scene.objects) if o.cls == "pink"]
+    assert TOP_RIGHT.judge(scene, tuple(cells)) and not PINK.judge(scene, tuple(cells))
+    for k, i in enumerate(pinks):
+        cells[i] = g.cell(k, 0)
+    assert PINK.judge(scene, tuple(cells)) and not TOP_RIGHT.judge(scene, tuple(cells))
+
+
+@pytest.mark.parametrize("user", [TOP_RIGHT, PINK, GROUPS], ids=lambda u: u.name)
+def test_spoken_instructions_tidy_the_scene_for_each_user(base, user):
+    rng = np.random.default_rng(4)
+    for _ in range(3):
+        scene, state = random_scene(base, 4, rng, ("block", "basket"), unique=True)
+        inter = interact(user, scene, state, None, rng, FAST)
+        assert inter.instructions[-1] == "this is tidy"
+        assert inter.records[-1][1] == 1 and user.judge(scene, inter.records[-1][0])
+        assert all(label == 0 for _, label in inter.records[:-1])
+        assert 2 <= len(inter.instructions) <= 12
+
+
+def test_acquired_profile_self_selects_goals_the_user_accepts(base):
+    tests = held_out_scenes(base, 5, np.random.default_rng(9))
+    acq = acquire(TOP_RIGHT, base, np.random.default_rng(1), tests=tests, until_good=False, max_interactions=3)
+    assert len(acq.curve) == 3 and acq.curve[-1] >= 0.8
+    assert len(acq.profiles) == 3 and acq.dataset.labels.sum() >= 3
+    # the profile generalises to scenes with other object counts
+    wide = held_out_scenes(base, 5, np.random.default_rng(10), AcquisitionConfig(test_objects=(3, 6)))
+    assert success_rate(TOP_RIGHT, acq.profile, wide, np.random.default_rng(0), AnnealConfig()) >= 0.6
+
+
+def test_without_teaching_the_prior_profile_does_not_tidy(base):
+    from tamp.goal_selection.features import feature_map
+    from tamp.goal_selection.profile import Dataset, fit_profile
+    names = feature_map(base).names
+    prior = fit_profile(Dataset.empty(len(names)), names)
+    tests = held_out_scenes(base, 6, np.random.default_rng(9))
+    assert success_rate(TOP_RIGHT, prior, tests, np.random.default_rng(0), FAST) <= 0.34
+
+
+def test_render_writes_a_png(tmp_path, base):
+    from tamp.goal_selection.render import render_scene
+    scene, state = random_scene(base, 4, np.random.default_rng(0), ("block", "basket"), unique=True)
+    path = render_scene(scene, state, tmp_path / "x.png", "t")
+    assert path.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+@pytest.mark.slow
+def test_quick_benchmark_returns_one_json_object():
+    import json
+    from tamp.bench.tidying import run
+    r = run(quick=True)
+    json.dumps(r)
+    assert r["commands"]["parsed_right"] == r["commands"]["phrasings"] >= 50
+    assert r["restricted"]["max_path_ratio_vs_bfs_3x45"] <= 1.1
