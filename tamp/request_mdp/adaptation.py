@@ -133,12 +133,11 @@ def classifier_holdout(spec: Spec, s1: Stage1, poses: int, seed: int) -> dict:
     """Accuracy of the success classifier on fresh poses labelled by the pybullet strap check."""
     from .datagen import primitive_check
     from .feasibility import StrapScene
-    from .promp import InteractionProMP
+    from .promp import StrapPrimitive
 
     person = load_people(spec)[spec.data.people[0]]
     rng = np.random.default_rng(seed)
-    with np.load(spec.execute.demos) as a:
-        promp = InteractionProMP.from_arrays(a)
+    promp = StrapPrimitive.load(spec.execute.demos)
     scene = StrapScene()
     try:
         xs = np.array([person.random_body(rng).pose() for _ in range(poses)])
@@ -156,13 +155,12 @@ def sim_agreement(domain, q: QFunction, s1: Stage1, episodes: int, seed: int) ->
     """Run the frozen policy with the cooperative person; at EXECUTE also run the pybullet strap check."""
     from .datagen import primitive_check
     from .feasibility import StrapScene
-    from .promp import InteractionProMP
+    from .promp import StrapPrimitive
 
     spec = domain.spec
     person = domain.default_user()
     rng = np.random.default_rng(seed)
-    with np.load(spec.execute.demos) as a:
-        promp = InteractionProMP.from_arrays(a)
+    promp = StrapPrimitive.load(spec.execute.demos)
     scene = StrapScene()
     agree = sim_ok = executed = 0
     try:

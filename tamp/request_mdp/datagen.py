@@ -6,7 +6,7 @@ writes into the domain's data/ folder:
 - responses.csv: for every simulated person and request, ``per_request`` recorded responses
   (pose before, request, pose after), each from a fresh random start pose;
 - demos.npz: ``demos`` strap demonstrations (the person's pose and the joint path the teacher, an IK
-  search along the strap path, found) and the cooperative ProMP fitted on them;
+  search along the strap path, found); the cooperative ProMP is fitted on them when loaded;
 - poses.csv: ``labelled`` poses with a feasibility label: the demonstrations' poses and random start
   poses, all labelled by running the ProMP-conditioned strap motion in the sim check (IK-feasible,
   collision-free, reaches the shoulder);
@@ -25,7 +25,7 @@ import numpy as np
 import yaml
 
 from .person import Person
-from .promp import InteractionProMP
+from .promp import StrapPrimitive
 from .spec import Spec
 
 log = logging.getLogger(__name__)
@@ -51,10 +51,9 @@ def record_responses(people: dict[str, Person], requests: tuple[str, ...], per_r
     return rows
 
 
-def primitive_check(scene, promp: InteractionProMP, pose: np.ndarray):
+def primitive_check(scene, promp: StrapPrimitive, pose: np.ndarray):
     """The strap motion as executed: the ProMP conditioned on the pose seeds IK at every waypoint."""
-    mean, _cov = promp.condition(pose)
-    return scene.check(pose, seeds=mean)
+    return scene.check(pose, seeds=promp.condition(pose))
 
 
 def generate(spec: Spec, seed: int = 0, command: str | None = None) -> dict:
@@ -82,8 +81,8 @@ def generate(spec: Spec, seed: int = 0, command: str | None = None) -> dict:
             if verdict.feasible:
                 demo_poses.append(pose)
                 demo_paths.append(np.array(verdict.joints))
-        promp = InteractionProMP.fit(np.array(demo_poses), np.array(demo_paths))
-        np.savez(spec.execute.demos, poses=np.array(demo_poses), trajectories=np.array(demo_paths), **promp.to_arrays())
+        promp = StrapPrimitive.fit(np.array(demo_poses), np.array(demo_paths))
+        np.savez(spec.execute.demos, poses=np.array(demo_poses), trajectories=np.array(demo_paths))
         # every label comes from the motion the robot really executes (the ProMP-conditioned strap motion),
         # also at the demonstrations' poses: a demonstrated pose the primitive cannot reproduce is a failure
         labelled = []

@@ -83,10 +83,9 @@ class SimWorld(PersonWorld):
     def __init__(self, domain: RequestMdpDomain, config: WorldConfig):
         super().__init__(domain, config)
         from .feasibility import StrapScene
-        from .promp import InteractionProMP
+        from .promp import StrapPrimitive
 
-        with np.load(self.spec.execute.demos) as a:
-            self.promp = InteractionProMP.from_arrays(a)
+        self.promp = StrapPrimitive.load(self.spec.execute.demos)
         self.scene = StrapScene(gui=config.gui)
 
     def strap(self, pose: np.ndarray) -> tuple[bool, dict, str]:

@@ -135,14 +135,15 @@ def test_training_is_deterministic_and_beats_executing_at_once(domain, stage1):
 
 
 def test_promp_conditioned_on_a_demo_pose_stays_near_that_demo(domain):
-    from tamp.request_mdp.promp import InteractionProMP
+    from tamp.request_mdp.promp import StrapPrimitive
 
     with np.load(domain.spec.execute.demos) as a:
-        promp = InteractionProMP.from_arrays(a)
         poses, trajs = a["poses"], a["trajectories"]
-    mean, _ = promp.condition(poses[0])
-    prior = promp.condition(promp.mean[-9:])[0]
-    assert np.abs(mean - trajs[0]).mean() < np.abs(prior - trajs[0]).mean()
+    promp = StrapPrimitive.fit(poses, trajs)
+    mean = promp.condition(poses[0])
+    other = promp.condition(poses[1])
+    assert mean.shape == trajs[0].shape
+    assert np.abs(mean - trajs[0]).mean() < np.abs(other - trajs[0]).mean()
 
 
 def test_symbolic_episode_ends_with_execute_and_policy_stops_after(domain):

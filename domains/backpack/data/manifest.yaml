@@ -1,6 +1,6 @@
 generated_by: python -m tamp.request_mdp.datagen domains/backpack --seed 0
 seed: 0
-generated_at: '2026-12-14T17:21:15Z'
+generated_at: '2026-12-14T17:27:31Z'
 responses:
   file: responses.csv
   people:
