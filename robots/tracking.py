@@ -33,7 +33,9 @@ class OnlineTracker:
         self._inp.max_acceleration = list(map(float, amax))
         self._inp.max_jerk = list(map(float, jmax))
         self.finished = True
-        self.update_times: list[float] = []
+        self.update_times: list[float] = []  # every cycle (mostly sampling a computed trajectory)
+        self.retarget_times: list[float] = []  # the first cycle after a retarget: a full recomputation
+        self._fresh = False
 
     def start(self, q: np.ndarray, dq: np.ndarray | None = None, ddq: np.ndarray | None = None) -> None:
         z = [0.0] * self.dof
@@ -47,6 +49,7 @@ class OnlineTracker:
         self._inp.target_velocity = z if dq_target is None else list(map(float, dq_target))
         self._inp.target_acceleration = z if ddq_target is None else list(map(float, ddq_target))
         self.finished = False
+        self._fresh = True
 
     def step(self) -> TrackerState:
         """Advance one cycle; ``finished`` turns true when the target state is reached."""
@@ -57,6 +60,9 @@ class OnlineTracker:
         t0 = time.perf_counter()
         res = self._otg.update(self._inp, self._out)
         self.update_times.append(time.perf_counter() - t0)
+        if self._fresh:
+            self.retarget_times.append(self.update_times[-1])
+            self._fresh = False
         if res not in (Result.Working, Result.Finished):
             raise RuntimeError(f"ruckig failed: {res}")
         state = TrackerState(np.array(self._out.new_position), np.array(self._out.new_velocity), np.array(self._out.new_acceleration))

@@ -113,18 +113,23 @@ def _measure(robot_name: str, n_queries: int, n_ik: int, n_checks: int, seed: in
                                       goals[person_regions[0]][i % len(goals[person_regions[0]])]]))
             tp_t.append(time_path(path, v, a, 0.01, gridpoints=100).solve_time)
         out["toppra_ms_per_100_gridpoints"] = round(statistics.median(tp_t) * 1e3, 3)
-        # ruckig: one update per control cycle while the target jumps twice (a moving frame)
+        # ruckig: one update per control cycle while the target jumps (a moving frame); the first
+        # update after each jump recomputes the whole jerk-limited trajectory
         tr = OnlineTracker(desc.dof, s.dt, v, a, np.asarray(desc.limits.jerk) * 0.5)
         tr.start(np.array(desc.home))
-        targets = [goals["table"][0], goals[person_regions[0]][0], np.array(desc.home)]
+        targets = [goals[r][i % len(goals[r])] for i in range(12) for r in ("table", person_regions[i % len(person_regions)])]
+        targets.append(np.array(desc.home))
         for k, target in enumerate(targets):
             tr.retarget(target)
-            for _ in range(60 if k < 2 else 10_000):
+            for _ in range(25 if k < len(targets) - 1 else 10_000):
                 tr.step()
                 if tr.finished:
                     break
         out["ruckig_update_median_us"] = _med_us(tr.update_times)
+        out["ruckig_retarget_median_us"] = _med_us(tr.retarget_times)
+        out["ruckig_retarget_max_us"] = round(max(tr.retarget_times) * 1e6, 2)
         out["ruckig_updates"] = len(tr.update_times)
+        out["ruckig_retargets"] = len(tr.retarget_times)
     return out
 
 
