@@ -9,10 +9,8 @@ the robot and the simulated person actually did.
 from __future__ import annotations
 
 import logging
-import math
 import time
 from collections import Counter, deque
-from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -20,7 +18,7 @@ import numpy as np
 from ..contracts import Observation, Step, StepResult, StepStatus, WorldConfig
 from ..errors import InputError
 from ..symbolic.effects import binding_of
-from ..symbolic.model import Atom, SymbolicDomain
+from ..symbolic.model import SymbolicDomain
 from .person_sim import PersonSim
 from .sensing import SensedWorld, check_names, parse_sensing, sense
 
@@ -57,6 +55,8 @@ def load_scene_for(domain: SymbolicDomain, robot: str | None = None):
 
 class SimWorld:
     """``World`` over a pybullet session; ``robot`` overrides the scene's ``robot:`` line."""
+
+    release_slack = RELEASE_SLACK
 
     def __init__(self, domain: SymbolicDomain, config: WorldConfig, robot: str | None = None,
                  planner: str = "RRTConnect", track: bool = True):
@@ -345,47 +345,9 @@ class SimWorld:
 
     # ------------------------------------------------------------------ scripted events
     def _scripted_events(self, step: Step, events: list[str]) -> None:
-        for index, event in enumerate(self.events):
-            if index in self.fired or not event.fires(step.action, self.executions[step.action], self.steps):
-                continue
-            self.fired.add(index)
-            events.extend(event.describe())
-            for atom in sorted(event.delete):
-                self._apply(atom, False, events)
-            for atom in sorted(event.add):
-                self._apply(atom, True, events)
-            if event.user:
-                self.user = replace(self.user, **dict(event.user))
+        from .sim_events import apply_scripted_events
 
-    def _apply(self, atom: Atom, value: bool, events: list[str]) -> None:
-        """Make ``atom`` true or false physically, through the test that senses it."""
-        test = next((t for t in self.tests if t.predicate == atom.predicate), None)
-        if test is None:
-            self.unsensed = (self.unsensed | {atom}) if value else (self.unsensed - {atom})
-            return
-        binding = dict(zip(test.params, atom.terms))
-        names = [binding.get(a, a) for a in test.args]
-        s = self.session
-        if test.kind == "within" and not value and names[0] in s.objects:
-            self._pull_off(names[0], events)
-        elif test.kind == "within" and value and names[0] in s.objects and s.person is not None and names[1] in s.person.frames:
-            s.held.pop(names[0], None)
-            s.carried_by_person[names[0]] = (names[1], np.eye(4))
-            s.sync()
-        elif test.kind == "attached":
-            if value:
-                s.attach(names[0])
-            else:
-                on_person = self._fitted_on(names[0], slack=RELEASE_SLACK)
-                s.detach(names[0], on_person)
-                if on_person is None:
-                    s.drop(names[0])
-        elif test.kind == "inside" and self.person is not None:
-            self._react("comply" if value else "retract_foot", events)
-            self._idle(2.0)
-        else:
-            events.append(f"event {'+' if value else '-'}{atom}: cannot be made physically; ignored")
-            log.warning("scripted event %s%s cannot be applied physically", "+" if value else "-", atom)
+        apply_scripted_events(self, step, events)
 
     # ------------------------------------------------------------------ life cycle
     def real_time_factor(self) -> float:
