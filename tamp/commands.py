@@ -191,7 +191,12 @@ def cmd_learn(args) -> int:
     if learn is None:
         raise InputError.at(domain.source, None, None, f"domain {domain.name} has nothing to learn",
                             "add a 'primitives:' section naming demonstrations")
-    for line in learn(progress=lambda text: print(text, flush=True), force=args.force, plot=args.plot):
+    kwargs = {"progress": lambda text: print(text, flush=True), "force": args.force}
+    if args.plot:
+        if "plot" not in inspect.signature(learn).parameters:
+            raise InputError.at(domain.source, None, None, f"domain {domain.name} draws no learning plots", "drop --plot")
+        kwargs["plot"] = True
+    for line in learn(**kwargs) or []:
         print(line)
     return EXIT_OK
 
