@@ -231,6 +231,16 @@ def resolve(parsed: Parse, scene: Scene, state: TidyState, history: History = Hi
     """Robot steps for a parsed command in ``state``; missing slots are filled, never guessed silently."""
     if not parsed.ok:
         return Resolution((), history, parsed.reply)
+    if suggest is not None:
+        # The planner's next step is computed once, for the state the command was given in (after
+        # a pick the object is in the hand and the planner has nothing to say about it).
+        memo: list = []
+        raw = suggest
+
+        def suggest(_: TidyState) -> "tuple[int, int] | None":
+            if not memo:
+                memo.append(raw(state))
+            return memo[0]
     steps: list[Step] = []
     filled: dict = {}
     label = None

@@ -16,9 +16,10 @@ from tamp.errors import Collector, InputError
 from tamp.kinds import did_you_mean
 from tamp.yamlsource import YMap, load_file
 
-from .acquisition import acquire, select_goal
+from .acquisition import acquire, held_out_scenes, select_goal
 from .features import feature_map
 from .loader import DomainParts, parse_cell, parse_domain
+from .commands import History, Resolution, parse, resolve
 from .model import HELD, Scene, TidyState
 from .plan import StepPolicy, assign, expand, relocations, rollout
 from .profile import Dataset, Profile, fit_profile
@@ -77,10 +78,15 @@ class TidyingDomain:
             data = load_dataset(user.dataset, names)
             profile = fit_profile(data, names, self.parts.profile)
         else:
+            # Teach by simulated interactions until the user accepts the robot's own goals on
+            # held-out scenes (the paper's criterion for a good profile), at most user.interactions.
+            base = self.scene.with_objects(())
             rng = np.random.default_rng([self.parts.learning.seed, user.seed])
-            profile = acquire(user, self.scene.with_objects(()), rng, self.parts.profile,
-                              self.parts.planner.annealing, until_good=False,
-                              max_interactions=user.interactions).profile
+            tests = held_out_scenes(base, self.parts.learning.test_scenes, np.random.default_rng(user.seed + 1000))
+            acq = acquire(user, base, rng, self.parts.profile, self.parts.planner.annealing, tests=tests,
+                          until_good=True, max_interactions=user.interactions)
+            log.info("learned %s's profile in %d interactions (success %s)", user.name, acq.interactions, acq.curve)
+            profile = acq.profile
         log.info("profile of %s: features selected %s", user.name, profile.selected()[:8])
         self._profiles[user.name] = profile
         return profile
@@ -91,6 +97,23 @@ class TidyingDomain:
         self._active.profile = profile
         self._active.tau = self.parts.planner.threshold
         return TidyPlanner(self, profile)
+
+    def command(self, text: str, state: TidyState, history: History = History(),
+                user: SimUser | None = None) -> Resolution:
+        """Steps for a spoken command; missing slots come from the history, the planner's next
+        relocation (with ``user``'s profile), or the nearest object. Never raises on bad text."""
+        suggest = None
+        if user is not None:
+            profile = self.profile_for(user)
+
+            def suggest(s: TidyState) -> tuple[int, int] | None:
+                if s.held:
+                    return None
+                rng = np.random.default_rng([self.parts.planner.seed] + list(s.cells))
+                goal, _ = select_goal(profile, self.scene, s, rng, self.parts.planner.annealing)
+                moves = relocations(self.scene, s.cells, assign(self.scene, s.cells, goal.cells))
+                return moves[0] if moves else None
+        return resolve(parse(text, self.scene.classes), self.scene, state, history, suggest)
 
     def value(self, state: TidyState, profile: Profile | None = None) -> float:
         profile = profile or self._active.profile

@@ -84,3 +84,17 @@ def test_full_hand_gets_a_reply():
     state, _ = run(d, d.init, "get the pink block")
     res = resolve(parse("get the blue block", d.scene.classes), d.scene, state, History())
     assert res.steps == () and "hand is full" in res.reply
+
+
+def test_domain_command_fills_a_missing_object_from_the_learned_profile():
+    d = load_domain(DOMAIN)
+    user = d.load_user(DOMAIN.parent / "users" / "pink_bottom_left.yaml")
+    res = d.command("put it in the corner", d.init, user=user)
+    assert res.filled["object"] == "planner's next step"
+    state = d.init
+    for s in res.steps:
+        state, why = apply(d.scene, state, s)
+        assert state is not None, why
+    moved = next(i for i, (a, b) in enumerate(zip(d.init.cells, state.cells)) if a != b)
+    assert not user.violations(d.scene, state.cells) or moved not in [v[1] for v in user.violations(d.scene, state.cells)]
+    assert d.command("xyzzy", d.init).steps == ()
