@@ -63,6 +63,27 @@ class TidyingDomain:
     def load_user(self, path: Path) -> SimUser:
         return load_user(Path(path), self.scene)
 
+    def learn(self, progress: Any = None, force: bool = False) -> list[str]:
+        """(Re)write the labelled dataset of every user under users/ by simulated interactions."""
+        from .datasets import write_dataset
+
+        lines = []
+        for path in sorted((self.source.parent / "users").glob("*.yaml")):
+            user = load_user(path, self.scene, require_dataset=False)
+            if user.dataset is None:
+                lines.append(f"{user.name}: no dataset: path, learns by interaction when planning")
+                continue
+            if user.dataset.is_file() and not force:
+                lines.append(f"{user.name}: {user.dataset.name} exists (use --force to relearn)")
+                continue
+            if progress is not None:
+                progress(f"{user.name}: {user.interactions} simulated interactions ...")
+            out = write_dataset(self, user, user.dataset)
+            self._profiles.pop(user.name, None)
+            prof = self.profile_for(load_user(path, self.scene))
+            lines.append(f"{user.name}: wrote {out.name}; selected features {', '.join(prof.selected()[:6])}")
+        return lines
+
     def default_user(self) -> SimUser:
         path = self.source.parent / "users" / "top_right.yaml"
         if path.is_file():
@@ -265,7 +286,7 @@ USER_KEYS = ("user", "description", "hidden_profile", "interactions", "target_fr
 RULE_KEYS = ("objects", "near", "clustered", "within")
 
 
-def load_user(path: Path, scene: Scene) -> SimUser:
+def load_user(path: Path, scene: Scene, require_dataset: bool = True) -> SimUser:
     node = load_file(path, "user file")
     c = Collector(path)
     if not isinstance(node, YMap):
@@ -306,7 +327,7 @@ def load_user(path: Path, scene: Scene) -> SimUser:
     dataset = None
     if node.get("dataset") is not None:
         dataset = (path.parent / str(node["dataset"])).resolve()
-        if not dataset.is_file():
+        if require_dataset and not dataset.is_file():
             c.error(node.where("dataset"), f"dataset '{node['dataset']}' not found",
                     "give a path relative to the user file, or remove dataset: to learn by interaction")
 
