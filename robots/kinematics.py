@@ -70,7 +70,7 @@ class Kinematics:
         return np.vstack([np.asarray(jl)[:, cols], np.asarray(ja)[:, cols]])
 
     def ik(self, goal: np.ndarray, rest: np.ndarray | None = None, seed: np.ndarray | None = None,
-           orientation: bool = True, iterations: int = 60, restarts: int = 4,
+           orientation: bool = True, iterations: int = 60, restarts: int = 10,
            rng: np.random.Generator | None = None, solver_iterations: int = 100) -> IKResult:
         """Joint configuration putting the tool at ``goal`` (4x4), inside the limits, near ``rest``.
 

@@ -75,8 +75,17 @@ def _measure(robot_name: str, n_queries: int, n_ik: int, n_checks: int, seed: in
             ik_ok += res.success
             if res.success and cc.valid(res.q):
                 goals[region].append(res.q)
-        out.update({"ik_success_rate": round(ik_ok / n_ik, 4), "ik_median_ms": round(statistics.median(ik_t) * 1e3, 3),
-                    "ik_queries": n_ik})
+        # IK on poses known to be reachable (forward kinematics of random configurations),
+        # started from home: this measures the solver, the task regions above measure the scene
+        reach_ok, reach_t = 0, []
+        for _ in range(n_ik):
+            pose = kin.fk(rng.uniform(lo, hi))
+            t0 = time.perf_counter()
+            reach_ok += kin.ik(pose, seed=np.array(desc.home), rng=rng).success
+            reach_t.append(time.perf_counter() - t0)
+        out.update({"ik_success_rate": round(reach_ok / n_ik, 4), "ik_median_ms": round(statistics.median(reach_t) * 1e3, 3),
+                    "ik_task_region_success_rate": round(ik_ok / n_ik, 4),
+                    "ik_task_region_median_ms": round(statistics.median(ik_t) * 1e3, 3), "ik_queries": n_ik})
         # transit queries between the regions, cycling through PAIRS
         plan_t, simp_t, total_t, ok, direct_ok, lengths = [], [], [], 0, 0, []
         person_regions = [r for r in names if r != "table" and goals[r]]
