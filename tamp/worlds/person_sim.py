@@ -6,7 +6,8 @@ outcome names a reaction (``person: retract_foot``), the person carries it out
 with their body during the step; what the robot then observes comes from
 geometry through the domain's sensing, not from the sample.
 
-Reactions: retract_foot (quick reflex, the foot leaves the workspace),
+Reactions: retract_foot (a reflex to a motion quicker than the person likes; it fires once the
+moving tool is within reach of the body, so the scare comes from motion near the body),
 lower_foot (tired, the foot goes to the floor after a while), shift_foot (the
 foot moves a few cm and keeps fidgeting), pull_shoe_off (the shoe slides off the
 toes), comply (the foot goes back on the rest), keep_still (the fidgeting stops).

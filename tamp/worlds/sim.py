@@ -29,6 +29,7 @@ SETTLE = 0.5  # s the robot waits after the person answered an ask
 STILL_WINDOW = 0.5  # s: "<param>_rest" in a sensing test is that frame this long before the observation
 PULLED_OFF = np.array([-0.14, 0.0, -0.02])  # where a pulled-off shoe hangs, in the foot frame (toward the toes)
 GRASP_REACH = 0.05  # m between tool and object for a grasp to close on it
+SCARE_RADIUS = 0.30  # m: a scare reflex happens once the moving tool is this close to a body point
 RELEASE_SLACK = 0.02  # m beyond the fit tolerance at which a released shoe still stays on the foot
 
 
@@ -243,8 +244,10 @@ class SimWorld:
 
         def on_tick(t: float) -> None:
             if not fired["done"] and nominal[0] is not None and t >= reaction.at * nominal[0]:
-                fired["done"] = True
-                self._react(reaction.name, events)
+                # a reflex (a scare) needs the moving tool near the body; other reactions just happen
+                if reaction.name != "retract_foot" or self._tool_near_body():
+                    fired["done"] = True
+                    self._react(reaction.name, events)
             self._tick(t)
 
         def in_reach() -> bool:
@@ -273,6 +276,13 @@ class SimWorld:
             events.append(out.reason)
         status = {"done": StepStatus.DONE, "aborted": StepStatus.DONE, "stopped": StepStatus.STOPPED}.get(out.status, StepStatus.FAILED)
         return status, out.reason, out.stats
+
+    def _tool_near_body(self) -> bool:
+        s = self.session
+        if s.person is None:
+            return False
+        tool = s.robot.tool_pose()[:3, 3]
+        return min(float(np.linalg.norm(f[:3, 3] - tool)) for f in s.person.frames.values()) < SCARE_RADIUS
 
     def _frame_of(self, name: str) -> np.ndarray:
         s = self.session
