@@ -258,8 +258,19 @@ class TidyPlanner:
         states = rollout(scene, state, steps)
         stats = PlanStats(seconds=time.perf_counter() - t0, states_expanded=int(evaluated), value=float(value),
                           goal_probability=float(value), expected_steps=float(len(steps)), method=method)
+        placed = [s for s in states if not s.held]
+        vals = dict(zip(placed, self.profile.value(fmap(np.array([s.cells for s in placed]))).tolist()))
         return StepPolicy(scene, states, tuple(steps), stats, tuple(states[-1].cells),
-                          {"threshold": tau, "selected_features": self.profile.selected()[:8]})
+                          {"threshold": tau, "selected_features": self.profile.selected()[:8]},
+                          _carry(vals.get(s) for s in states))
+
+
+def _carry(values: Any) -> tuple[float, ...]:
+    """Values along a plan; a state with an object in the hand keeps the last placed state's V."""
+    out: list[float] = []
+    for v in values:
+        out.append(float(v) if v is not None else (out[-1] if out else 0.0))
+    return tuple(out)
 
 
 def load_dataset(path: Path, names: tuple[str, ...]) -> Dataset:

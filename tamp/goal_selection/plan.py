@@ -119,6 +119,26 @@ class StepPolicy:
     stats: PlanStats
     goal: tuple[int, ...] = ()
     info: dict = field(default_factory=dict, compare=False, hash=False)
+    values: tuple[float, ...] = ()  # the profile's V of each state along the plan
+
+    def _atoms(self, state: TidyState) -> list[str]:
+        g = self.scene.grid
+        out = [f"at({o.name}, {g.name(c)})" for o, c in zip(self.scene.objects, state.cells) if c != HELD]
+        out += [f"holding({self.scene.objects[i].name})" for i in state.held]
+        return sorted(out) + [f"robot_at({g.name(state.robot)})"]
+
+    def table(self) -> list[dict]:
+        """The plan for people and JSON (the same row format as the symbolic kind's policies)."""
+        rows = []
+        for k, state in enumerate(self.states):
+            step = self.steps[k] if k < len(self.steps) else None
+            v = self.values[k] if k < len(self.values) else float("nan")
+            outs = [] if step is None else [{"p": 1.0, "probability": 1.0, "name": "done", "why": f"{step.label()} succeeds",
+                                              "state": self._atoms(self.states[k + 1])}]
+            rows.append({"state": self._atoms(state), "goal": step is None, "step": None if step is None else step.to_json(),
+                         "value": v, "goal_probability": 1.0, "expected_steps": float(len(self.steps) - k),
+                         "outcomes": outs})
+        return rows
 
     def _index(self, state: TidyState) -> int | None:
         for k, s in enumerate(self.states):
