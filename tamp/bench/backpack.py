@@ -1,5 +1,7 @@
 """Backpack request MDP: the paper's Fig. 4 (reward and actions vs iterations for several p), the
-headline figures at p = 150, the broken-arm adaptation, and a pybullet check of the classifier.
+headline figures at p = 150, the paper's variant (Q of EXECUTE approximated too), every simulated
+person, the broken-arm adaptation, and stage 3 against pybullet (real strap outcomes refine the
+classifier and the policy; the classifier's hold-out accuracy before and after).
 
 The baseline is the policy that executes at once (no requests), measured in the same process.
 """
@@ -30,26 +32,30 @@ def run(quick: bool = False, plot: bool = False, out: Path | None = None) -> dic
     every = 2500
     episodes = 300 if quick else 2500
     costs = CostModel.of(spec)
-    curves: dict[int, list[list[dict]]] = {p: [] for p in ps}
-    finals, stage1s, baselines = [], {}, []
+    curves: dict[int | str, list[list[dict]]] = {p: [] for p in ps}
+    curves["150-paper"] = []  # Q(x, EXECUTE) approximated by the features too, as in the paper
+    finals, paper_finals, stage1s, baselines = [], [], {}, []
     # stage 1 (P and c) is fitted once from the recorded data, as in the paper; the runs differ in the
     # stage-2 seed (random features, exploration, simulated responses)
     s1 = fit_stage1(spec, int(np.random.default_rng(spec.learning.seed).integers(2 ** 31)))
     sim = Simulator.of(s1)
     for seed in seeds:
         stage1s[seed] = s1
-        for p in ps:
+        for p in ps + ("150-paper",):
             points: list[dict] = []
 
             def checkpoint(it, qf, points=points, sim=sim, seed=seed):
                 r = evaluate_model(qf, sim, costs, episodes, spec.learning.max_steps, np.random.default_rng(10_000 + seed))
                 points.append({"iteration": it, **r.summary()})
 
-            t = train_policy(spec, seed, p=p, iterations=iterations, stage1=s1, every=every, on_checkpoint=checkpoint)
+            paper = p == "150-paper"
+            t = train_policy(spec, seed, p=150 if paper else p, iterations=iterations, stage1=s1, every=every,
+                             on_checkpoint=checkpoint, exact=False if paper else None)
             curves[p].append(points)
-            if p == 150:
-                finals.append((t, evaluate_model(t.q, sim, costs, episodes, spec.learning.max_steps,
-                                                 np.random.default_rng(20_000 + seed))))
+            if p == 150 or paper:
+                (paper_finals if paper else finals).append(
+                    (t, evaluate_model(t.q, sim, costs, episodes, spec.learning.max_steps,
+                                       np.random.default_rng(20_000 + seed))))
         # baseline: EXECUTE at once from the same start poses
         starts = sim.start(episodes, np.random.default_rng(20_000 + seed))
         ok = s1.classifier.predict(starts)
@@ -75,15 +81,21 @@ def run(quick: bool = False, plot: bool = False, out: Path | None = None) -> dic
         "baseline_execute_at_once": {"reward": ms(np.array(baselines))},
         "train_seconds_one_core": round(clean_seconds, 3),
         "paper": {"reward": -1.0, "actions": 2.5},
-        "curves": {str(p): _curve_stats(curves[p]) for p in ps},
+        "curves": {str(p): _curve_stats(curves[p]) for p in curves},
+        "paper_variant": {"what": "Q(x, EXECUTE) approximated by the features (exact_execute: false)",
+                          "reward": ms(np.array([f[1].summary()["reward"] for f in paper_finals])),
+                          "actions": ms(np.array([f[1].summary()["actions"] for f in paper_finals])),
+                          "success": ms(np.array([f[1].summary()["success"] for f in paper_finals]))},
     }
     best = finals[0][0]
     result["people"] = person_episodes(spec, best.q, best.stage1, 100 if quick else 500, seed=7)
     result["adaptation"] = _adaptation(spec, best, quick)
-    result["sim_check"] = _sim_check(domain, best, 10 if quick else 100)
-    from ..request_mdp.adaptation import classifier_holdout
+    from ..request_mdp.simrefine import holdout_poses, refine_with_pybullet
 
-    result["classifier_holdout_pybullet"] = classifier_holdout(spec, s1, 20 if quick else 200, seed=13)
+    held = holdout_poses(spec, 20 if quick else 200, seed=13)
+    result["pybullet_refinement"] = refine_with_pybullet(
+        spec, best.q, best.stage1, 20 if quick else 150, 10 if quick else 100, seed=21,
+        refit_every=10 if quick else 25, holdout=held)
     result["claims"] = {"reward>=-1": result["reward"]["mean"] >= -1.0, "actions<=2.5": result["actions"]["mean"] <= 2.5,
                         "success>=0.97": result["success"]["mean"] >= 0.97,
                         "train<30s": clean_seconds < 30.0,
@@ -112,12 +124,6 @@ def _adaptation(spec, trained, quick: bool) -> dict:
                  evaluate=100 if quick else 500, seed=11)
 
 
-def _sim_check(domain, trained, episodes: int) -> dict:
-    from ..request_mdp.adaptation import sim_agreement
-
-    return sim_agreement(domain, trained.q, trained.stage1, episodes, seed=5)
-
-
 def _plot(curves: dict, path: Path) -> Path:
     import matplotlib
 
@@ -129,8 +135,11 @@ def _plot(curves: dict, path: Path) -> Path:
     fig, axes = plt.subplots(1, 2, figsize=(10, 4))
     for p, pts in curves.items():
         it = [x["iteration"] for x in pts]
-        axes[0].errorbar(it, [x["reward"] for x in pts], yerr=[x["reward_se"] for x in pts], label=f"p = {p}", capsize=2)
-        axes[1].errorbar(it, [x["actions"] for x in pts], yerr=[x["actions_se"] for x in pts], label=f"p = {p}", capsize=2)
+        paper = p.endswith("-paper")
+        label = "p = 150, Q(EXECUTE) approximated (paper)" if paper else f"p = {p}"
+        style = {"linestyle": "--", "color": "black"} if paper else {}
+        axes[0].errorbar(it, [x["reward"] for x in pts], yerr=[x["reward_se"] for x in pts], label=label, capsize=2, **style)
+        axes[1].errorbar(it, [x["actions"] for x in pts], yerr=[x["actions_se"] for x in pts], label=label, capsize=2, **style)
     axes[0].set(xlabel="iterations", ylabel="average reward", title="(a) Average reward")
     axes[1].set(xlabel="iterations", ylabel="number of actions", title="(b) Number of actions")
     for ax in axes:

@@ -134,7 +134,7 @@ def train(q: QFunction, sim: Simulator, costs: CostModel, iterations: int, step_
             t_ep = 0
         else:
             x, phi = x2, phi2
-        if callback is not None and (it + 1) % every == 0:
+        if callback is not None and ((it + 1) % every == 0 or it + 1 == iterations):
             callback(it + 1, q)
     return q
 

@@ -175,3 +175,38 @@ def test_strap_check_rejects_a_person_out_of_reach():
         scene.close()
     assert not far.feasible and "IK" in far.reason
     assert good.feasible and good.joints
+
+
+def test_exact_execute_policy_never_runs_a_strap_motion_predicted_to_fail(domain, stage1):
+    from tamp.request_mdp.learn import train_policy
+    from tamp.request_mdp.qlearn import CostModel, Simulator, evaluate_model
+
+    t = train_policy(domain.spec, 5, iterations=4000, stage1=stage1)
+    assert t.q.execute is not None
+    ev = evaluate_model(t.q, Simulator.of(stage1), CostModel.of(domain.spec), 500, domain.spec.learning.max_steps,
+                        np.random.default_rng(2))
+    executed = ev.extra["p_success"] > 0
+    assert np.all(ev.success[executed])  # every executed pose is one the classifier predicts to succeed
+
+
+def test_learn_caches_the_policy_and_reuses_it(tmp_path):
+    d = tmp_path / "backpack"
+    shutil.copytree(ROOT, d, ignore=shutil.ignore_patterns("cache"))
+    text = (d / "domain.yaml").read_text().replace("iterations: 30000", "iterations: 3000")
+    (d / "domain.yaml").write_text(text)
+    dom = load_domain(d)
+    seen = []
+    first = dom.learn(progress=lambda done, total: seen.append((done, total)))
+    second = dom.learn()
+    assert not first["cached"] and second["cached"] and first["cache"] == second["cache"]
+    assert Path(first["cache"]).parent == d / "cache"
+    assert seen and seen[-1] == (3000, 3000)
+
+
+@pytest.mark.slow
+def test_quick_benchmark_reports_every_claim():
+    from tamp.bench.backpack import run
+
+    result = run(quick=True)
+    assert set(result["claims"]) >= {"reward>=-1", "actions<=2.5", "success>=0.97", "train<30s"}
+    assert result["setting"]["seeds"] == 2 and "150-paper" in result["curves"]
