@@ -16,12 +16,13 @@ from typing import Callable
 
 import numpy as np
 
-from .models import FourierFeatures, Stage1, fit_stage1, fourier_features
+from .models import DisplacementModel, FourierFeatures, Stage1, SuccessClassifier, fit_stage1, fourier_features
 from .qlearn import CostModel, ExecuteCost, QFunction, Simulator, evaluate_model, new_q, train
 from .spec import Spec
 
 log = logging.getLogger(__name__)
 Progress = Callable[[int, int], None]
+CACHE_FORMAT = "request-mdp cache 2"  # change when the npz layout changes: old caches are then ignored
 
 
 @dataclass(frozen=True)
@@ -32,7 +33,7 @@ class Trained:
 
 
 def cache_key(spec: Spec, seed: int, p: int) -> str:
-    h = hashlib.sha256()
+    h = hashlib.sha256(CACHE_FORMAT.encode())
     for path in (spec.data.responses, spec.data.poses):
         h.update(Path(path).read_bytes())
     h.update(json.dumps([asdict(spec.learning), asdict(spec.models), asdict(spec.cost), spec.discount,
@@ -77,16 +78,31 @@ def train_policy(spec: Spec, seed: int, p: int | None = None, iterations: int | 
 
 
 def save(path: Path, trained: Trained) -> None:
-    f = trained.q.features
+    """The Q-function and the stage-1 models (so loading needs no refit) in one npz."""
+    f, s1 = trained.q.features, trained.stage1
+    c, d = s1.classifier, s1.displacements
     path.parent.mkdir(parents=True, exist_ok=True)
+    disp = {f"disp_{i}": x for i, x in enumerate(d.samples)}
     np.savez(path, theta=trained.q.theta, mean=f.mean, scale=f.scale, weights=f.weights, offset=f.offset,
-             report=json.dumps(trained.report))
+             report=json.dumps(trained.report), starts=s1.starts, bandwidths=np.array(d.bandwidths),
+             requests=np.array(d.requests), clf_mean=c.mean, clf_scale=c.scale, clf_support=c.support, clf_dual=c.dual,
+             clf_scalars=np.array([c.intercept, c.gamma, c.prob_a, c.prob_b, c.C, c.cv_accuracy]), **disp)
 
 
 def load_q(path: Path) -> tuple[QFunction, dict]:
     with np.load(path) as a:
         f = FourierFeatures(a["mean"], a["scale"], a["weights"], a["offset"])
         return QFunction(f, a["theta"].copy()), json.loads(str(a["report"]))
+
+
+def load_stage1(path: Path) -> Stage1:
+    with np.load(path) as a:
+        requests = tuple(str(r) for r in a["requests"])
+        disp = DisplacementModel(requests, tuple(a[f"disp_{i}"] for i in range(len(requests))),
+                                 tuple(float(b) for b in a["bandwidths"]))
+        ic, g, pa, pb, C, acc = (float(v) for v in a["clf_scalars"])
+        clf = SuccessClassifier(a["clf_mean"], a["clf_scale"], a["clf_support"], a["clf_dual"], ic, g, pa, pb, C, acc)
+        return Stage1(disp, clf, a["starts"])
 
 
 def cache_path(spec: Spec, seed: int | None = None) -> Path:
@@ -113,12 +129,11 @@ def learn(domain, progress: Progress | None = None, force: bool = False) -> dict
 def load_or_train(spec: Spec) -> tuple[QFunction, Stage1]:
     """The cached policy (training it when missing) and the stage-1 models it was trained with."""
     path = cache_path(spec)
-    rng = np.random.default_rng(spec.learning.seed)
-    s1 = fit_stage1(spec, int(rng.integers(2 ** 31)))  # same draw as train_policy: same models
     if not path.exists():
-        trained = train_policy(spec, spec.learning.seed, stage1=s1)
+        trained = train_policy(spec, spec.learning.seed)
         save(path, trained)
-        return trained.q, s1
+        return trained.q, trained.stage1
     q, _ = load_q(path)
+    s1 = load_stage1(path)
     q.execute = execute_cost(spec, s1)
     return q, s1

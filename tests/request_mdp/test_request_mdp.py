@@ -210,3 +210,17 @@ def test_quick_benchmark_reports_every_claim():
     result = run(quick=True)
     assert set(result["claims"]) >= {"reward>=-1", "actions<=2.5", "success>=0.97", "train<30s"}
     assert result["setting"]["seeds"] == 2 and "150-paper" in result["curves"]
+
+
+def test_cached_stage1_models_equal_the_fitted_ones(tmp_path, domain):
+    from tamp.request_mdp.learn import load_q, load_stage1, save, train_policy
+
+    t = train_policy(domain.spec, 0, iterations=500)
+    path = tmp_path / "p.npz"
+    save(path, t)
+    s1 = load_stage1(path)
+    q, _ = load_q(path)
+    x = t.stage1.starts[:50]
+    np.testing.assert_allclose(s1.classifier.probability(x), t.stage1.classifier.probability(x))
+    np.testing.assert_array_equal(s1.displacements.samples[2], t.stage1.displacements.samples[2])
+    np.testing.assert_allclose(q.features(x) @ q.theta.T, t.q.features(x) @ t.q.theta.T)
