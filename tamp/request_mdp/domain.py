@@ -119,10 +119,24 @@ class RequestMdpDomain:
     def planner(self, user: Any) -> RequestPlanner:
         return RequestPlanner(self, user)
 
-    def learn(self, progress=None, force: bool = False) -> dict:
+    def learn(self, progress=None, force: bool = False) -> list[str]:
+        """``tamp learn``: train and cache the policy; ``progress(text)`` gets a text progress bar."""
         from .learn import learn
 
-        return learn(self, progress=progress, force=force)
+        def bar(done: int, total: int) -> None:
+            if progress is not None:
+                filled = int(30 * done / max(1, total))
+                progress(f"stage 2 [{'#' * filled}{'-' * (30 - filled)}] {done}/{total} iterations")
+
+        r = learn(self, progress=bar, force=force)
+        lines = [f"{'cached' if r['cached'] else 'trained'} policy: {r['cache']}",
+                 f"p = {r['p']}, {r['iterations']} iterations, {r['train_cpu_seconds']} s cpu; "
+                 f"KDE bandwidths {r['kde_bandwidths']}; SVM C = {r['svm']['C']}, gamma = {r['svm']['gamma']}"]
+        if "evaluation_in_model" in r:
+            e = r["evaluation_in_model"]
+            lines.append(f"in the simulation model: reward {e['reward']:.3f} +- {e['reward_se']:.3f}, "
+                         f"{e['actions']:.2f} actions, success {e['success']:.1%} ({e['episodes']} episodes)")
+        return lines
 
     def is_goal(self, state: PoseState) -> bool:
         return state.executed and state.succeeded

@@ -194,13 +194,18 @@ def test_learn_caches_the_policy_and_reuses_it(tmp_path):
     shutil.copytree(ROOT, d, ignore=shutil.ignore_patterns("cache"))
     text = (d / "domain.yaml").read_text().replace("iterations: 30000", "iterations: 3000")
     (d / "domain.yaml").write_text(text)
+    from tamp.request_mdp.learn import learn
+
     dom = load_domain(d)
     seen = []
-    first = dom.learn(progress=lambda done, total: seen.append((done, total)))
-    second = dom.learn()
+    first = learn(dom, progress=lambda done, total: seen.append((done, total)))
+    second = learn(dom)
     assert not first["cached"] and second["cached"] and first["cache"] == second["cache"]
     assert Path(first["cache"]).parent == d / "cache"
     assert seen and seen[-1] == (3000, 3000)
+    texts = []
+    lines = dom.learn(progress=texts.append, force=True)
+    assert texts[-1].endswith("3000/3000 iterations") and lines[0].startswith("trained policy")
 
 
 @pytest.mark.slow
