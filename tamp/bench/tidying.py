@@ -23,33 +23,48 @@ def _median(xs: list[float]) -> float:
 
 
 def _acquisition(domain, quick: bool) -> dict:
-    from ..goal_selection.acquisition import AcquisitionConfig, acquire, success_rate, held_out_scenes
+    """Fig. 6: after each interaction, the fraction of held-out scenes whose self-selected goal the
+    simulated user calls tidy; medians over repeats with different teaching scenes."""
+    from ..goal_selection.acquisition import AcquisitionConfig, acquire, held_out_scenes, success_rate
 
     base = domain.scene.with_objects(())
     n_tests = 4 if quick else max(domain.parts.learning.test_scenes, 13)
     limit = 2 if quick else domain.parts.learning.interactions
+    repeats = 1 if quick else 3
     anneal = domain.parts.planner.annealing
     out = {}
     for name in (USERS[:1] if quick else USERS):
         user = domain.load_user(DOMAIN.parent / "users" / f"{name}.yaml")
         tests = held_out_scenes(base, n_tests, np.random.default_rng(1000 + user.seed))
-        t0 = time.perf_counter()
-        acq = acquire(user, base, np.random.default_rng([7, user.seed]), domain.parts.profile, anneal,
-                      tests=tests, until_good=False, max_interactions=limit)
-        first = next((k + 1 for k, f in enumerate(acq.curve) if f >= user.target_fraction), None)
         wide = held_out_scenes(base, n_tests, np.random.default_rng(2000 + user.seed),
-                           AcquisitionConfig(test_objects=(3, 6)))
-        wide_curve = [success_rate(user, prof, wide, np.random.default_rng(5), anneal) for prof in acq.profiles]
+                               AcquisitionConfig(test_objects=(3, 6)))
+        t0 = time.perf_counter()
+        curves, wides, firsts, spoken, labelled, selected = [], [], [], [], [], []
+        for r in range(repeats):
+            acq = acquire(user, base, np.random.default_rng([7, user.seed, r]), domain.parts.profile, anneal,
+                          tests=tests, until_good=False, max_interactions=limit)
+            curves.append(acq.curve)
+            wides.append([success_rate(user, prof, wide, np.random.default_rng(5), anneal) for prof in acq.profiles])
+            firsts.append(next((k + 1 for k, f in enumerate(acq.curve) if f >= user.target_fraction), None))
+            spoken += acq.instructions
+            labelled.append(int(len(acq.dataset.labels)))
+            selected.append(acq.profile.selected()[:8])
+        med = np.median(np.array(curves), axis=0)
         out[name] = {
             "description": user.description,
             "test_scenes": n_tests,
-            "success_by_interactions": [round(f, 3) for f in acq.curve],
-            "instructions_per_interaction": acq.instructions,
-            "first_interaction_at_target": first,
+            "repeats": repeats,
+            "median_success_by_interactions": [round(float(f), 3) for f in med],
+            "success_by_interactions_per_repeat": [[round(f, 3) for f in c] for c in curves],
+            "first_interaction_at_target_per_repeat": firsts,
+            "first_interaction_median_at_target": next((k + 1 for k, f in enumerate(med) if f >= user.target_fraction),
+                                                       None),
             "target_fraction": user.target_fraction,
-            "success_by_interactions_3_to_6_objects": [round(f, 3) for f in wide_curve],
-            "selected_features": acq.profile.selected()[:10],
-            "labelled_states": int(len(acq.dataset.labels)),
+            "median_success_by_interactions_3_to_6_objects": [round(float(f), 3)
+                                                              for f in np.median(np.array(wides), axis=0)],
+            "instructions_per_interaction_median": float(np.median(spoken)),
+            "labelled_states_per_repeat": labelled,
+            "selected_features_per_repeat": selected,
             "seconds": round(time.perf_counter() - t0, 2),
         }
     return out
@@ -147,7 +162,7 @@ def _restricted(domain, quick: bool) -> dict:
         "found_4x45": all(found4),
         "median_seconds_3x45": round(_median(t_astar3), 4),
         "median_bfs_seconds_3x45": round(_median(t_bfs3), 4),
-        "speedup_vs_bfs_3x45": round(_median(t_bfs3) / max(_median(t_astar3), 1e-9), 2),
+        "bfs_over_astar_seconds_3x45": round(_median(t_bfs3) / max(_median(t_astar3), 1e-9), 3),
         "max_path_ratio_vs_bfs_3x45": round(max(ratios), 4) if ratios else None,
         "bfs_states_visited_3x45": bfs_states,
         "primitive_steps_per_relocation": 4,
@@ -185,7 +200,7 @@ def run(quick: bool = False) -> dict:
     acq = result["acquisition"]
     un, re_ = result["unrestricted"], result["restricted"]
     result["checks"] = {
-        "paper_profiles_90pct_within_13": all((acq[u]["first_interaction_at_target"] or 99) <= 13
+        "paper_profiles_90pct_within_13": all((acq[u]["first_interaction_median_at_target"] or 99) <= 13
                                               for u in PAPER_USERS if u in acq),
         "unrestricted_under_0.5s": un["median_seconds_4x45"] < 0.5,
         "unrestricted_within_1pct": min(un["min_value_ratio_vs_exhaustive_3x45"],

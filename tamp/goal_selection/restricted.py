@@ -89,14 +89,19 @@ def feature_intervals(scene: Scene, fmap: FeatureMap) -> np.ndarray:
     return np.stack([feature_boxes(fmap, (o,), cells) for o in range(len(scene.objects))])
 
 
-def pair_allowed(profile: Profile, fmap: FeatureMap, o1: int, o2: int, tau: float) -> np.ndarray:
-    """(cells, cells): whether a goal state can have o1 at c1 and o2 at c2 at the same time."""
+def pair_allowed(profile: Profile, fmap: FeatureMap, o1: int, o2: int, tau: float,
+                 allowed: np.ndarray | None = None) -> np.ndarray:
+    """(cells, cells): whether a goal state can have o1 at c1 and o2 at c2 at the same time. With
+    the unary table ``allowed`` only cell pairs both allowed alone are bounded (the rest are not)."""
     n = len(fmap.coords)
     grid = np.stack(np.meshgrid(np.arange(n), np.arange(n), indexing="ij"), -1).reshape(-1, 2)
-    out = np.empty(len(grid), bool)
+    if allowed is not None:
+        grid = grid[allowed[o1, grid[:, 0]] & allowed[o2, grid[:, 1]]]
+    out = np.zeros((n, n), bool)
     for s in range(0, len(grid), 512):
-        out[s:s + 512] = value_upper_bound(profile, feature_boxes(fmap, (o1, o2), grid[s:s + 512])) >= tau
-    return out.reshape(n, n)
+        part = grid[s:s + 512]
+        out[part[:, 0], part[:, 1]] = value_upper_bound(profile, feature_boxes(fmap, (o1, o2), part)) >= tau
+    return out
 
 
 def value_upper_bound(profile: Profile, intervals: np.ndarray) -> np.ndarray:
@@ -180,7 +185,7 @@ def _heuristic(profile: Profile, fmap: FeatureMap, allowed: np.ndarray, tau: flo
     (each allowed alone, every pair allowed together). Objects outside that set must move at
     least once each, so h is admissible; one relocation changes it by at most one (consistent)."""
     pairs = list(itertools.combinations(range(n), 2)) if n <= max_pairwise else []
-    ok2 = [pair_allowed(profile, fmap, a, b, tau) for a, b in pairs]
+    ok2 = [pair_allowed(profile, fmap, a, b, tau, allowed) for a, b in pairs]
     subsets = [s for k in range(n, -1, -1) for s in itertools.combinations(range(n), k)]
     unary_mask = np.zeros((len(subsets), n), bool)
     pair_mask = np.zeros((len(subsets), len(pairs)), bool)
