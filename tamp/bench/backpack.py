@@ -132,7 +132,7 @@ def _plot(curves: dict, path: Path) -> Path:
 
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    fig, axes = plt.subplots(1, 2, figsize=(10, 4))
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.4))
     for p, pts in curves.items():
         it = [x["iteration"] for x in pts]
         paper = p.endswith("-paper")
@@ -144,8 +144,9 @@ def _plot(curves: dict, path: Path) -> Path:
     axes[1].set(xlabel="iterations", ylabel="number of actions", title="(b) Number of actions")
     for ax in axes:
         ax.grid(alpha=0.3)
-        ax.legend()
-    fig.tight_layout()
+    handles, labels = axes[0].get_legend_handles_labels()
+    fig.legend(handles, labels, loc="lower center", ncol=len(labels), fontsize=8, frameon=False)
+    fig.tight_layout(rect=(0, 0.08, 1, 1))
     fig.savefig(path, dpi=110)
     plt.close(fig)
     return path
