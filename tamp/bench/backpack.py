@@ -95,7 +95,7 @@ def run(quick: bool = False, plot: bool = False, out: Path | None = None) -> dic
     held = holdout_poses(spec, 20 if quick else 200, seed=13)
     result["pybullet_refinement"] = refine_with_pybullet(
         spec, best.q, best.stage1, 20 if quick else 150, 10 if quick else 100, seed=21,
-        refit_every=10 if quick else 25, holdout=held)
+        refit_every=10 if quick else 25, holdout=held)[0]
     result["claims"] = {"reward>=-1": result["reward"]["mean"] >= -1.0, "actions<=2.5": result["actions"]["mean"] <= 2.5,
                         "success>=0.97": result["success"]["mean"] >= 0.97,
                         "train<30s": clean_seconds < 30.0,

@@ -77,6 +77,22 @@ def train_policy(spec: Spec, seed: int, p: int | None = None, iterations: int | 
     return Trained(q, s1, report)
 
 
+def build(spec: Spec, progress: Progress | None = None) -> Trained:
+    """Stages 1 and 2, then (when ``learning.sim_refinement`` > 0) stage 3 against the pybullet world:
+    real strap outcomes refit the classifier and Dyna planning updates the policy."""
+    trained = train_policy(spec, spec.learning.seed, progress=progress)
+    episodes = spec.learning.sim_refinement
+    if episodes <= 0:
+        return trained
+    from dataclasses import replace
+
+    from .simrefine import refine_with_pybullet
+
+    report, q, clf = refine_with_pybullet(spec, trained.q, trained.stage1, episodes, 0, spec.learning.seed + 7)
+    log.info("refined against pybullet over %d episodes: %s", episodes, report)
+    return Trained(q, replace(trained.stage1, classifier=clf), {**trained.report, "pybullet_refinement": report})
+
+
 def save(path: Path, trained: Trained) -> None:
     """The Q-function and the stage-1 models (so loading needs no refit) in one npz."""
     f, s1 = trained.q.features, trained.stage1
@@ -117,7 +133,7 @@ def learn(domain, progress: Progress | None = None, force: bool = False) -> dict
     if path.exists() and not force:
         _q, report = load_q(path)
         return {**report, "cache": str(path), "cached": True}
-    trained = train_policy(spec, spec.learning.seed, progress=progress)
+    trained = build(spec, progress=progress)
     ev = evaluate_model(trained.q, Simulator.of(trained.stage1), CostModel.of(spec), 2500, spec.learning.max_steps,
                         np.random.default_rng(spec.learning.seed + 1))
     report = {**trained.report, "evaluation_in_model": ev.summary()}
@@ -130,7 +146,7 @@ def load_or_train(spec: Spec) -> tuple[QFunction, Stage1]:
     """The cached policy (training it when missing) and the stage-1 models it was trained with."""
     path = cache_path(spec)
     if not path.exists():
-        trained = train_policy(spec, spec.learning.seed)
+        trained = build(spec)
         save(path, trained)
         return trained.q, trained.stage1
     q, _ = load_q(path)

@@ -80,8 +80,10 @@ def _summary(eps: list[dict]) -> dict:
 
 def refine_with_pybullet(spec: Spec, q: QFunction, s1: Stage1, episodes: int, evaluate: int, seed: int,
                          refit_every: int = 25, replan_iterations: int = 5000,
-                         holdout: tuple[np.ndarray, np.ndarray] | None = None) -> dict:
-    """Before (frozen stage-2 policy), during and after refinement with real strap outcomes."""
+                         holdout: tuple[np.ndarray, np.ndarray] | None = None
+                         ) -> tuple[dict, QFunction, SuccessClassifier]:
+    """Before (frozen stage-2 policy), during and after refinement with real strap outcomes; returns
+    the report, the refined Q-function and the refitted classifier."""
     person = load_people(spec)[spec.data.people[0]]
     costs = CostModel.of(spec)
     rng = np.random.default_rng(seed)
@@ -90,7 +92,7 @@ def refine_with_pybullet(spec: Spec, q: QFunction, s1: Stage1, episodes: int, ev
     poses, labels = list(poses), list(labels)
     clf = s1.classifier
     try:
-        before = _summary([_episode(spec, q, person, rng, world)[0] for _ in range(evaluate)])
+        before = _summary([_episode(spec, q, person, rng, world)[0] for _ in range(evaluate)]) if evaluate else {}
         refined = QFunction(q.features, q.theta.copy(), ExecuteCost(clf, costs.success, costs.failed))
         during = []
         for ep in range(episodes):
@@ -107,7 +109,7 @@ def refine_with_pybullet(spec: Spec, q: QFunction, s1: Stage1, episodes: int, ev
                 sim = Simulator(s1.displacements, clf, s1.starts)
                 train(refined, sim, costs, replan_iterations, spec.learning.step_size / 2, spec.learning.exploration,
                       spec.learning.max_steps, rng)
-        after = _summary([_episode(spec, refined, person, rng, world)[0] for _ in range(evaluate)])
+        after = _summary([_episode(spec, refined, person, rng, world)[0] for _ in range(evaluate)]) if evaluate else {}
     finally:
         world.close()
     k = min(25, episodes)
@@ -117,4 +119,4 @@ def refine_with_pybullet(spec: Spec, q: QFunction, s1: Stage1, episodes: int, ev
     if holdout is not None:
         out["classifier_holdout_before"] = _metrics(s1.classifier, *holdout)
         out["classifier_holdout_after"] = _metrics(clf, *holdout)
-    return out
+    return out, refined, clf

@@ -55,6 +55,7 @@ class Learning:
     planning_steps: int = 20  # Dyna planning updates per real step during online refinement
     seed: int = 0
     exact_execute: bool = True  # Q(x, EXECUTE) = its classifier cost; False approximates it too (the paper)
+    sim_refinement: int = 0  # stage 3 against pybullet in `tamp learn`: episodes with real strap outcomes
 
 
 @dataclass(frozen=True)
@@ -220,7 +221,7 @@ def parse_spec(node: YMap, source: Path, c: Collector) -> Spec:
     features = Features(r.number(fn, "p", 150, 1, 100_000, integer=True), r.number(fn, "gamma", 0.5, 1e-6, 1e3))
     ln = r.mapping(node, "learning", "learning: {iterations: 30000, step_size: 0.1}")
     r.keys(ln, ("iterations", "step_size", "exploration", "max_steps", "online_step_size", "planning_steps", "seed",
-                "exact_execute"), "learning")
+                "exact_execute", "sim_refinement"), "learning")
     exact = ln.get("exact_execute", True)
     if not isinstance(exact, bool):
         c.error(ln.where("exact_execute"), "exact_execute: must be true or false", "write exact_execute: true")
@@ -232,7 +233,8 @@ def parse_spec(node: YMap, source: Path, c: Collector) -> Spec:
                         r.number(ln, "max_steps", d.max_steps, 1, 1000, integer=True),
                         r.number(ln, "online_step_size", d.online_step_size, 0.0, 1.0),
                         r.number(ln, "planning_steps", d.planning_steps, 0, 10_000, integer=True),
-                        r.number(ln, "seed", d.seed, 0, 2 ** 31, integer=True), exact)
+                        r.number(ln, "seed", d.seed, 0, 2 ** 31, integer=True), exact,
+                        r.number(ln, "sim_refinement", 0, 0, 100_000, integer=True))
     mn = r.mapping(node, "models", "models: {kde: {bandwidths: [...], folds: 5}, svm: {...}}")
     r.keys(mn, ("kde", "svm"), "models")
     kde = r.mapping(mn, "kde", "kde: {bandwidths: [0.01, 0.02, 0.05], folds: 5}")

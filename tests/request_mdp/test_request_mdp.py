@@ -229,3 +229,22 @@ def test_cached_stage1_models_equal_the_fitted_ones(tmp_path, domain):
     np.testing.assert_allclose(s1.classifier.probability(x), t.stage1.classifier.probability(x))
     np.testing.assert_array_equal(s1.displacements.samples[2], t.stage1.displacements.samples[2])
     np.testing.assert_allclose(q.features(x) @ q.theta.T, t.q.features(x) @ t.q.theta.T)
+
+
+@pytest.mark.slow
+def test_learn_with_pybullet_refinement_caches_a_refitted_classifier(tmp_path):
+    from tamp.request_mdp.learn import learn, load_or_train
+
+    d = tmp_path / "backpack"
+    shutil.copytree(ROOT, d, ignore=shutil.ignore_patterns("cache"))
+    text = (d / "domain.yaml").read_text().replace("  seed: 0\n", "  seed: 0\n  sim_refinement: 30\n")
+    (d / "domain.yaml").write_text(text)
+    dom = load_domain(d)
+    report = learn(dom)
+    assert report["pybullet_refinement"]["labels_after"] > 48
+    _q, s1 = load_or_train(dom.spec)
+    plain = load_domain(ROOT)
+    from tamp.request_mdp.models import fit_stage1
+
+    base = fit_stage1(plain.spec, int(np.random.default_rng(0).integers(2 ** 31)))
+    assert s1.classifier.support.shape != base.classifier.support.shape
