@@ -18,6 +18,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..errors import InputError
 from .spec import Spec
 
 # Standardising divides by each coordinate's spread; the shoulder height barely varies in the data, and
@@ -33,7 +34,14 @@ class Recordings:
     after: np.ndarray  # (n, 9)
 
 
+def _require(path: Path, what: str) -> None:
+    if not Path(path).exists():
+        raise InputError.at(path, None, None, f"{what} not found",
+                            f"record it with: python -m tamp.request_mdp.datagen {Path(path).parent.parent}")
+
+
 def read_responses(path: Path) -> Recordings:
+    _require(path, "recorded responses")
     with Path(path).open() as f:
         rows = list(csv.reader(f))[1:]
     arr = np.array([[float(v) for v in r[2:]] for r in rows])
@@ -41,6 +49,7 @@ def read_responses(path: Path) -> Recordings:
 
 
 def read_poses(path: Path) -> tuple[np.ndarray, np.ndarray]:
+    _require(path, "labelled poses")
     with Path(path).open() as f:
         rows = list(csv.reader(f))[1:]
     return np.array([[float(v) for v in r[:9]] for r in rows]), np.array([int(r[9]) for r in rows])

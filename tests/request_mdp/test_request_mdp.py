@@ -248,3 +248,12 @@ def test_learn_with_pybullet_refinement_caches_a_refitted_classifier(tmp_path):
 
     base = fit_stage1(plain.spec, int(np.random.default_rng(0).integers(2 ** 31)))
     assert s1.classifier.support.shape != base.classifier.support.shape
+
+
+def test_missing_recordings_say_how_to_record_them(tmp_path):
+    d = tmp_path / "backpack"
+    shutil.copytree(ROOT, d, ignore=shutil.ignore_patterns("cache"))
+    (d / "data" / "responses.csv").unlink()
+    dom = load_domain(d)
+    with pytest.raises(InputError, match="tamp.request_mdp.datagen"):
+        dom.learn()
