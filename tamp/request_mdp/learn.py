@@ -16,7 +16,8 @@ from typing import Callable
 
 import numpy as np
 
-from .models import DisplacementModel, FourierFeatures, Stage1, SuccessClassifier, fit_stage1, fourier_features
+from .models import DisplacementModel, FourierFeatures, Stage1, SuccessClassifier, fit_stage1, fourier_features,
+                     require_data
 from .qlearn import CostModel, ExecuteCost, QFunction, Simulator, evaluate_model, new_q, train
 from .spec import Spec
 
@@ -33,6 +34,7 @@ class Trained:
 
 
 def cache_key(spec: Spec, seed: int, p: int) -> str:
+    require_data(spec)
     h = hashlib.sha256(CACHE_FORMAT.encode())
     for path in (spec.data.responses, spec.data.poses):
         h.update(Path(path).read_bytes())

@@ -40,6 +40,12 @@ def _require(path: Path, what: str) -> None:
                             f"record it with: python -m tamp.request_mdp.datagen {Path(path).parent.parent}")
 
 
+def require_data(spec: Spec) -> None:
+    """Raise an InputError naming the datagen command when the recorded data is missing."""
+    _require(spec.data.responses, "recorded responses")
+    _require(spec.data.poses, "labelled poses")
+
+
 def read_responses(path: Path) -> Recordings:
     _require(path, "recorded responses")
     with Path(path).open() as f:
