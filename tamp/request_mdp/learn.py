@@ -16,8 +16,8 @@ from typing import Callable
 
 import numpy as np
 
-from .models import DisplacementModel, FourierFeatures, Stage1, SuccessClassifier, fit_stage1, fourier_features,
-                     require_data
+from .models import (DisplacementModel, FourierFeatures, Stage1, SuccessClassifier, fit_stage1, fourier_features,
+                     require_data)
 from .qlearn import CostModel, ExecuteCost, QFunction, Simulator, evaluate_model, new_q, train
 from .spec import Spec
 
