@@ -138,6 +138,15 @@ class SimWorld:
             self.session.advance()
             self._tick()
 
+    def _settle(self, limit: float = 3.0) -> None:
+        """The robot holds still until the person has finished moving (and a stillness window more)."""
+        waited = 0.0
+        while self.person is not None and self.person.moving and waited < limit:
+            self.session.advance()
+            self._tick()
+            waited += self.session.dt
+        self._idle(STILL_WINDOW)
+
     def _speak(self, text: str, events: list[str]) -> float:
         self.speech.append(text)
         events.append(f"say: {text}")
@@ -168,12 +177,9 @@ class SimWorld:
                 self._speak(text, events)
             if reaction is not None:
                 self._react(reaction.name, events)
-                for _ in range(int(6.0 / self.session.dt)):  # until the person has settled (at most 6 s)
-                    if not self.person.moving:
-                        break
-                    self.session.advance()
-                    self._tick()
-            self._idle(SETTLE)
+                self._settle(limit=6.0)
+            else:
+                self._idle(SETTLE)
         self._update_unsensed(action, step, reaction)
         self.executions[step.action] += 1
         self.steps += 1
@@ -263,7 +269,8 @@ class SimWorld:
                             on_tick, in_reach, self.track, on_plan)
         if not fired["done"]:  # the motion ended before the reaction's moment: the person reacts now
             self._react(reaction.name, events)
-            self._idle(1.0)
+        if reaction is not None:
+            self._settle()
         for obj in grasps:
             if out.status in ("done", "aborted") and obj not in s.held:
                 gap = float(np.linalg.norm(s.robot.tool_pose()[:3, 3] - s.object_pose(obj)[:3, 3]))

@@ -25,24 +25,37 @@ def apply_scripted_events(world, step: Step, events: list[str]) -> None:
             continue
         world.fired.add(index)
         events.extend(event.describe())
-        for atom in sorted(event.delete):
-            apply_atom(world, atom, False, events)
-        for atom in sorted(event.add):
-            apply_atom(world, atom, True, events)
+        # inside/attached/within atoms first: a distance atom (near) usually follows from them
+        wanted = [(a, False) for a in sorted(event.delete)] + [(a, True) for a in sorted(event.add)]
+        kind = {t.predicate: t.kind for t in world.tests}
+        wanted.sort(key=lambda av: kind.get(av[0].predicate) == "distance")
+        left = [(a, v) for a, v in wanted if not apply_atom(world, a, v, events)]
+        if left:
+            state = world.observe().state
+            for atom, value in left:
+                if (atom in state) != value:
+                    events.append(f"event {'+' if value else '-'}{atom}: cannot be made physically; ignored")
+                    log.warning("scripted event %s%s cannot be applied physically", "+" if value else "-", atom)
         if event.user:
             world.user = replace(world.user, **dict(event.user))
 
 
-def apply_atom(world, atom: Atom, value: bool, events: list[str]) -> None:
-    """Make ``atom`` true or false physically, through the test that senses it."""
+def apply_atom(world, atom: Atom, value: bool, events: list[str]) -> bool:
+    """Make ``atom`` true or false physically, through the test that senses it; False if no way is known."""
     test = next((t for t in world.tests if t.predicate == atom.predicate), None)
     if test is None:
         world.unsensed = (world.unsensed | {atom}) if value else (world.unsensed - {atom})
-        return
+        return True
     binding = dict(zip(test.params, atom.terms))
     names = [binding.get(a, a) for a in test.args]
     s = world.session
-    if test.kind == "within" and not value and names[0] in s.objects:
+    if test.kind == "within" and test.args[1].endswith("_rest") and world.person is not None:
+        world._react("keep_still" if value else "shift_foot", events)  # still / not still
+        world._idle(0.6 if value else 0.3)
+    elif test.kind == "within" and not value and names[0] in s.held and world.person is not None:
+        world._react("shift_foot", events)  # the robot holds it: the foot slips out instead
+        world._idle(0.8)
+    elif test.kind == "within" and not value and names[0] in s.objects:
         world._pull_off(names[0], events)
     elif test.kind == "within" and value and names[0] in s.objects and s.person is not None and names[1] in s.person.frames:
         s.held.pop(names[0], None)
@@ -60,5 +73,5 @@ def apply_atom(world, atom: Atom, value: bool, events: list[str]) -> None:
         world._react("comply" if value else "retract_foot", events)
         world._idle(2.0)
     else:
-        events.append(f"event {'+' if value else '-'}{atom}: cannot be made physically; ignored")
-        log.warning("scripted event %s%s cannot be applied physically", "+" if value else "-", atom)
+        return False
+    return True
