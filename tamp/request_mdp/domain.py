@@ -47,6 +47,8 @@ class RequestPolicy:
     classifier: Any
     stats: PlanStats
     refine: bool = False
+    start: PoseState | None = None
+    displacements: Any = None  # the stage-1 response model, for the table's most likely rollout
     _last: tuple[np.ndarray, int] | None = field(default=None, repr=False)
 
     def _learn(self, state: PoseState) -> None:
@@ -82,6 +84,38 @@ class RequestPolicy:
     def expected(self, state: Any, step: Step) -> list[Expected]:
         return []  # continuous responses: no discrete outcome model to compare with
 
+    def table(self) -> list[dict]:
+        """The most likely course from the solve state: greedy steps, each request moving the person
+        by its mean recorded displacement (the same row format as the other kinds)."""
+        if self.start is None:
+            return []
+        rows = []
+        x = np.array(self.start.pose)
+        ex = len(self.spec.requests)
+        for _ in range(self.spec.learning.max_steps):
+            values = self.q.values(x)[0]
+            a = int(np.argmin(values))
+            p = float(self.classifier.probability(x[None])[0])
+            name = self.spec.actions[a]
+            speech = self.spec.execute.speech if a == ex else self.spec.requests[a].speech
+            atoms = [f"{j}=({', '.join(f'{v:.2f}' for v in x[3 * i:3 * i + 3])})" for i, j in enumerate(self.spec.joints)]
+            row = {"state": atoms + [f"p_success={p:.2f}"], "goal": False,
+                   "step": Step(action=name, utterance=speech).to_json(), "value": float(values[a]),
+                   "goal_probability": p, "expected_steps": None, "outcomes": []}
+            rows.append(row)
+            if a == ex:
+                ok = bool(self.classifier.predict(x[None])[0])
+                row["outcomes"] = [{"p": p, "probability": p, "name": "strap on" if ok else "strap fails",
+                                    "why": "the classifier's calibrated probability of success", "state": []}]
+                break
+            d = self.displacements.samples[a].mean(axis=0)
+            x = x + d
+            row["outcomes"] = [{"p": 1.0, "probability": 1.0, "name": "mean response",
+                                "why": f"the person moves by the mean of {len(self.displacements.samples[a])} recorded responses",
+                                "state": [f"{j}=({', '.join(f'{v:.2f}' for v in x[3 * i:3 * i + 3])})"
+                                          for i, j in enumerate(self.spec.joints)]}]
+        return rows
+
     def q_values(self, state: PoseState) -> dict[str, float]:
         return dict(zip(self.spec.actions, (float(v) for v in self.q.values(np.array(state.pose))[0])))
 
@@ -92,15 +126,21 @@ class RequestPlanner:
 
     def solve(self, state: PoseState, budget: Budget | None = None) -> RequestPolicy:
         from .learn import load_or_train
-        from .qlearn import QFunction
+        from .qlearn import CostModel, QFunction, Simulator, evaluate_model
 
         t0 = time.perf_counter()
-        q, s1 = load_or_train(self.domain.spec)
+        spec = self.domain.spec
+        q, s1 = load_or_train(spec)
         q = QFunction(q.features, q.theta.copy(), q.execute)
-        values = q.values(np.array(state.pose))[0]
-        p = float(s1.classifier.probability(np.array(state.pose)[None])[0])
-        stats = PlanStats(time.perf_counter() - t0, 0, float(values.min()), p, float("nan"), "dyna-q, random Fourier features")
-        return RequestPolicy(self.domain.spec, q, s1.classifier, stats, refine=self.domain.spec.learning.online_step_size > 0)
+        x = np.array(state.pose)
+        value = float(q.values(x)[0].min())
+        # goal probability and expected steps: 200 greedy rollouts from this pose in the learned model
+        sim = Simulator(s1.displacements, s1.classifier, x[None])
+        ev = evaluate_model(q, sim, CostModel.of(spec), 200, spec.learning.max_steps, np.random.default_rng(0))
+        stats = PlanStats(time.perf_counter() - t0, 200, value, float(ev.success.mean()), float(ev.actions.mean()),
+                          "dyna-q, random Fourier features")
+        return RequestPolicy(spec, q, s1.classifier, stats, refine=spec.learning.online_step_size > 0, start=state,
+                             displacements=s1.displacements)
 
 
 @dataclass(frozen=True)

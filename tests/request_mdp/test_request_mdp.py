@@ -257,3 +257,15 @@ def test_missing_recordings_say_how_to_record_them(tmp_path):
     dom = load_domain(d)
     with pytest.raises(InputError, match="tamp.request_mdp.datagen"):
         dom.learn()
+
+
+def test_plan_table_follows_the_greedy_policy_to_execute(domain):
+    from tamp.request_mdp.domain import PoseState
+    from tamp.request_mdp.person import Body
+
+    state = PoseState(Body(0.22, -0.2, 0.1, 0.2, 0.2).pose())
+    policy = domain.planner(domain.default_user()).solve(state)
+    rows = policy.table()
+    assert rows and rows[0]["step"]["action"] == policy.decide(state).action
+    assert all(r["step"]["action"] != "execute" for r in rows[:-1])
+    assert 0.0 <= policy.stats.goal_probability <= 1.0 and policy.stats.expected_steps >= 1
