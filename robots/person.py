@@ -10,8 +10,6 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, fields, replace
-from typing import Mapping
-
 import numpy as np
 
 # Segment lengths (m) of an adult, roughly 50th percentile.
@@ -203,7 +201,3 @@ def capsule_pose(seg: Segment) -> tuple[list[float], list[float]]:
     axis /= s
     h = math.sin(angle / 2)
     return mid.tolist(), [axis[0] * h, axis[1] * h, axis[2] * h, math.cos(angle / 2)]
-
-
-def posture_from_mapping(values: Mapping[str, float]) -> Posture:
-    return Posture(**{k: float(v) for k, v in values.items()})

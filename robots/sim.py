@@ -196,11 +196,6 @@ class SimSession:
         pose[2, 3] -= lo[2] - floor
         self.set_object_pose(name, pose)
 
-    def release_from_person(self, name: str, drop_to: np.ndarray | None = None) -> None:
-        self.carried_by_person.pop(name, None)
-        if drop_to is not None:
-            self.set_object_pose(name, drop_to)
-
     def sync(self) -> None:
         """Move held and person-carried objects with the tool and the body points."""
         if self.held:
