@@ -199,8 +199,8 @@ def run_episode(
         if repeats >= max_repeats:
             episode.status = RunStatus.NO_PROGRESS
             outcome = f" (last outcome: {matched.outcome or matched.why})" if matched else ""
-            episode.reason = (f"{step.label()} was tried {repeats} times in a row without changing the state{outcome}; "
-                              "the person does not respond")
+            who = "the person does not respond" if step.speed is None else "the motion does not achieve its effect"
+            episode.reason = f"{step.label()} was tried {repeats} times in a row without changing the state{outcome}; {who}"
             break
     episode.final_state = domain.describe_state(state)
     episode.user = user
