@@ -146,7 +146,7 @@ actions:
 
 sensing:                     # how the sim world computes each predicate (f_rest: the foot's pose at the start of the step)
   grasped(s): attached(s)
-  near(f): distance(gripper, f) < 0.10
+  near(f): distance(gripper, f) < 0.20
   reachable(f): inside(fitting, f)
   still(f): within(f, f_rest, 0.02)
   fitted(s, f): within(s, f, 0.03)
