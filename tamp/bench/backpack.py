@@ -102,7 +102,7 @@ def run(quick: bool = False, plot: bool = False, out: Path | None = None) -> dic
                         "adaptation_lowers_raise_rate": result["adaptation"]["raise_rate_lowered"],
                         "adaptation_success>=0.9": result["adaptation"]["success_kept_with_refinement"]}
     if plot:
-        result["plot"] = str(_plot(result["curves"], out or Path("out") / "backpack_fig4.png"))
+        result["plot"] = str(_plot(result["curves"], out or Path("out") / "backpack_fig4.png").resolve())
     return result
 
 
