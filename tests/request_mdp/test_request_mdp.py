@@ -237,7 +237,7 @@ def test_learn_with_pybullet_refinement_caches_a_refitted_classifier(tmp_path):
 
     d = tmp_path / "backpack"
     shutil.copytree(ROOT, d, ignore=shutil.ignore_patterns("cache"))
-    text = (d / "domain.yaml").read_text().replace("  seed: 0\n", "  seed: 0\n  sim_refinement: 30\n")
+    text = (d / "domain.yaml").read_text().replace("  sim_refinement: 0 ", "  sim_refinement: 30 ")
     (d / "domain.yaml").write_text(text)
     dom = load_domain(d)
     report = learn(dom)
