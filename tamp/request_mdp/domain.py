@@ -40,31 +40,29 @@ class Event:
 
 @dataclass
 class RequestPolicy:
-    """Greedy in Q; with ``refine`` it keeps learning from what the person did (stage 3, eq. (2))."""
+    """Greedy in Q; with a ``learner`` it keeps learning from what the person did (stage 3)."""
 
     spec: Spec
     q: Any  # QFunction (theta is copied: refinement never touches the cache)
     classifier: Any
     stats: PlanStats
-    refine: bool = False
+    learner: Any = None  # adaptation.OnlineLearner when refining online, else None
     start: PoseState | None = None
     displacements: Any = None  # the stage-1 response model, for the table's most likely rollout
     _last: tuple[np.ndarray, int] | None = field(default=None, repr=False)
 
     def _learn(self, state: PoseState) -> None:
-        if not self.refine or self._last is None:
+        """Stage 3 on the step just observed: eq. (2) on it, the person's displacement into the response
+        model, and Dyna planning updates (the same learner the benchmark's adaptation uses)."""
+        if self.learner is None or self._last is None:
             return
         x, a = self._last
         self._last = None
-        if self.q.execute is not None and a == len(self.spec.requests):
-            return  # the exact EXECUTE value is not learned
-        phi = self.q.features(x[None])[0]
         c = self.spec.cost
         if state.executed:
-            target = (c.success if state.succeeded else c.failed) * c.C
+            self.learner.step(x, a, (c.success if state.succeeded else c.failed) * c.C, None)
         else:
-            target = c.request * c.C + self.spec.discount * float(np.min(self.q.values(np.array(state.pose))[0]))
-        self.q.theta[a] += self.spec.learning.online_step_size * (target - float(phi @ self.q.theta[a])) * phi
+            self.learner.step(x, a, c.request * c.C, np.array(state.pose))
 
     def decide(self, state: PoseState) -> Step | None:
         self._learn(state)
@@ -139,8 +137,12 @@ class RequestPlanner:
         ev = evaluate_model(q, sim, CostModel.of(spec), 200, spec.learning.max_steps, np.random.default_rng(0))
         stats = PlanStats(time.perf_counter() - t0, 200, value, float(ev.success.mean()), float(ev.actions.mean()),
                           "dyna-q, random Fourier features")
-        return RequestPolicy(spec, q, s1.classifier, stats, refine=spec.learning.online_step_size > 0, start=state,
-                             displacements=s1.displacements)
+        learner = None
+        if spec.learning.online_step_size > 0:
+            from .adaptation import OnlineLearner
+
+            learner = OnlineLearner(spec, q, s1, np.random.default_rng(spec.learning.seed + 3))
+        return RequestPolicy(spec, q, s1.classifier, stats, learner, start=state, displacements=s1.displacements)
 
 
 @dataclass(frozen=True)
