@@ -2,7 +2,7 @@
 
 Stage 3 follows Dyna-Q: after each real step the Q-function takes the eq. (2) update on the real
 transition, the person's observed displacement joins the response model for that request (weighted
-n / (n + 5) against the pooled recordings), and ``planning_steps`` simulated updates from the states
+n / (n + PRIOR) against the pooled recordings), and ``planning_steps`` simulated updates from the states
 seen with this person use the adapted model.
 """
 
@@ -14,6 +14,10 @@ from .models import Stage1
 from .person import RAISE, Person
 from .qlearn import CostModel, QFunction
 from .spec import Spec
+
+# How many observations of this person weigh as much as all pooled recordings of a request: this
+# person's own responses say much more about them than other people's do.
+PRIOR = 2.0
 
 
 def _td(q: QFunction, x: np.ndarray, a: int, target: float, alpha: float) -> None:
@@ -64,12 +68,10 @@ class OnlineLearner:
         self.seen.append(x)
         if x2 is not None:
             self.own[a].append(x2 - x)
-            n = len(self.own[a])
-            self.model = self.model.with_samples(a, np.array(self.own[a]), n / (n + 5.0)) if n else self.model
             self.model = self.s1.displacements
             for r, own in enumerate(self.own):
                 if own:
-                    self.model = self.model.with_samples(r, np.array(own), len(own) / (len(own) + 5.0))
+                    self.model = self.model.with_samples(r, np.array(own), len(own) / (len(own) + PRIOR))
         self._plan(alpha, g)
 
     def _plan(self, alpha: float, g: float) -> None:
