@@ -177,6 +177,8 @@ class TidyingDomain:
     def load_events(self, node: Any, source: Path) -> tuple[MoveEvent, ...]:
         c = Collector(source)
         events: list[MoveEvent] = []
+        if node is None:
+            return ()
         if not isinstance(node, list):
             c.error(getattr(node, "pos", None), "events must be a list", "write events: [{after: 3, move: {obj: [x, y]}}]")
             c.raise_if_errors()

@@ -138,3 +138,8 @@ def test_sim_world_executes_the_plan_and_reads_the_placement_back(tmp_path):
         world.close()
     for name in ("sim_initial", "sim_final", "initial", "final"):
         assert (tmp_path / f"pink_bottom_left_{name}.png").stat().st_size > 1000
+
+
+def test_scenario_without_events_has_none():
+    d = load_domain(DOMAIN)
+    assert d.load_events(None, DOMAIN) == ()
