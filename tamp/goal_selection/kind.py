@@ -157,7 +157,7 @@ class TidyingDomain:
 
     # ------------------------------------------------------------------ worlds and events
     def worlds(self) -> tuple[str, ...]:
-        return ("symbolic", "sim")
+        return ("sim", "symbolic")  # sim first: the default world of a domain with a scene (DESIGN)
 
     def make_world(self, config: WorldConfig) -> Any:
         tag = getattr(config.user, "name", "tidying")
