@@ -26,7 +26,7 @@ class CollisionChecker:
     ignore: set[str] = field(default_factory=set)  # objects not checked at all (e.g. the one being grasped)
 
     def __post_init__(self) -> None:
-        import pybullet as p
+        from .bullet import p
 
         s = self.session
         r = s.robot
@@ -67,7 +67,7 @@ class CollisionChecker:
         return self._groups
 
     def _fixed_groups(self, parents: dict[int, int]) -> dict[int, int]:
-        import pybullet as p
+        from .bullet import p
 
         s = self.session
         group = {-1: -1}
@@ -86,7 +86,7 @@ class CollisionChecker:
         return out
 
     def self_collision(self) -> bool:
-        import pybullet as p
+        from .bullet import p
 
         s = self.session
         r = s.robot
@@ -96,7 +96,7 @@ class CollisionChecker:
         return False
 
     def _clear(self, body: int, name: str, is_person: bool, margin_scale: float = 1.0) -> bool:
-        import pybullet as p
+        from .bullet import p
 
         s = self.session
         if name in self.contacts:
@@ -139,7 +139,7 @@ class CollisionChecker:
 
     def person_segment_distance(self, name: str, horizon: float = 0.2) -> float:
         """Distance from the robot (and what it holds) to one person segment, capped at ``horizon``."""
-        import pybullet as p
+        from .bullet import p
 
         s = self.session
         body = s.person.bodies[name]
@@ -155,7 +155,7 @@ class CollisionChecker:
         A small horizon is much cheaper (the broad phase drops far segments), so the monitor
         asks with a short one every tick and with a long one now and then.
         """
-        import pybullet as p
+        from .bullet import p
 
         s = self.session
         if s.person is None:
@@ -174,7 +174,7 @@ class CollisionChecker:
 
     def penetration(self) -> tuple[float, str]:
         """Deepest penetration (negative distance) of the robot links into anything, with its name."""
-        import pybullet as p
+        from .bullet import p
 
         s = self.session
         worst, what = 0.0, ""

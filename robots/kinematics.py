@@ -47,7 +47,7 @@ class Kinematics:
         self._all_movable = self._movable_indices()
 
     def _movable_indices(self) -> list[int]:
-        import pybullet as p
+        from .bullet import p
 
         out = []
         for j in range(p.getNumJoints(self.robot.body, physicsClientId=self.robot.client)):
@@ -60,7 +60,7 @@ class Kinematics:
         return self.robot.tool_pose()
 
     def _jacobian(self, q: np.ndarray) -> np.ndarray:
-        import pybullet as p
+        from .bullet import p
 
         all_q = [s[0] for s in p.getJointStates(self.robot.body, self._all_movable, physicsClientId=self.robot.client)]
         local = list(self.robot.desc.tool_offset)
@@ -92,7 +92,7 @@ class Kinematics:
 
     def _ik_once(self, goal: np.ndarray, rest: np.ndarray | None, seed: np.ndarray | None,
                  orientation: bool, iterations: int, solver_iterations: int = 100) -> IKResult:
-        import pybullet as p
+        from .bullet import p
 
         r = self.robot
         rest = np.asarray(r.desc.home if rest is None else rest, dtype=float)

@@ -141,7 +141,7 @@ class PersonBody:
 
     def __init__(self, client: int, base_xyz: tuple[float, float, float], base_yaw: float,
                  posture: Posture, seat_height: float = 0.45):
-        import pybullet as p
+        from .bullet import p
 
         self.client = client
         self.base_xyz, self.base_yaw, self.seat_height = base_xyz, base_yaw, seat_height
@@ -162,7 +162,7 @@ class PersonBody:
         self._place(segments)
 
     def _place(self, segments: list[Segment]) -> None:
-        import pybullet as p
+        from .bullet import p
 
         for seg in segments:
             pos, quat = capsule_pose(seg)

@@ -27,7 +27,7 @@ def quat_yaw(yaw: float) -> list[float]:
 
 
 def pose_matrix(pos, quat) -> np.ndarray:
-    import pybullet as p
+    from .bullet import p
 
     out = np.eye(4)
     out[:3, :3] = np.array(p.getMatrixFromQuaternion(quat)).reshape(3, 3)
@@ -67,25 +67,25 @@ class RobotInstance:
     link_names: dict[int, str]
 
     def set_q(self, q) -> None:
-        import pybullet as p
+        from .bullet import p
 
         for j, v in zip(self.joints, q):
             p.resetJointState(self.body, j, float(v), physicsClientId=self.client)
 
     def q(self) -> np.ndarray:
-        import pybullet as p
+        from .bullet import p
 
         return np.array([s[0] for s in p.getJointStates(self.body, self.joints, physicsClientId=self.client)])
 
     def set_gripper(self, opening: float) -> None:
-        import pybullet as p
+        from .bullet import p
 
         for j in self.finger_joints:
             p.resetJointState(self.body, j, float(opening), physicsClientId=self.client)
 
     def tool_pose(self) -> np.ndarray:
         """World 4x4 of the tool centre point (end-effector link + tool offset)."""
-        import pybullet as p
+        from .bullet import p
 
         st = p.getLinkState(self.body, self.ee_link, computeForwardKinematics=True, physicsClientId=self.client)
         m = pose_matrix(st[4], st[5])
@@ -94,7 +94,7 @@ class RobotInstance:
 
 
 def load_robot_into(client: int, desc: RobotDescription, base_xyz, base_yaw: float) -> RobotInstance:
-    import pybullet as p
+    from .bullet import p
 
     body = p.loadURDF(str(desc.urdf), basePosition=list(base_xyz), baseOrientation=quat_yaw(base_yaw),
                       useFixedBase=True, flags=p.URDF_USE_SELF_COLLISION_EXCLUDE_PARENT, physicsClientId=client)
@@ -112,7 +112,7 @@ def load_robot_into(client: int, desc: RobotDescription, base_xyz, base_yaw: flo
 
 
 def _load_object(client: int, spec: ObjectSpec) -> int:
-    import pybullet as p
+    from .bullet import p
 
     pos, quat = list(spec.pose.xyz), quat_yaw(spec.pose.yaw)
     if spec.urdf is not None:
@@ -134,7 +134,7 @@ class SimSession:
     """One pybullet client with a loaded scene. Use as a context manager or call :meth:`close`."""
 
     def __init__(self, scene: SceneSpec, gui: bool = False, dt: float = 0.01):
-        import pybullet as p
+        from .bullet import p
 
         self.scene = scene
         self.dt = dt
@@ -154,13 +154,13 @@ class SimSession:
 
     # ------------------------------------------------------------------ objects
     def object_pose(self, name: str) -> np.ndarray:
-        import pybullet as p
+        from .bullet import p
 
         pos, quat = p.getBasePositionAndOrientation(self.objects[name], physicsClientId=self.client)
         return pose_matrix(pos, quat)
 
     def set_object_pose(self, name: str, m: np.ndarray) -> None:
-        import pybullet as p
+        from .bullet import p
 
         p.resetBasePositionAndOrientation(self.objects[name], m[:3, 3].tolist(), matrix_quat(m), physicsClientId=self.client)
 
@@ -186,7 +186,7 @@ class SimSession:
 
     def drop(self, name: str) -> None:
         """Let a free object fall straight down onto whatever is below it (kinematically)."""
-        import pybullet as p
+        from .bullet import p
 
         pose = self.object_pose(name)
         lo, hi = p.getAABB(self.objects[name], physicsClientId=self.client)
@@ -226,7 +226,7 @@ class SimSession:
 
     def snapshot(self, path: str | Path) -> Path:
         """Render the scene with pybullet's TinyRenderer and write a PNG."""
-        import pybullet as p
+        from .bullet import p
 
         cam = self.scene.camera
         view = p.computeViewMatrixFromYawPitchRoll(cam.target, cam.distance, cam.yaw, cam.pitch, 0, 2)
@@ -237,7 +237,7 @@ class SimSession:
         return write_png(path, img[:, :, :3])
 
     def close(self) -> None:
-        import pybullet as p
+        from .bullet import p
 
         if self.client is not None and self.client >= 0:
             p.disconnect(physicsClientId=self.client)
