@@ -75,7 +75,7 @@ def read_action(name: str, node: Any, pos: Pos | None, ctx: Context, c: Collecto
     if "inform" in node and "primitive" not in node:
         c.error(node.where_key("inform"), f"inform: of {what} is only used before motions, but it has no primitive:",
                 "use speech: for what an ask action says, or add a primitive:")
-    description = want_text(node.get("description", ""), node.where("description"), c, f"description: of {what}")
+    want_text(node.get("description", ""), node.where("description"), c, f"description: of {what}")  # checked, not kept
     _unused_params(node, params, pre, outcomes, primitive, speech, inform, c, what)
     if len(c.errors) > before or outcomes is None:
         return None

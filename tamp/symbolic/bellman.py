@@ -12,7 +12,7 @@ from typing import Callable, Sequence
 
 import numpy as np
 
-from .mdp import Choice, GroundMDP
+from .mdp import Choice
 
 TIE = 1e-8
 

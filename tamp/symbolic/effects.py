@@ -22,10 +22,6 @@ class GroundOutcome:
         return (state - self.delete) | self.add
 
 
-def substitute(atom: Atom, binding: dict[str, str]) -> Atom:
-    return Atom(atom.predicate, tuple(binding.get(t, t) for t in atom.terms))
-
-
 def binding_of(action: Action, args: tuple[str, ...]) -> dict[str, str]:
     if len(args) != len(action.params):
         raise ValueError(f"{action.name} takes {len(action.params)} arguments, got {len(args)}")
@@ -61,8 +57,8 @@ def outcome_distribution(
         result.append(GroundOutcome(
             outcome,
             rest if p is None else p,
-            frozenset(substitute(a, binding) for a in outcome.add),
-            frozenset(substitute(a, binding) for a in outcome.delete),
+            frozenset(a.ground(binding) for a in outcome.add),
+            frozenset(a.ground(binding) for a in outcome.delete),
         ))
     return result
 

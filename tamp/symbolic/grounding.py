@@ -61,10 +61,6 @@ class GroundAction:
         return f"{self.action.name}({', '.join(self.args)})"
 
 
-def _substitute(atom: Atom, binding: Mapping[str, str]) -> Atom:
-    return Atom(atom.predicate, tuple(binding.get(t, t) for t in atom.terms))
-
-
 def _and(a: list[_Clause], b: list[_Clause]) -> list[_Clause]:
     out: list[_Clause] = []
     for pa, na in a:
@@ -79,7 +75,7 @@ def compile_dnf(cond: Condition, binding: Mapping[str, str], static_preds: froze
                 static_true: frozenset[Atom], positive: bool = True) -> list[_Clause]:
     """The ground DNF of ``cond`` (negated when not ``positive``) with static atoms and equalities folded."""
     if isinstance(cond, Lit):
-        atom = _substitute(cond.atom, binding)
+        atom = cond.atom.ground(binding)
         want = cond.positive == positive
         if atom.predicate in static_preds:
             return _TRUE if (atom in static_true) == want else []
@@ -143,17 +139,17 @@ class Grounding:
         freq = [0] * len(self.atoms)
         for g in self.actions:
             for pos, _ in g.pre:
-                for i in _bits(pos):
+                for i in bits(pos):
                     freq[i] += 1
         self._always: list[int] = []
         self._trigger: dict[int, list[int]] = {}
         for g in self.actions:
             for pos, _ in g.pre:
-                bits = _bits(pos)
-                if not bits:
+                indices = bits(pos)
+                if not indices:
                     self._always.append(g.index)
                     continue
-                i = min(bits, key=lambda b: (freq[b], b))
+                i = min(indices, key=lambda b: (freq[b], b))
                 bucket = self._trigger.setdefault(1 << i, [])
                 if not bucket or bucket[-1] != g.index:
                     bucket.append(g.index)
@@ -216,7 +212,7 @@ class Grounding:
         return self._by_label.get((action, tuple(args)))
 
 
-def _bits(mask: int) -> list[int]:
+def bits(mask: int) -> list[int]:
     out = []
     while mask:
         low = mask & -mask
@@ -259,7 +255,7 @@ def ground(domain: SymbolicDomain, seed: frozenset[Atom] | None = None) -> Groun
             enabled[k] = changed = True
             for o in act.outcomes:
                 if _may_happen(o.prob):
-                    reached.update(_substitute(a, binding) for a in o.add)
+                    reached.update(a.ground(binding) for a in o.add)
     goal_dnf = compile_dnf(domain.goal, {}, static_preds, static)
     atoms = tuple(sorted(reached))
     index = {a: i for i, a in enumerate(atoms)}
@@ -284,10 +280,10 @@ def ground(domain: SymbolicDomain, seed: frozenset[Atom] | None = None) -> Groun
         outs = []
         for o in act.outcomes:
             # atoms only an impossible (always zero-probability) outcome adds were never reached
-            add = sum(1 << index[ga] for ga in (_substitute(a, binding) for a in o.add) if ga in index)
+            add = sum(1 << index[ga] for ga in (a.ground(binding) for a in o.add) if ga in index)
             dele = 0
             for a in o.delete:
-                ga = _substitute(a, binding)
+                ga = a.ground(binding)
                 if ga in index:
                     dele |= 1 << index[ga]
             dele &= ~add  # PDDL semantics: delete first, then add

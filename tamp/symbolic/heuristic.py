@@ -15,6 +15,7 @@ from __future__ import annotations
 import heapq
 import math
 
+from .grounding import bits
 from .mdp import GroundMDP
 
 
@@ -35,7 +36,7 @@ class HMax:
             cost = max(0.0, mdp.min_cost(ga))  # Dijkstra needs non-negative costs
             if cost == math.inf:
                 continue  # nothing ever happens: useless in the relaxation too
-            adds = sorted({i for o in ga.outcomes for i in _bits(o.add)})
+            adds = sorted({i for o in ga.outcomes for i in bits(o.add)})
             for pos, _ in ga.pre:
                 self._clause(pos, cost, adds, False)
         for pos, _ in g.goal:
@@ -43,7 +44,7 @@ class HMax:
 
     def _clause(self, pos: int, cost: float, adds: list[int], is_goal: bool) -> None:
         k = len(self.clause_need)
-        atoms = _bits(pos)
+        atoms = bits(pos)
         self.clause_need.append(len(atoms))
         self.clause_cost.append(cost)
         self.clause_adds.append(adds)
@@ -56,7 +57,7 @@ class HMax:
         need = list(self.clause_need)
         dist = [math.inf] * self.n_atoms
         heap: list[tuple[float, int]] = []
-        for i in _bits(state):
+        for i in bits(state):
             dist[i] = 0.0
             heap.append((0.0, i))
         ready = [k for k, n in enumerate(need) if n == 0]
@@ -94,12 +95,3 @@ class HMax:
     def __call__(self, state: int) -> float:
         h = self.cost(state)
         return -self.penalty if h == math.inf else max(-self.penalty, -h)
-
-
-def _bits(mask: int) -> list[int]:
-    out = []
-    while mask:
-        low = mask & -mask
-        out.append(low.bit_length() - 1)
-        mask ^= low
-    return out

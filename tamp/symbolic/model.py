@@ -24,6 +24,10 @@ class Atom:
     def __str__(self) -> str:
         return f"{self.predicate}({', '.join(self.terms)})"
 
+    def ground(self, binding: Mapping[str, str]) -> "Atom":
+        """This atom with parameters replaced by the objects ``binding`` gives them."""
+        return Atom(self.predicate, tuple(binding.get(t, t) for t in self.terms))
+
 
 @dataclass(frozen=True)
 class Lit:

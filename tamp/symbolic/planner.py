@@ -19,7 +19,7 @@ import logging
 import time
 from dataclasses import dataclass, field
 
-from ..contracts import Budget, PlanStats
+from ..contracts import Budget
 from .grounding import Grounding, ground, static_predicates
 from .heuristic import HMax
 from .mdp import GroundMDP

@@ -25,14 +25,10 @@ def _bindings(domain: SymbolicDomain, params: tuple[tuple[str, str], ...]) -> It
     return (dict(zip(names, combo)) for combo in itertools.product(*pools))
 
 
-def _ground(atom: Atom, binding: dict[str, str]) -> Atom:
-    return Atom(atom.predicate, tuple(binding.get(t, t) for t in atom.terms))
-
-
 def _maybe(cond: Condition, binding: dict[str, str], reached: set[Atom]) -> bool:
     """Could ``cond`` hold in some state built from ``reached`` atoms (optimistic)?"""
     if isinstance(cond, Lit):
-        return (not cond.positive) or _ground(cond.atom, binding) in reached
+        return (not cond.positive) or cond.atom.ground(binding) in reached
     if isinstance(cond, Eq):
         equal = binding.get(cond.left, cond.left) == binding.get(cond.right, cond.right)
         return equal == cond.positive
@@ -63,7 +59,7 @@ def reachable_atoms(domain: SymbolicDomain) -> set[Atom] | None:
                     continue
                 for out in act.outcomes:
                     for atom in out.add:
-                        g = _ground(atom, b)
+                        g = atom.ground(b)
                         if g not in reached:
                             reached.add(g)
                             changed = True

@@ -1,11 +1,9 @@
 from pathlib import Path
 
-import numpy as np
 import pytest
 
 from tamp.goal_selection.actions import apply
 from tamp.goal_selection.commands import History, parse, resolve
-from tamp.goal_selection.model import TidyState
 from tamp.kinds import load_domain
 from tamp.yamlsource import load_file
 

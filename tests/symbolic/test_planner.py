@@ -3,11 +3,10 @@
 import json
 from pathlib import Path
 
-import numpy as np
 import pytest
 
 from tamp.contracts import Budget, Policy, Step
-from tamp.symbolic.model import (Action, And, Atom, Lit, Not, Outcome, PrimitiveBinding, Prob, SpeedPreference,
+from tamp.symbolic.model import (Action, Atom, Lit, Not, Outcome, PrimitiveBinding, Prob, SpeedPreference,
                                  SymbolicDomain, UserModel, VerbosityPreference)
 from tamp.symbolic.planner import AUTO_VI_MAX_STATES, PlanningBudgetExceeded, SymbolicPlanner, auto_method
 from tamp.symbolic.synthetic import fetch_grid

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from tamp.contracts import Budget
-from tamp.symbolic.model import And, Eq, Lit, Not, Or, SymbolicDomain
+from tamp.symbolic.model import Not, SymbolicDomain
 from tamp.symbolic.planner import SymbolicPlanner
 from tamp.symbolic.synthetic import random_domain
 
