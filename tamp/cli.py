@@ -9,12 +9,14 @@ from __future__ import annotations
 import argparse
 import json
 import logging
+import math
 import os
 import sys
 import tempfile
 from pathlib import Path
 from typing import Sequence
 
+from . import __version__
 from .errors import InputError
 
 EXIT_OK, EXIT_FAILED, EXIT_BAD_INPUT = 0, 1, 2
@@ -26,9 +28,25 @@ class _Parser(argparse.ArgumentParser):
         self.exit(EXIT_BAD_INPUT, f"tamp: error: {message}\n")
 
 
+def _count(minimum: int):
+    """An argparse type: a whole number >= ``minimum``."""
+
+    def parse(text: str) -> int:
+        try:
+            value = int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"'{text}' is not a whole number") from None
+        if value < minimum:
+            raise argparse.ArgumentTypeError(f"{value} is below the minimum {minimum}")
+        return value
+
+    return parse
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = _Parser(prog="tamp", description="Task-and-motion planning for assistive human-robot interaction.")
     parser.add_argument("-v", "--verbose", action="store_true", help="log planner and world details")
+    parser.add_argument("--version", action="version", version=f"tamp {__version__}")
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
 
     p = sub.add_parser("validate", help="check domain, user and scenario files")
@@ -43,12 +61,12 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("path", type=Path)
     p.add_argument("--user", type=Path)
     p.add_argument("--world", help="symbolic or sim (default: sim when the domain has a scene)")
-    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--seed", type=_count(0), default=0)
     p.add_argument("--gui", action="store_true", help="open the pybullet window (sim world)")
     p.add_argument("--trace", type=Path, help="write one JSON line per step to this file")
     p.add_argument("--snapshots", type=Path, help="write PNG scene snapshots here (sim world)")
-    p.add_argument("--max-steps", type=int)
-    p.add_argument("--max-replans", type=int)
+    p.add_argument("--max-steps", type=_count(1))
+    p.add_argument("--max-replans", type=_count(0))
     p.add_argument("--no-adapt", action="store_true", help="never change the user model during the run")
     p.add_argument("--json", action="store_true", help="print the trace lines and summary as JSON")
 
@@ -82,23 +100,42 @@ def main(argv: Sequence[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("interrupted", file=sys.stderr)
         return EXIT_FAILED
+    except BrokenPipeError:  # `tamp plan ... | head`: the reader left; not an error of ours
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return EXIT_OK
 
 
 def write_atomically(path: Path, text: str) -> None:
     """Write a whole file or nothing (no half-written trace when a run is interrupted)."""
+    if path.is_dir():
+        raise InputError.at(path, None, None, "is a directory, not a file", "give a file name such as run.jsonl")
     path.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.")
     try:
         with os.fdopen(fd, "w", encoding="utf-8") as handle:
             handle.write(text)
+        umask = os.umask(0)
+        os.umask(umask)
+        os.chmod(tmp, 0o666 & ~umask)  # mkstemp makes 0600; a trace is an ordinary file
         os.replace(tmp, path)
     except BaseException:
         Path(tmp).unlink(missing_ok=True)
         raise
 
 
-def dumps(obj) -> str:
-    return json.dumps(obj, sort_keys=False, default=str)
+def _finite(obj):
+    """JSON has no NaN or infinity: write them as null."""
+    if isinstance(obj, float) and not math.isfinite(obj):
+        return None
+    if isinstance(obj, dict):
+        return {k: _finite(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [_finite(v) for v in obj]
+    return obj
+
+
+def dumps(obj, indent: int | None = None) -> str:
+    return json.dumps(_finite(obj), sort_keys=False, default=str, allow_nan=False, indent=indent)
 
 
 if __name__ == "__main__":

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import importlib
 import inspect
-import json
+import os
 import sys
 import time
 from pathlib import Path
@@ -59,8 +59,10 @@ def _domain_of_user_file(path: Path) -> Path | None:
 def _expand(paths: list[Path]) -> list[Path]:
     files: list[Path] = []
     for path in paths:
-        if path.is_dir():
-            files += [path / "domain.yaml"] if (path / "domain.yaml").exists() else []
+        if path.is_dir() and not (path / "domain.yaml").exists() and list(path.glob("*/domain.yaml")):
+            files += _expand(sorted(p.parent for p in path.glob("*/domain.yaml")))  # a folder of domains
+        elif path.is_dir():
+            files += [path / "domain.yaml"] if (path / "domain.yaml").is_file() else []
             files += sorted((path / "users").glob("*.yaml")) + sorted((path / "scenarios").glob("*.yaml"))
             files += sorted((path / "scenarios" / "users").glob("*.yaml"))
             if not files:
@@ -85,9 +87,28 @@ def cmd_validate(args) -> int:
 # ----------------------------------------------------------------------------- plan and run
 
 
+def resolve_domain_path(path: Path) -> Path:
+    """A domain file, a domain folder, or a bare domain name found under ./domains."""
+    if not path.exists() and len(path.parts) == 1 and (Path("domains") / path).is_dir():
+        return Path("domains") / path
+    return path
+
+
+def resolve_user_path(domain, user: Path) -> Path:
+    """A user file, or a bare name such as 'cautious' for the domain's users/cautious.yaml."""
+    if user.exists() or len(user.parts) > 1:
+        return user
+    folder = domain.source.parent / "users"
+    candidate = folder / (user.name if user.suffix == ".yaml" else f"{user.name}.yaml")
+    if candidate.exists():
+        return candidate
+    known = ", ".join(sorted(p.stem for p in folder.glob("*.yaml"))) or "(none)"
+    raise InputError.at(user, None, None, "user file not found", f"give a path, or one of this domain's users: {known}")
+
+
 def _domain_and_user(args):
-    domain = load_domain(args.path)
-    user = domain.load_user(args.user) if args.user else domain.default_user()
+    domain = load_domain(resolve_domain_path(args.path))
+    user = domain.load_user(resolve_user_path(domain, args.user)) if args.user else domain.default_user()
     return domain, user
 
 
@@ -118,8 +139,17 @@ def cmd_run(args) -> int:
     if world_name not in domain.worlds():
         raise InputError.at(domain.source, None, None, f"world '{world_name}' is not available for {domain.name}",
                             f"use --world {' or --world '.join(domain.worlds())}")
+    if world_name != "sim" and (args.gui or args.snapshots):
+        raise InputError.at("<command line>", None, None, "--gui and --snapshots need the sim world", "add --world sim")
+    if args.gui and not os.environ.get("DISPLAY"):
+        raise InputError.at("<command line>", None, None, "--gui needs a display, and DISPLAY is not set",
+                            "run without --gui (pybullet DIRECT), or start an X server / set DISPLAY")
     config = WorldConfig(world_name, user, np.random.default_rng(args.seed), gui=args.gui, snapshot_dir=args.snapshots)
+    if args.trace and args.trace.is_dir():
+        raise InputError.at(args.trace, None, None, "is a directory, not a file", "give a file name such as run.jsonl")
     lines: list[TraceLine] = []
+    header = {"run": {"domain": domain.name, "source": str(domain.source), "user": getattr(user, "name", None),
+                      "world": world_name, "seed": args.seed}}
 
     def show(line: TraceLine) -> None:
         lines.append(line)
@@ -128,7 +158,9 @@ def cmd_run(args) -> int:
         else:
             print(step_line(line), flush=True)
 
-    if not args.json:
+    if args.json:
+        print(dumps(header), flush=True)
+    else:
         print(f"{domain.name}: user {getattr(user, 'name', '?')}, world {world_name}, seed {args.seed}")
     world = domain.make_world(config)
     started = time.perf_counter()
@@ -142,9 +174,10 @@ def cmd_run(args) -> int:
     finally:
         world.close()
     wall = time.perf_counter() - started
-    summary = episode.summary_json() | {"wall_seconds": round(wall, 3)}
+    summary = episode.summary_json() | {"wall_seconds": round(wall, 3),
+                                        "simulated_seconds": round(sum(l.result.duration for l in lines), 3)}
     if args.trace:
-        text = "".join(dumps(l.to_json()) + "\n" for l in lines) + dumps(summary) + "\n"
+        text = dumps(header) + "\n" + "".join(dumps(l.to_json()) + "\n" for l in lines) + dumps(summary) + "\n"
         write_atomically(args.trace, text)
     if args.json:
         print(dumps(summary))
@@ -162,14 +195,15 @@ def cmd_run(args) -> int:
 def cmd_test(args) -> int:
     from .scenarios import find_scenarios, load_scenario, run_scenario
 
-    paths = find_scenarios(args.paths or [Path("domains")])
-    passed = failed = 0
+    paths = find_scenarios(args.paths or [_default_domains()])
+    passed = failed = errors = 0
     for path in paths:
         started = time.perf_counter()
         try:
             result = run_scenario(load_scenario(path))
         except InputError as exc:
             failed += 1
+            errors += 1
             print(f"ERROR {path}\n{exc}")
             continue
         ms = (time.perf_counter() - started) * 1000
@@ -182,11 +216,19 @@ def cmd_test(args) -> int:
             for failure in result.failures:
                 print(f"        - {failure}")
     print(f"{passed} passed, {failed} failed")
+    if errors:
+        return EXIT_BAD_INPUT
     return EXIT_OK if failed == 0 and passed > 0 else EXIT_FAILED
 
 
+def _default_domains() -> Path:
+    """./domains, else the domains folder shipped beside the package (an editable install)."""
+    here = Path("domains")
+    return here if here.is_dir() else Path(__file__).resolve().parents[1] / "domains"
+
+
 def cmd_learn(args) -> int:
-    domain = load_domain(args.path)
+    domain = load_domain(resolve_domain_path(args.path))
     learn = getattr(domain, "learn", None)
     if learn is None:
         raise InputError.at(domain.source, None, None, f"domain {domain.name} has nothing to learn",
@@ -219,5 +261,5 @@ def cmd_bench(args) -> int:
         if not args.json:
             _err(f"running benchmark {name} ...")
         result = module.run(**kwargs)
-        print(json.dumps({"benchmark": name, **result}, indent=None if args.json else 2, default=str))
+        print(dumps({"benchmark": name, **result}, indent=None if args.json else 2))
     return EXIT_OK

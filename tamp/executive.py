@@ -148,7 +148,7 @@ def run_episode(
             episode.status, episode.reason = RunStatus.GOAL_REACHED, "the goal holds"
             break
         if episode.steps >= max_steps:
-            episode.status, episode.reason = RunStatus.STEP_BUDGET, f"stopped after {max_steps} steps without reaching the goal"
+            episode.status, episode.reason = RunStatus.STEP_BUDGET, f"stopped after {max_steps} step{'s' if max_steps != 1 else ''} without reaching the goal"
             break
         step = policy.decide(state)
         if step is None:

@@ -59,6 +59,13 @@ def load_domain(path: str | Path) -> Domain:
     if not isinstance(node, YMap):
         raise InputError.at(path, 1, 1, "a domain file must be a mapping (keys such as domain:, kind:, actions:)",
                             "start the file with 'domain: <name>' and 'kind: symbolic'")
+    if not {"actions", "kind", "requests", "grid"} & set(node):
+        looks = ("a scenario file" if "expect" in node else
+                 "a user file" if {"speed", "verbosity", "hidden_profile", "compliance"} & set(node) else
+                 "a scene file" if "robot" in node else None)
+        if looks:
+            raise InputError.at(path, 1, 1, f"this is {looks}, not a domain file",
+                                "give the domain.yaml (scenarios run with 'tamp test'; users go with --user)")
     kind_name = node.get("kind", "symbolic")
     if not isinstance(kind_name, str):
         pos = node.where("kind")

@@ -39,13 +39,17 @@ def summary_lines(episode: Episode, wall_seconds: float) -> list[str]:
     plan = episode.plan_ms
     lines = [
         f"result: {episode.status.value} - {episode.reason}",
-        f"steps {episode.steps}, replans {episode.replans}, "
+        f"{_plural(episode.steps, 'step')}, {_plural(episode.replans, 'replan')}, "
         f"planning {sum(plan):.1f} ms total (median {statistics.median(plan):.2f} ms), wall {wall_seconds:.2f} s",
     ]
     sim_time = sum(l.result.duration for l in episode.lines)
     if sim_time:
         lines.append(f"simulated time {sim_time:.1f} s")
     return lines
+
+
+def _plural(n: int, word: str) -> str:
+    return f"{n} {word}" + ("" if n == 1 else "s")
 
 
 def policy_lines(domain: Any, user: Any, policy: Any, table: list[dict]) -> list[str]:
@@ -57,10 +61,9 @@ def policy_lines(domain: Any, user: Any, policy: Any, table: list[dict]) -> list
         f"expected steps {stats.expected_steps:.2f}, {stats.states_expanded} states expanded in {stats.seconds * 1000:.1f} ms",
         "",
     ]
-    for i, row in enumerate(table):
-        step = row.get("step")
-        if step is None:
-            continue
+    rows = [row for row in table if row.get("step") is not None]
+    for i, row in enumerate(rows):
+        step = row["step"]
         label = f"{step['action']}({', '.join(step['args'])})"
         style = ", ".join(x for x in (step.get("speed"), step.get("verbosity")) if x)
         lines.append(f"[{i}] when {' & '.join(row['state']) or '(nothing true)'}")

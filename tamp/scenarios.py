@@ -103,10 +103,19 @@ def load_scenario(path: str | Path) -> Scenario:
                 and not isinstance(value, YList):
             problems.error(expect.where(key), f"{key}: must be a list", f"write '{key}: [name, ...]'")
     seed = node.get("seed", 0)
-    if not isinstance(seed, int) or isinstance(seed, bool):
-        problems.error(node.where("seed"), "seed: must be a whole number", "write 'seed: 3'")
+    if not isinstance(seed, int) or isinstance(seed, bool) or seed < 0:
+        problems.error(node.where("seed"), "seed: must be a whole number >= 0", "write 'seed: 3'")
+    for key, minimum in (("max_steps", 1), ("max_replans", 0)):
+        value = node.get(key, minimum)
+        if not isinstance(value, int) or isinstance(value, bool) or value < minimum:
+            problems.error(node.where(key), f"{key}: must be a whole number >= {minimum}", f"write '{key}: 20'")
     problems.raise_if_errors()
 
+    for key in ("domain", "user"):
+        if key in node and not (path.parent / str(node[key])).exists():
+            raise InputError.at(path, *(node.where(key) or (None, None)),
+                                f"{key}: {node[key]} does not exist (paths are relative to this scenario file)",
+                                f"fix the path; from here it points to {(path.parent / str(node[key])).resolve()}")
     domain = load_domain(path.parent / str(node["domain"]))
     user = domain.load_user(path.parent / str(node["user"])) if "user" in node else domain.default_user()
     world = str(node.get("world", "symbolic"))
@@ -124,17 +133,21 @@ def load_scenario(path: str | Path) -> Scenario:
 
 def _check_names(domain: Any, expect: YMap, path: Path) -> None:
     """Action names in expectations must exist, or a typo would make a test that cannot fail."""
-    names = getattr(domain, "action_names", None)
-    if names is None:
-        model = getattr(domain, "model", None)
-        names = [a.name for a in getattr(model, "actions", ())] or None
-    if not names:
-        return
+    model = getattr(domain, "model", None)
+    names = getattr(domain, "action_names", None) or [a.name for a in getattr(model, "actions", ())]
+    known = {"actions_include": names, "actions_exclude": names}
+    if model is not None and hasattr(model, "speed"):  # the symbolic kind also has speeds and named outcomes
+        known["speeds"] = known["speeds_include"] = list(model.speed.levels)
+        known["outcomes_include"] = sorted({o.name for a in model.actions for o in a.outcomes})
     problems = Collector(path)
-    for key in ("actions_include", "actions_exclude"):
+    for key, choices in known.items():
+        if not choices:
+            continue
         for i, name in enumerate(expect.get(key, [])):
-            if name not in names:
-                problems.error(expect[key].where(i), f"unknown action '{name}'{did_you_mean(name, names)}", f"use one of {', '.join(names)}")
+            if name not in choices:
+                what = key.split("_")[0].rstrip("s")
+                problems.error(expect[key].where(i), f"unknown {what} '{name}'{did_you_mean(name, choices)}",
+                               f"use one of {', '.join(map(str, choices))}")
     problems.raise_if_errors()
 
 

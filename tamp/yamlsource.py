@@ -164,6 +164,9 @@ def load_text(text: str, source: str | Path) -> Any:
     """Parse YAML text; raise :class:`InputError` naming ``source`` on any problem."""
     try:
         data = yaml.load(text, Loader=_Loader)  # noqa: S506 - _Loader is a SafeLoader subclass
+    except RecursionError:
+        raise InputError.at(source, None, None, "the YAML is nested too deeply to read",
+                            "flatten the nested lists or mappings (tamp files need only a few levels)") from None
     except yaml.YAMLError as exc:
         message, fix = _describe(exc)
         pos = _problem_position(exc)

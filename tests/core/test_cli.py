@@ -43,9 +43,11 @@ def test_run_writes_trace_lines_and_summary(tmp_path):
     trace = tmp_path / "trace.jsonl"
     assert main(["run", str(TINY / "domain.yaml"), "--world", "symbolic", "--seed", "3", "--trace", str(trace)]) == 0
     lines = [json.loads(l) for l in trace.read_text().splitlines()]
+    assert lines[0]["run"] == {"domain": "tiny_handover", "source": str(TINY / "domain.yaml"), "user": "default",
+                               "world": "symbolic", "seed": 3}
     assert lines[-1]["summary"] and lines[-1]["status"] == "goal reached"
     for key in ("state", "action", "args", "speed", "verbosity", "utterance", "observed", "expected", "replanned", "plan_ms"):
-        assert key in lines[0], key
+        assert key in lines[1], key
 
 
 def test_run_failed_task_exits_1():
@@ -64,3 +66,36 @@ def test_plan_json_lists_policy():
     assert result.returncode == 0, result.stderr
     data = json.loads(result.stdout)
     assert data["stats"]["goal_probability"] > 0.99 and data["policy"]
+
+
+def test_command_line_mistakes_exit_2_without_traceback(tmp_path):
+    domain = TINY / "domain.yaml"
+    cases = [
+        ["run", domain, "--seed", "-1"],
+        ["run", domain, "--max-steps", "0"],
+        ["run", domain, "--world", "symbolic", "--trace", tmp_path],  # a directory
+        ["run", domain, "--world", "symbolic", "--gui"],
+        ["run", domain, "--user", "nobody"],
+        ["plan", TINY / "users" / "default.yaml"],  # a user file given as the domain
+    ]
+    for args in cases:
+        result = tamp(*args)
+        assert result.returncode == 2, (args, result.stderr)
+        assert "Traceback" not in result.stderr, args
+
+
+def test_user_by_name_and_deeply_nested_yaml(tmp_path):
+    assert main(["plan", str(TINY / "domain.yaml"), "--user", "stubborn"]) == 0
+    deep = tmp_path / "domain.yaml"
+    deep.write_text("domain: x\nactions: " + "[" * 3000 + "]" * 3000 + "\n")
+    result = tamp("validate", deep)
+    assert result.returncode == 2 and "nested too deeply" in result.stderr and "Traceback" not in result.stderr
+
+
+def test_scenario_with_unknown_names_or_missing_domain_is_bad_input(tmp_path):
+    (tmp_path / "a.yaml").write_text(f"domain: {TINY / 'domain.yaml'}\nexpect: {{speeds_include: [warp]}}\n")
+    (tmp_path / "b.yaml").write_text("domain: ../nowhere/domain.yaml\nexpect: {goal: reached}\n")
+    for name, words in (("a.yaml", "unknown speed 'warp'"), ("b.yaml", "does not exist")):
+        result = tamp("test", tmp_path / name)
+        assert result.returncode == 2, result.stdout
+        assert f"{name}:" in result.stdout and words in result.stdout
