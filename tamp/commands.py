@@ -41,6 +41,9 @@ def _validate_one(path: Path) -> list[str]:
         user = domain.load_user(path)
         return [f"ok   {path}  (user '{getattr(user, 'name', path.stem)}' for {domain.name})"]
     domain = load_domain(path)
+    check_scene = getattr(domain, "check_scene", None)
+    if check_scene is not None:
+        check_scene()
     lines = [f"ok   {path}  ({describe_domain(domain)})"]
     lines += [w.format() for w in getattr(domain, "warnings", ())]
     return lines

@@ -10,7 +10,7 @@ from ..errors import Collector
 from ..kinds import did_you_mean
 from ..yamlsource import Pos, YList, YMap, position_of
 from .conditions_parse import Scope, parse_atom_list, parse_condition
-from .model import TRUE, Action, Outcome, PrimitiveBinding, Prob
+from .model import PERSON_REACTIONS, STYLE_MODES, TRUE, Action, Outcome, PrimitiveBinding, Prob
 from .probability_parse import check_distribution, parse_prob
 from .sections import check_keys, describe, flow_split, misspelled, want_map, want_name, want_number, want_text
 
@@ -56,6 +56,12 @@ def read_action(name: str, node: Any, pos: Pos | None, ctx: Context, c: Collecto
     if node.get("pre") is not None:
         pre = parse_condition(node["pre"], scope, c, what=f"pre: of {what}", pos=node.where("pre"))
     outcomes = _outcomes(node, scope, ctx, c, what)
+    if "primitive" not in node:
+        for outcome in outcomes or ():
+            if outcome.prob.mode in STYLE_MODES:
+                c.error(node.where("outcomes"), f"outcome '{outcome.name}' of {what} depends on the {outcome.prob.mode}, "
+                        f"but {what} is not a motion, so the planner chooses no speed or verbosity for it",
+                        "give its p: as a number (or rest)")
     reward = -1.0
     if "reward" in node:
         reward = want_number(node["reward"], node.where("reward"), c, f"reward: of {what}", "-1")
@@ -187,6 +193,10 @@ def _outcome(index: int, key_name: str | None, spec: Any, pos: Pos | None, scope
     person = None
     if "person" in spec and spec["person"] is not None:
         person = want_name(spec["person"], spec.where("person"), c, f"person: of {label}")
+        if person is not None and person not in PERSON_REACTIONS:
+            c.error(spec.where("person"), f"unknown person reaction '{person}' in {label}{did_you_mean(person, PERSON_REACTIONS)}",
+                    f"use one of: {', '.join(PERSON_REACTIONS)} (the simulated person acts these out)")
+            person = None
     if len(c.errors) > before or prob is None or name is None:
         return None
     return Outcome(name, prob, tuple(add), tuple(a for a in delete if a not in both), why, person)

@@ -81,6 +81,13 @@ class Symbolic:
 
         return load_events(self.model, node, source)
 
+    def check_scene(self) -> None:
+        """Read and check the scene file (robot, person, objects) without starting a simulator."""
+        if self.model.scene is not None and self.model.scene.exists():
+            from ..worlds.sim import load_scene_for
+
+            load_scene_for(self.model)
+
     # learning
     def learn(self, progress=None, force: bool = False, plot: bool = False) -> list[str]:
         """Fit every primitive named in the domain's ``primitives:`` section; returns report lines."""

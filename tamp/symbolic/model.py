@@ -70,6 +70,11 @@ TRUE = And(())
 #   "rest"      1 - the others               p: rest
 RELATIVE_KEYS = ("slower", "match", "quicker")
 
+#: what a simulated person can do when an outcome names a ``person:`` reaction
+PERSON_REACTIONS = ("retract_foot", "shift_foot", "pull_shoe_off", "lower_foot", "comply", "keep_still")
+#: probability modes that need a chosen speed or verbosity, so only motions may use them
+STYLE_MODES = ("speed", "relative", "verbosity")
+
 
 @dataclass(frozen=True)
 class Prob:

@@ -8,7 +8,7 @@ from typing import Any
 from ..errors import Collector, InputError
 from ..kinds import did_you_mean
 from ..yamlsource import YMap, load_file
-from .model import Prob, SymbolicDomain, UserModel
+from .model import STYLE_MODES, Prob, SymbolicDomain, UserModel
 from .probability_parse import check_distribution, parse_prob
 from .sections import check_keys, want_bool, want_map, want_name, want_text
 
@@ -82,7 +82,10 @@ def _responses(node: YMap, domain: SymbolicDomain, speed: str | None, who: str, 
                 continue
             prob = parse_prob(value, tm.where(out_name), domain.speed.levels, domain.verbosity.levels, c,
                               f"outcome '{out_name}' of '{act_name}' in responses:", allow_rest=False)
-            if prob is not None:
+            if prob is not None and prob.mode in STYLE_MODES and act.primitive is None:
+                c.error(tm.where(out_name), f"outcome '{out_name}' of '{act_name}' depends on the {prob.mode}, "
+                        f"but '{act_name}' is not a motion and has no speed or verbosity", "give a number")
+            elif prob is not None:
                 overrides[str(out_name)] = prob
         if len(overrides) != len(tm):
             continue

@@ -23,10 +23,11 @@ import numpy as np
 
 from ..symbolic.effects import outcome_distribution
 from ..symbolic.model import Action, SymbolicDomain, UserModel
+from ..symbolic.model import PERSON_REACTIONS
 
 log = logging.getLogger(__name__)
 
-REACTIONS = ("retract_foot", "shift_foot", "pull_shoe_off", "lower_foot", "comply", "keep_still")
+REACTIONS = PERSON_REACTIONS
 
 
 @dataclass(frozen=True)
