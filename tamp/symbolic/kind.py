@@ -96,7 +96,8 @@ class Symbolic:
                                 "add a 'primitives:' section (name -> demos, model, states)")
         from ..learning import learn_domain
 
-        results = learn_domain(self.source.parent, dict(self.model.primitives), plot=plot, force=force, progress=progress)
+        # each fit takes well under a second, so the result lines are the progress report
+        results = learn_domain(self.source.parent, dict(self.model.primitives), plot=plot, force=force)
         return [str(r) for r in results]
 
     # execution
