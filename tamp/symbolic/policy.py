@@ -101,8 +101,9 @@ class SymbolicPolicy:
         utter = None
         if act.speech and not act.is_motion:
             utter = _fill(act.speech, binding)
-        elif act.inform and c.verbosity is not None and c.verbosity == self.mdp.domain.verbosity.informs:
-            utter = _fill(act.inform, binding)
+        elif c.verbosity is not None and c.verbosity == self.mdp.domain.verbosity.informs:
+            # an informative robot always says what comes next; `inform:` words it, else the action's name does
+            utter = _fill(act.inform, binding) if act.inform else f"I am going to {act.name.replace('_', ' ')} now."
         return Step(act.name, c.action.args, c.speed, c.verbosity, utter)
 
     def expected(self, state: frozenset[Atom], step: Step) -> list[Expected]:
