@@ -139,6 +139,8 @@ def run_episode(
     state = world.observe().state
     episode = Episode(RunStatus.DEAD_END, "", initial_state=domain.describe_state(state), user=user)
     policy, ms = plan(state)
+    log.info("planned in %.1f ms: %s, value %.3f, goal probability %.3f", ms, policy.stats.method,
+             policy.stats.value, policy.stats.goal_probability)
     episode.plan_ms.append(ms)
     pending_replan_ms = ms
     repeats = 0
@@ -156,7 +158,9 @@ def run_episode(
             episode.reason = _dead_end_reason(domain, policy, state)
             break
         expected = list(policy.expected(state, step))
+        log.info("step %d: %s (%d modelled outcomes)", episode.steps + 1, step.label(), len(expected))
         result = world.execute(step)
+        log.info("  %s in %.2f s simulated; %s", result.status.value, result.duration, "; ".join(result.events) or "no events")
         observed = world.observe().state
         matched = _match(domain, expected, observed) if expected else None
 
