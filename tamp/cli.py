@@ -48,16 +48,19 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("-v", "--verbose", action="store_true", help="log planner and world details")
     parser.add_argument("--version", action="version", version=f"tamp {__version__}")
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
+    # -v also after the subcommand (`tamp run -v ...`); SUPPRESS keeps the top-level value otherwise
+    common = argparse.ArgumentParser(add_help=False)
+    common.add_argument("-v", "--verbose", action="store_true", default=argparse.SUPPRESS, help=argparse.SUPPRESS)
 
-    p = sub.add_parser("validate", help="check domain, user and scenario files")
+    p = sub.add_parser("validate", parents=[common], help="check domain, user and scenario files")
     p.add_argument("paths", nargs="+", type=Path)
 
-    p = sub.add_parser("plan", help="solve a domain from its initial state and show the policy")
+    p = sub.add_parser("plan", parents=[common], help="solve a domain from its initial state and show the policy")
     p.add_argument("path", type=Path)
     p.add_argument("--user", type=Path)
     p.add_argument("--json", action="store_true", help="print the policy as JSON")
 
-    p = sub.add_parser("run", help="plan and execute a domain in a world")
+    p = sub.add_parser("run", parents=[common], help="plan and execute a domain in a world")
     p.add_argument("path", type=Path)
     p.add_argument("--user", type=Path)
     p.add_argument("--world", help="symbolic or sim (default: sim when the domain has a scene)")
@@ -70,15 +73,15 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--no-adapt", action="store_true", help="never change the user model during the run")
     p.add_argument("--json", action="store_true", help="print the trace lines and summary as JSON")
 
-    p = sub.add_parser("test", help="run scenario regression tests")
+    p = sub.add_parser("test", parents=[common], help="run scenario regression tests")
     p.add_argument("paths", nargs="*", type=Path)
 
-    p = sub.add_parser("learn", help="fit (and cache) what a domain learns from its data")
+    p = sub.add_parser("learn", parents=[common], help="fit (and cache) what a domain learns from its data")
     p.add_argument("path", type=Path)
     p.add_argument("--plot", action="store_true", help="write PNGs of demonstrations and models")
     p.add_argument("--force", action="store_true", help="refit even when the cache is up to date")
 
-    p = sub.add_parser("bench", help="run benchmarks; prints one JSON object per benchmark")
+    p = sub.add_parser("bench", parents=[common], help="run benchmarks; prints one JSON object per benchmark")
     p.add_argument("names", nargs="*")
     p.add_argument("--json", action="store_true", help="print only the JSON object")
     p.add_argument("--quick", action="store_true", help="small sizes (a smoke test)")
