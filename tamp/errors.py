@@ -2,8 +2,16 @@
 
 from __future__ import annotations
 
+import difflib
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any, Iterable, Mapping
+
+
+def did_you_mean(name: Any, choices: Iterable[Any]) -> str:
+    """A ' (did you mean X?)' suffix when a close match exists."""
+    close = difflib.get_close_matches(str(name), [str(c) for c in choices], n=1)
+    return f" (did you mean '{close[0]}'?)" if close else ""
 
 
 @dataclass(frozen=True)
@@ -55,6 +63,20 @@ class Collector:
     def warning(self, pos: tuple[int, int] | None, message: str, fix: str = "") -> None:
         line, col = pos if pos else (None, None)
         self.problems.append(Problem(self.file, line, col, message, fix, "warning"))
+
+    def unknown_keys(self, node: Any, known: Iterable[str], where: str,
+                     aliases: Mapping[str, str] | None = None) -> None:
+        """Report every key of the mapping ``node`` (a YMap) that is not ``known``, with a suggestion.
+
+        ``aliases`` maps words authors reach for (from PDDL, say) to this format's names.
+        """
+        known = list(known)
+        for key in node:
+            if key not in known:
+                alias = (aliases or {}).get(str(key))
+                hint = f" (did you mean '{alias}'?)" if alias in known else did_you_mean(key, known)
+                self.error(node.where_key(key), f"unknown key '{key}' in {where}{hint}",
+                           f"remove it or use one of: {', '.join(known)}")
 
     @property
     def errors(self) -> list[Problem]:

@@ -6,10 +6,10 @@ import difflib
 import importlib
 from importlib.metadata import entry_points
 from pathlib import Path
-from typing import Any, Callable
+from typing import Callable
 
 from .contracts import Domain, DomainKind
-from .errors import InputError
+from .errors import InputError, did_you_mean  # noqa: F401 (did_you_mean re-exported)
 from .yamlsource import YMap, load_file
 
 ENTRY_POINT_GROUP = "tamp.domain_kinds"
@@ -79,9 +79,3 @@ def load_domain(path: str | Path) -> Domain:
         raise InputError.at(path, *(pos or (None, None)), f"unknown domain kind '{kind_name}'",
                             f"{hint}known kinds: {', '.join(available_kinds())}") from None
     return kind.load(node, path)
-
-
-def did_you_mean(name: str, choices: Any) -> str:
-    """A ' (did you mean X?)' suffix when a close match exists."""
-    close = difflib.get_close_matches(str(name), [str(c) for c in choices], n=1)
-    return f" (did you mean '{close[0]}'?)" if close else ""

@@ -34,9 +34,9 @@ from typing import Any
 import numpy as np
 
 from .contracts import WorldConfig
-from .errors import Collector, InputError
+from .errors import Collector, InputError, did_you_mean
 from .executive import Episode, run_episode
-from .kinds import did_you_mean, load_domain
+from .kinds import load_domain
 from .yamlsource import YList, YMap, load_file
 
 _TOP = ("name", "description", "domain", "user", "world", "seed", "events", "expect", "max_steps", "max_replans", "adapt")
@@ -80,9 +80,7 @@ def load_scenario(path: str | Path) -> Scenario:
     problems = Collector(path)
     if not isinstance(node, YMap):
         raise InputError.at(path, 1, 1, "a scenario must be a mapping", "start with 'name:', 'domain:', 'expect:'")
-    for key in node:
-        if key not in _TOP:
-            problems.error(node.where_key(key), f"unknown scenario key '{key}'{did_you_mean(key, _TOP)}", f"use {', '.join(_TOP)}")
+    problems.unknown_keys(node, _TOP, "the scenario")
     for key in ("domain", "expect"):
         if key not in node:
             problems.error(node.pos, f"missing '{key}:'", f"add '{key}:' (see the scenario format in the README)")
@@ -90,10 +88,9 @@ def load_scenario(path: str | Path) -> Scenario:
     if not isinstance(expect, YMap):
         problems.error(node.where("expect"), "expect: must be a mapping", "write e.g. 'expect: {goal: reached}'")
         expect = YMap()
+    problems.unknown_keys(expect, _EXPECT, "expect:")
     for key, value in expect.items():
-        if key not in _EXPECT:
-            problems.error(expect.where_key(key), f"unknown expectation '{key}'{did_you_mean(key, _EXPECT)}", f"use {', '.join(_EXPECT)}")
-        elif key == "goal" and value not in ("reached", "not_reached"):
+        if key == "goal" and value not in ("reached", "not_reached"):
             problems.error(expect.where(key), "goal: must be 'reached' or 'not_reached'", "write 'goal: reached'")
         elif key == "informs" and value not in ("present", "absent"):
             problems.error(expect.where(key), "informs: must be 'present' or 'absent'", "write 'informs: present'")

@@ -13,7 +13,7 @@ import numpy as np
 
 from tamp.contracts import Budget, PlanStats, WorldConfig
 from tamp.errors import Collector, InputError
-from tamp.kinds import did_you_mean
+from tamp.errors import did_you_mean
 from tamp.yamlsource import YMap, load_file
 
 from .acquisition import acquire, held_out_scenes, select_goal
@@ -188,10 +188,7 @@ class TidyingDomain:
             if not isinstance(ev, YMap):
                 c.error(pos, "an event must be a mapping with after: and move:", "write {after: 3, move: {obj: [x, y]}}")
                 continue
-            for key in ev:
-                if key not in ("after", "move"):
-                    c.error(ev.where_key(key), f"unknown event key '{key}'{did_you_mean(key, ('after', 'move'))}",
-                            "use after: and move:")
+            c.unknown_keys(ev, ("after", "move"), "an event")
             after = ev.get("after")
             steps = action = None
             if isinstance(after, int) and not isinstance(after, bool) and after >= 1:
@@ -304,9 +301,7 @@ def load_user(path: Path, scene: Scene, require_dataset: bool = True) -> SimUser
     c = Collector(path)
     if not isinstance(node, YMap):
         raise InputError.at(path, 1, 1, "a user file must be a mapping", "start with 'user: <name>'")
-    for k in node:
-        if k not in USER_KEYS:
-            c.error(node.where_key(k), f"unknown key '{k}'{did_you_mean(k, USER_KEYS)}", f"use: {', '.join(USER_KEYS)}")
+    c.unknown_keys(node, USER_KEYS, "the user file")
     rules = []
     hp = node.get("hidden_profile")
     lms = [n for n, _ in scene.grid.landmarks]
@@ -318,10 +313,7 @@ def load_user(path: Path, scene: Scene, require_dataset: bool = True) -> SimUser
         if not isinstance(r, YMap):
             c.error(hp.where(k), "a rule must be a mapping", "write {objects: all, near: top_right}")
             continue
-        for key in r:
-            if key not in RULE_KEYS:
-                c.error(r.where_key(key), f"unknown rule key '{key}'{did_you_mean(key, RULE_KEYS)}",
-                        f"use: {', '.join(RULE_KEYS)}")
+        c.unknown_keys(r, RULE_KEYS, "a hidden_profile rule")
         objs = r.get("objects", "all")
         if objs not in ("all", "others") + scene.classes:
             c.error(r.where("objects"), f"rule objects {objs!r} is not all, others or a class"

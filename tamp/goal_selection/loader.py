@@ -8,7 +8,7 @@ from pathlib import Path
 from typing import Any
 
 from tamp.errors import Collector
-from tamp.kinds import did_you_mean
+from tamp.errors import did_you_mean
 from tamp.yamlsource import YList, YMap
 
 from .annealing import AnnealConfig
@@ -50,10 +50,7 @@ class DomainParts:
 
 
 def _check_keys(c: Collector, node: YMap, known: tuple[str, ...], what: str) -> None:
-    for k in node:
-        if k not in known:
-            c.error(node.where_key(k), f"unknown key '{k}' in {what}{did_you_mean(k, known)}",
-                    f"use one of: {', '.join(known)}")
+    c.unknown_keys(node, known, what)
 
 
 def _int(c: Collector, node: YMap, key: str, default: int, lo: int = 1) -> int:

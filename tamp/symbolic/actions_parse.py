@@ -7,7 +7,7 @@ from dataclasses import dataclass
 from typing import Any, Mapping
 
 from ..errors import Collector
-from ..kinds import did_you_mean
+from ..errors import did_you_mean
 from ..yamlsource import Pos, YList, YMap, position_of
 from .conditions_parse import Scope, parse_atom_list, parse_condition
 from .model import PERSON_REACTIONS, STYLE_MODES, TRUE, Action, Outcome, PrimitiveBinding, Prob

@@ -14,7 +14,7 @@ from pathlib import Path
 from typing import Any, Mapping
 
 from ..errors import Collector
-from ..kinds import did_you_mean
+from ..errors import did_you_mean
 from ..yamlsource import Pos, YList, YMap, position_of
 from .model import And, Atom, Condition, Eq, Lit, Not, Or
 

@@ -18,7 +18,7 @@ from pathlib import Path
 from typing import Any
 
 from ..errors import Collector
-from ..kinds import did_you_mean
+from ..errors import did_you_mean
 from ..yamlsource import YList, YMap
 from .conditions_parse import join_split_atoms, parse_literal
 from .model import Atom, SymbolicDomain
@@ -67,10 +67,7 @@ def load_events(domain: SymbolicDomain, node: Any, source: Path) -> tuple[Event,
         if not isinstance(item, YMap):
             problems.error(pos, "each event must be a mapping", "write e.g. '- {after: release_shoe, set: [not fitted(shoe, right_foot)]}'")
             continue
-        for key in item:
-            if key not in _KEYS:
-                problems.error(item.where_key(key), f"unknown event key '{key}'{did_you_mean(key, _KEYS)}",
-                               f"use {', '.join(_KEYS)}")
+        problems.unknown_keys(item, _KEYS, "an event")
         after, at_step = item.get("after"), item.get("at_step")
         if (after is None) == (at_step is None):
             problems.error(pos, "an event needs exactly one of 'after: <action>' or 'at_step: <n>'",

@@ -12,7 +12,7 @@ from pathlib import Path
 from typing import Any
 
 from ..errors import Collector, InputError, Problem
-from ..kinds import did_you_mean
+from ..errors import did_you_mean
 from ..yamlsource import YMap
 from .actions_parse import Context, read_action
 from .conditions_parse import NAME, Scope, parse_atom, parse_atom_list, parse_condition, parse_literal  # noqa: F401 (re-export)

@@ -7,7 +7,7 @@ import math
 from typing import Any, Sequence
 
 from ..errors import Collector
-from ..kinds import did_you_mean
+from ..errors import did_you_mean
 from ..yamlsource import Pos, YMap
 from .model import RELATIVE_KEYS, Prob, UserModel
 

@@ -7,7 +7,7 @@ import types as _types
 from typing import Any, Iterable, Mapping
 
 from ..errors import Collector
-from ..kinds import did_you_mean
+from ..errors import did_you_mean
 from ..yamlsource import Pos, YList, YMap, position_of
 from .conditions_parse import NAME, _describe
 
@@ -43,13 +43,7 @@ def flow_split(node: YMap, c: Collector, where: str, fix: str | None = None) -> 
 
 
 def check_keys(node: YMap, known: Iterable[str], c: Collector, where: str) -> None:
-    known = list(known)
-    for key in node:
-        if key not in known:
-            alias = ALIASES.get(str(key))
-            hint = f" (did you mean '{alias}'?)" if alias in known else did_you_mean(key, known)
-            c.error(node.where_key(key), f"unknown key '{key}' in {where}{hint}",
-                    f"remove it or use one of: {', '.join(known)}")
+    c.unknown_keys(node, known, where, ALIASES)
 
 
 def want_map(value: Any, pos: Pos | None, c: Collector, what: str, example: str) -> YMap | None:

@@ -12,7 +12,7 @@ import re
 from typing import Any
 
 from ..errors import Collector
-from ..kinds import did_you_mean
+from ..errors import did_you_mean
 from ..yamlsource import Pos, YMap
 from .actions_parse import Context
 from .conditions_parse import Scope, parse_atom

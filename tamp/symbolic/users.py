@@ -6,7 +6,7 @@ from pathlib import Path
 from typing import Any
 
 from ..errors import Collector, InputError
-from ..kinds import did_you_mean
+from ..errors import did_you_mean
 from ..yamlsource import YMap, load_file
 from .model import STYLE_MODES, Prob, SymbolicDomain, UserModel
 from .probability_parse import check_distribution, parse_prob
