@@ -22,7 +22,7 @@ class RunStatus(enum.Enum):
     NO_PROGRESS = "no progress"
     STEP_BUDGET = "step budget exhausted"
     REPLAN_BUDGET = "replan budget exhausted"
-    EXECUTION_FAILED = "execution failed"
+    SAFETY_STOP = "stopped by the safety monitor"
 
 
 class StepStatus(enum.Enum):

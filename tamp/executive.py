@@ -164,6 +164,14 @@ def run_episode(
         observed = world.observe().state
         matched = _match(domain, expected, observed) if expected else None
 
+        if result.status is StepStatus.STOPPED:
+            # after a safety stop next to a person the robot does not carry on by itself
+            episode.lines.append(_line(domain, episode, state, step, expected, observed, None, result,
+                                       False, "", pending_replan_ms, "", on_step))
+            episode.status = RunStatus.SAFETY_STOP
+            episode.reason = f"the safety monitor stopped {step.label()}: {result.reason}"
+            state = observed
+            break
         replan_reason = ""
         if result.status is not StepStatus.DONE:
             replan_reason = f"step {result.status.value}: {result.reason}"

@@ -79,3 +79,23 @@ def test_stated_preference_changes_model_and_replans(domain):
     assert episode.lines[0].user_update.startswith("the person asked for speed slow")
     assert episode.lines[0].replanned
     assert all(l.step.speed == "slow" for l in episode.lines[1:] if l.step.speed)
+
+
+def test_safety_stop_ends_the_episode(domain):
+    from tamp.contracts import StepResult, StepStatus, WorldConfig
+    from tamp.executive import run_episode
+    import numpy as np
+
+    world = domain.make_world(WorldConfig("symbolic", user(domain, "default"), np.random.default_rng(0)))
+    real = world.execute
+
+    def execute(step):
+        if step.action == "offer":
+            return StepResult(StepStatus.STOPPED, 0.4, reason="min distance to the person 0.03 m < 0.05 m")
+        return real(step)
+
+    world.execute = execute
+    episode = run_episode(domain, user(domain, "default"), world, max_steps=20, max_replans=5)
+    assert episode.status is RunStatus.SAFETY_STOP
+    assert "offer(cup, alice)" in episode.reason and "0.03 m" in episode.reason
+    assert [l.step.action for l in episode.lines] == ["pick", "offer"]
