@@ -82,7 +82,7 @@ def scale(sizes=FULL_SIZES) -> list[dict]:
         SymbolicPlanner(domain, user, "search")
         grounding_s = time.perf_counter() - t0
         vi_t, vi_pol = _timed(domain, user, "vi")
-        repeats = 3 if vi_pol.stats.states_expanded <= 20_000 else 1  # keep the largest runs affordable
+        repeats = 3  # medians of three: the machine is noisy
         vi_ts = [vi_t] + [_timed(domain, user, "vi")[0] for _ in range(repeats - 1)]
         search_runs = [_timed(domain, user, "search") for _ in range(repeats)]
         search_pol = search_runs[0][1]
