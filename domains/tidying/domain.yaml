@@ -26,7 +26,7 @@ init:                         # Fig. 7 (top): scattered objects
 profile:                      # kernel beta regression
   alpha0: 0.1
   beta0: 0.9
-  bandwidth: {min: 0.02, max: 5.0}
+  bandwidth: {min: 0.02, max: 1.0}   # features span [0, 1]; wider would drop a feature entirely
 planner:
   method: unrestricted        # or restricted (A* over pick-and-place moves)
   threshold: 0.5             # warn when the best placement found is rated below this

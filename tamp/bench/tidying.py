@@ -22,51 +22,91 @@ def _median(xs: list[float]) -> float:
     return float(np.median(xs)) if xs else float("nan")
 
 
+def _curve_stats(curves: list[list[float]], target: float) -> dict:
+    med = np.median(np.array(curves), axis=0)
+    return {"median_success_by_interactions": [round(float(f), 3) for f in med],
+            "success_by_interactions_per_repeat": [[round(f, 3) for f in c] for c in curves],
+            "first_interaction_at_target_per_repeat": [next((k + 1 for k, f in enumerate(c) if f >= target), None)
+                                                       for c in curves],
+            "first_interaction_median_at_target": next((k + 1 for k, f in enumerate(med) if f >= target), None)}
+
+
 def _acquisition(domain, quick: bool) -> dict:
     """Fig. 6: after each interaction, the fraction of held-out scenes whose self-selected goal the
-    simulated user calls tidy; medians over repeats with different teaching scenes."""
-    from ..goal_selection.acquisition import AcquisitionConfig, acquire, held_out_scenes, success_rate
+    simulated user calls tidy; medians over repeats with different teaching scenes.
+
+    The headline curve uses test scenes unlike the teaching ones (3-6 objects, any mix of colours,
+    random start placements; teaching always has 4 objects, one of each colour plus one). The
+    ablations use the same seeds and test scenes: 4-object test scenes like the teaching ones, the
+    earlier planner whose chains were guided toward the nearest demonstrated tidy state
+    (``shaping``, which could trade V for closeness), and the planner without the tie-break."""
+    from ..goal_selection.acquisition import AcquisitionConfig, acquire, goal_report, held_out_scenes, success_rate
 
     base = domain.scene.with_objects(())
     n_tests = 4 if quick else max(domain.parts.learning.test_scenes, 13)
     limit = 2 if quick else domain.parts.learning.interactions
     repeats = 1 if quick else 3
+    guided_repeats = 1 if quick else 2
     anneal = domain.parts.planner.annealing
-    out = {}
+    guided = replace(anneal, shaping=0.01, tie_tolerance=0.0, polish=False)  # the earlier planner
+    no_tie = replace(anneal, tie_tolerance=0.0)
+    out = {"planner": {"default": {"shaping": anneal.shaping, "tie_tolerance": anneal.tie_tolerance,
+                                   "polish": anneal.polish},
+                       "guided_ablation": {"shaping": guided.shaping, "tie_tolerance": 0.0, "polish": False}},
+           "profile": {"alpha0": domain.parts.profile.alpha0, "beta0": domain.parts.profile.beta0,
+                       "bandwidth_bounds": [domain.parts.profile.h_min, domain.parts.profile.h_max]}}
     for name in (USERS[:1] if quick else USERS):
         user = domain.load_user(DOMAIN.parent / "users" / f"{name}.yaml")
-        tests = held_out_scenes(base, n_tests, np.random.default_rng(1000 + user.seed))
-        wide = held_out_scenes(base, n_tests, np.random.default_rng(2000 + user.seed),
-                               AcquisitionConfig(test_objects=(3, 6)))
+        paper = name in PAPER_USERS
+        tests = held_out_scenes(base, n_tests, np.random.default_rng(2000 + user.seed),
+                                AcquisitionConfig(test_objects=(3, 6)))
+        same = held_out_scenes(base, n_tests, np.random.default_rng(1000 + user.seed))
         t0 = time.perf_counter()
-        curves, wides, firsts, spoken, labelled, selected = [], [], [], [], [], []
-        for r in range(repeats):
-            acq = acquire(user, base, np.random.default_rng([7, user.seed, r]), domain.parts.profile, anneal,
+        curves, same_curves, g_curves, g_same, spoken, labelled, selected = [], [], [], [], [], [], []
+        reports: dict = {"after_first": [], "after_last": []}
+        for r in range(repeats if paper or quick else 1):
+            seed = [7, user.seed, r]
+            acq = acquire(user, base, np.random.default_rng(seed), domain.parts.profile, anneal,
                           tests=tests, until_good=False, max_interactions=limit)
             curves.append(acq.curve)
-            wides.append([success_rate(user, prof, wide, np.random.default_rng(5), anneal) for prof in acq.profiles])
-            firsts.append(next((k + 1 for k, f in enumerate(acq.curve) if f >= user.target_fraction), None))
             spoken += acq.instructions
             labelled.append(int(len(acq.dataset.labels)))
             selected.append(acq.profile.selected()[:8])
-        med = np.median(np.array(curves), axis=0)
-        out[name] = {
-            "description": user.description,
-            "test_scenes": n_tests,
-            "repeats": repeats,
-            "median_success_by_interactions": [round(float(f), 3) for f in med],
-            "success_by_interactions_per_repeat": [[round(f, 3) for f in c] for c in curves],
-            "first_interaction_at_target_per_repeat": firsts,
-            "first_interaction_median_at_target": next((k + 1 for k, f in enumerate(med) if f >= user.target_fraction),
-                                                       None),
-            "target_fraction": user.target_fraction,
-            "median_success_by_interactions_3_to_6_objects": [round(float(f), 3)
-                                                              for f in np.median(np.array(wides), axis=0)],
-            "instructions_per_interaction_median": float(np.median(spoken)),
-            "labelled_states_per_repeat": labelled,
-            "selected_features_per_repeat": selected,
-            "seconds": round(time.perf_counter() - t0, 2),
-        }
+            if not paper:
+                continue
+            same_curves.append([success_rate(user, p, same, np.random.default_rng(5), anneal) for p in acq.profiles])
+            g = None
+            if r < guided_repeats:
+                g = acquire(user, base, np.random.default_rng(seed), domain.parts.profile, guided,
+                            tests=tests, until_good=False, max_interactions=limit)
+                g_curves.append(g.curve)
+                g_same.append([success_rate(user, p, same, np.random.default_rng(5), guided) for p in g.profiles])
+            for key, k in (("after_first", 0), ("after_last", -1)):
+                rep = {"different_scenes": goal_report(user, acq.profiles[k], tests, np.random.default_rng(6), anneal),
+                       "training_like_scenes": goal_report(user, acq.profiles[k], same, np.random.default_rng(6), anneal),
+                       "different_scenes_without_tie_break": goal_report(user, acq.profiles[k], tests,
+                                                                         np.random.default_rng(6), no_tie)}
+                if g is not None:
+                    rep["guided_planner_training_like_scenes"] = goal_report(user, g.profiles[k], same,
+                                                                             np.random.default_rng(6), guided)
+                    rep["guided_planner_different_scenes"] = goal_report(user, g.profiles[k], tests,
+                                                                         np.random.default_rng(6), guided)
+                reports[key].append(rep)
+        entry = {"description": user.description, "test_scenes": n_tests, "test_objects": [3, 6],
+                 "repeats": len(curves), "target_fraction": user.target_fraction,
+                 **_curve_stats(curves, user.target_fraction)}
+        if paper:
+            entry["ablation"] = {
+                "training_like_test_scenes_4_objects": _curve_stats(same_curves, user.target_fraction),
+                "guided_planner_repeats": len(g_curves),
+                "guided_planner_different_scenes": _curve_stats(g_curves, user.target_fraction),
+                "guided_planner_training_like_scenes": _curve_stats(g_same, user.target_fraction),
+            }
+            entry["goal_reports_per_repeat"] = reports
+        entry.update({"instructions_per_interaction_median": float(np.median(spoken)),
+                      "labelled_states_per_repeat": labelled, "selected_features_per_repeat": selected,
+                      "seconds": round(time.perf_counter() - t0, 2)})
+        out[name] = entry
     return out
 
 

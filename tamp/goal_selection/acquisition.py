@@ -119,6 +119,28 @@ def success_rate(user: SimUser, profile: Profile, scenes: list[tuple[Scene, Tidy
     return float(np.mean(ok)) if ok else 0.0
 
 
+def goal_report(user: SimUser, profile: Profile, scenes: list[tuple[Scene, TidyState]],
+                rng: np.random.Generator, anneal_config: AnnealConfig) -> dict:
+    """What drives success: V of the self-selected goals against V at the demonstrated tidy states,
+    and how often a goal merely reproduces a demonstrated tidy state (identical features, which
+    includes every class-wise permutation of a demonstrated placement)."""
+    good = profile.points[profile.alpha > 0]
+    v_demo = float(profile.value(good).max()) if len(good) else float("nan")
+    ok, vs, dist = [], [], []
+    for s, st in scenes:
+        goal, _ = select_goal(profile, s, st, rng, anneal_config)
+        ok.append(user.judge(s, goal.cells))
+        vs.append(goal.value)
+        if len(good):
+            f = feature_map(s)(np.array([goal.cells]))
+            dist.append(float(np.sqrt(((f - good) ** 2).sum(1)).min()))
+    d = np.array(dist)
+    return {"success": round(float(np.mean(ok)), 3), "median_v_selected": round(float(np.median(vs)), 4),
+            "best_v_at_demonstrated_tidy": round(v_demo, 4),
+            "copies_of_demonstrated_tidy": round(float(np.mean(d < 1e-9)), 3) if len(d) else 0.0,
+            "median_feature_distance_to_nearest_tidy": round(float(np.median(d)), 4) if len(d) else None}
+
+
 @dataclass
 class Acquired:
     profile: Profile

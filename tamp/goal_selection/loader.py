@@ -70,6 +70,14 @@ def _num(c: Collector, node: YMap, key: str, default: float, lo: float = 0.0, hi
     return float(v)
 
 
+def _nonneg(c: Collector, node: YMap, key: str, default: float) -> float:
+    v = node.get(key, default)
+    if isinstance(v, bool) or not isinstance(v, (int, float)) or v < 0:
+        c.error(node.where(key), f"'{key}' must be a number >= 0, got {v!r}", f"write e.g. {key}: {default}")
+        return default
+    return float(v)
+
+
 def _map(c: Collector, node: YMap, key: str, required: bool = False) -> YMap:
     v = node.get(key)
     if v is None:
@@ -198,9 +206,9 @@ def parse_domain(node: YMap, source: Path) -> DomainParts:
     bw = _map(c, prof, "bandwidth")
     _check_keys(c, bw, ("min", "max"), "profile bandwidth")
     pconf = ProfileConfig(alpha0=_num(c, prof, "alpha0", 0.1), beta0=_num(c, prof, "beta0", 0.9),
-                          h_min=_num(c, bw, "min", 0.02), h_max=_num(c, bw, "max", 5.0))
+                          h_min=_num(c, bw, "min", 0.02), h_max=_num(c, bw, "max", 1.0))
     if pconf.h_min >= pconf.h_max:
-        c.error(bw.where("min"), "bandwidth min must be below max", "e.g. bandwidth: {min: 0.02, max: 5.0}")
+        c.error(bw.where("min"), "bandwidth min must be below max", "e.g. bandwidth: {min: 0.02, max: 1.0}")
     pl = _map(c, node, "planner")
     _check_keys(c, pl, ("method", "threshold", "slack", "annealing", "max_states", "seed"), "planner")
     method = pl.get("method", "unrestricted")
@@ -209,10 +217,11 @@ def parse_domain(node: YMap, source: Path) -> DomainParts:
                 f"use one of: {', '.join(METHODS)}")
         method = "unrestricted"
     an = _map(c, pl, "annealing")
-    _check_keys(c, an, ("restarts", "iterations", "t_start", "t_end", "shaping"), "annealing")
+    _check_keys(c, an, ("restarts", "iterations", "t_start", "t_end", "shaping", "tie_tolerance"), "annealing")
     aconf = AnnealConfig(restarts=_int(c, an, "restarts", 24), iterations=_int(c, an, "iterations", 600),
                          t_start=_num(c, an, "t_start", 0.05), t_end=_num(c, an, "t_end", 0.0005),
-                         shaping=_num(c, an, "shaping", 0.01))
+                         shaping=_nonneg(c, an, "shaping", 0.0),
+                         tie_tolerance=_nonneg(c, an, "tie_tolerance", 1e-3))
     plconf = PlannerConfig(method=str(method), threshold=_num(c, pl, "threshold", 0.5, 0.0, 1.0),
                            slack=_num(c, pl, "slack", 0.02, 0.0, 0.5), annealing=aconf,
                            max_states=_int(c, pl, "max_states", 200_000), seed=_int(c, pl, "seed", 0, lo=0))

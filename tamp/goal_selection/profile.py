@@ -24,7 +24,7 @@ class ProfileConfig:
     alpha0: float = 0.1
     beta0: float = 0.9
     h_min: float = 0.02
-    h_max: float = 5.0
+    h_max: float = 1.0  # the features span [0, 1]: a wider kernel would ignore a feature entirely
     h_init: tuple[float, ...] = (0.1, 0.3, 1.0)  # L-BFGS-B starts (uniform bandwidths); best kept
     selected_below: float = 0.5  # a bandwidth below this (feature range is 1) counts as selected
     max_iter: int = 200
