@@ -143,3 +143,13 @@ def test_sim_world_executes_the_plan_and_reads_the_placement_back(tmp_path):
 def test_scenario_without_events_has_none():
     d = load_domain(DOMAIN)
     assert d.load_events(None, DOMAIN) == ()
+
+
+def test_annealing_tie_break_and_guide_weights_load_and_negative_ones_are_errors(tmp_path):
+    ok = load_broken(tmp_path, GOOD.replace("t_end: 0.0005}", "t_end: 0.0005, shaping: 0, tie_tolerance: 0}"))
+    an = ok.parts.planner.annealing
+    assert an.shaping == 0.0 and an.tie_tolerance == 0.0
+    assert load_domain(DOMAIN).parts.planner.annealing.shaping == 0.0  # default: the chains anneal V only
+    with pytest.raises(InputError) as exc:
+        load_broken(tmp_path, GOOD.replace("t_end: 0.0005}", "t_end: 0.0005, tie_tolerance: -1}"))
+    assert any("tie_tolerance" in p.message and ">= 0" in p.message for p in exc.value.problems)

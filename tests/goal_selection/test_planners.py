@@ -121,3 +121,34 @@ def test_heuristic_never_exceeds_the_breadth_first_distance(small_scene, rng):
         depth, _ = bfs_depth(prof, small_scene, fmap, tuple(int(c) for c in s), tau)
         assert hv <= depth
     assert hs.max() > 0
+
+
+def test_tie_break_never_gives_up_more_than_its_tolerance_of_v(small_scene, rng):
+    prof = corner_profile(small_scene, rng)
+    fmap = feature_map(small_scene)
+    free = small_scene.grid.free_cells()
+    best, _ = exhaustive(prof, fmap, free, 3)
+    for seed in range(4):
+        cfg = AnnealConfig(restarts=8, iterations=200, tie_tolerance=0.05)
+        found, _ = anneal(prof, fmap, free, 3, np.random.default_rng(seed), cfg)
+        assert found.value >= best.value - 0.05 - 1e-12
+        strict, _ = anneal(prof, fmap, free, 3, np.random.default_rng(seed), AnnealConfig(restarts=8, iterations=200,
+                                                                                       tie_tolerance=0.0))
+        assert strict.value >= 0.99 * best.value
+
+
+def test_tie_break_prefers_the_state_closest_to_a_tidy_example_among_equal_values():
+    from tamp.goal_selection.annealing import _lexicographic
+    v = np.array([0.80, 0.8005, 0.70, 0.7999])
+    s = np.array([-3.0, -2.0, 0.0, -1.0])  # minus distance to the nearest tidy example
+    assert _lexicographic(v, s, 1e-3) == 3  # closest inside the V band, never the far-better-closeness 0.70
+    assert _lexicographic(v, s, 0.0) == 1  # no tolerance: plain argmax V
+
+
+def test_polish_neighbours_are_every_single_relocation_or_swap(small_scene):
+    from tamp.goal_selection.annealing import _neighbours
+    free = small_scene.grid.free_cells()
+    p = np.array([0, 5, 7])
+    q = _neighbours(p, free)
+    assert len(q) == 3 * (len(free) - 1)
+    assert all(len(set(row)) == 3 and (row != p).sum() in (1, 2) for row in q.tolist())

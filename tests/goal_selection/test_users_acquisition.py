@@ -78,3 +78,14 @@ def test_quick_benchmark_returns_one_json_object():
     json.dumps(r)
     assert r["commands"]["parsed_right"] == r["commands"]["phrasings"] >= 50
     assert r["restricted"]["max_path_ratio_vs_bfs_3x45"] <= 1.1
+
+
+def test_after_one_demonstration_goals_on_training_like_scenes_reproduce_the_demonstrated_features(base):
+    from tamp.goal_selection.acquisition import goal_report
+    acq = acquire(TOP_RIGHT, base, np.random.default_rng(1), until_good=False, max_interactions=1)
+    same = held_out_scenes(base, 4, np.random.default_rng(9))
+    rep = goal_report(TOP_RIGHT, acq.profile, same, np.random.default_rng(0), FAST)
+    assert rep["copies_of_demonstrated_tidy"] >= 0.5  # V's peak is the one tidy example
+    assert rep["median_v_selected"] <= rep["best_v_at_demonstrated_tidy"] + 1e-9
+    wide = held_out_scenes(base, 4, np.random.default_rng(10), AcquisitionConfig(test_objects=(5, 6)))
+    assert goal_report(TOP_RIGHT, acq.profile, wide, np.random.default_rng(0), FAST)["copies_of_demonstrated_tidy"] == 0
