@@ -1,7 +1,9 @@
 """Backpack request MDP: the paper's Fig. 4 (reward and actions vs iterations for several p), the
 headline figures at p = 150, the paper's variant (Q of EXECUTE approximated too), every simulated
-person, the broken-arm adaptation, and stage 3 against pybullet (real strap outcomes refine the
-classifier and the policy; the classifier's hold-out accuracy before and after).
+person, the broken-arm adaptation, stage 3 against pybullet (real strap outcomes refine the
+classifier and the policy; the classifier's hold-out accuracy before and after), and ``sim``: the
+shipped policy (what `tamp learn` caches, with its configured stage 3) run by the executive in the
+pybullet world, every shipped user, and the deployed classifier on fresh pybullet-labelled poses.
 
 The baseline is the policy that executes at once (no requests), measured in the same process.
 """
@@ -96,14 +98,48 @@ def run(quick: bool = False, plot: bool = False, out: Path | None = None) -> dic
     result["pybullet_refinement"] = refine_with_pybullet(
         spec, best.q, best.stage1, 20 if quick else 150, 10 if quick else 100, seed=21,
         refit_every=10 if quick else 25, holdout=held)[0]
+    result["sim"] = sim_block(domain, quick)
     result["claims"] = {"reward>=-1": result["reward"]["mean"] >= -1.0, "actions<=2.5": result["actions"]["mean"] <= 2.5,
                         "success>=0.97": result["success"]["mean"] >= 0.97,
                         "train<30s": clean_seconds < 30.0,
                         "adaptation_lowers_raise_rate": result["adaptation"]["raise_rate_lowered"],
-                        "adaptation_success>=0.9": result["adaptation"]["success_kept_with_refinement"]}
+                        "adaptation_success>=0.9": result["adaptation"]["success_kept_with_refinement"],
+                        "sim_cooperative_success>=0.9": result["sim"]["users"]["cooperative"]["success"] >= 0.9}
     if plot:
         result["plot"] = str(_plot(result["curves"], out or Path("out") / "backpack_fig4.png").resolve())
     return result
+
+
+def sim_block(domain, quick: bool = False) -> dict:
+    """The shipped policy in the pybullet world: ``tamp run --world sim --seed s`` for every shipped user
+    and seed (the executive, with in-episode refinement), and the stage-1 and deployed classifiers
+    against fresh start poses labelled by the pybullet strap check."""
+    from ..executive import run_seeded
+    from ..request_mdp.learn import load_or_train
+    from ..request_mdp.models import fit_stage1
+    from ..request_mdp.simrefine import _metrics, holdout_poses
+
+    spec = domain.spec
+    t0 = time.perf_counter()
+    _q, s1 = load_or_train(spec)  # trains (and caches) when missing, as `tamp run` would
+    train_wall = time.perf_counter() - t0
+    seeds = range(10) if quick else range(50)
+    users = {}
+    t0 = time.perf_counter()
+    for path in sorted(spec.users.glob("*.yaml")):
+        user = domain.load_user(path)
+        eps = [run_seeded(domain, user, "sim", s) for s in seeds]
+        users[path.stem] = {"episodes": len(eps), "success": round(float(np.mean([e.succeeded for e in eps])), 4),
+                            "actions": round(float(np.mean([e.steps for e in eps])), 3)}
+    run_wall = time.perf_counter() - t0
+    held = holdout_poses(spec, 40 if quick else 200, seed=13)
+    stage1 = fit_stage1(spec, int(np.random.default_rng(spec.learning.seed).integers(2 ** 31))).classifier
+    return {"world": "sim (pybullet strap check)", "seeds_per_user": len(seeds), "users": users,
+            "stage3_episodes": spec.learning.sim_refinement,
+            "classifier_holdout": {"deployed": _metrics(s1.classifier, *held), "stage1_48_labels": _metrics(stage1, *held),
+                                   "labelled_by": "ProMP-conditioned strap motion in pybullet, fresh start poses of "
+                                                  f"{spec.data.people[0]} (seed 13)"},
+            "wall_seconds": {"load_or_train": round(train_wall, 2), "episodes": round(run_wall, 2)}}
 
 
 def _curve_stats(runs: list[list[dict]]) -> list[dict]:

@@ -6,7 +6,12 @@ writes into the domain's data/ folder:
 - responses.csv: for every simulated person and request, ``per_request`` recorded responses
   (pose before, request, pose after), each from a fresh random start pose;
 - demos.npz: ``demos`` strap demonstrations (the person's pose and the joint path the teacher, an IK
-  search along the strap path, found); the cooperative ProMP is fitted on them when loaded;
+  search along the strap path, found); the cooperative ProMP is fitted on them when loaded. As in
+  the paper (Fig. 3), the teacher demonstrates with the person in the task posture, the right arm
+  raised to the side, at different positions in front of the robot: one motion family, which one
+  Gaussian over the basis weights can represent. (Demonstrations drawn from all start postures mixed
+  the raised-arm motion with the hanging-arm one, whose feasible poses form thin bands; the ProMP
+  then reproduced only 16 of its 23 demonstrations and the feasible set was fragmented.);
 - poses.csv: ``labelled`` poses with a feasibility label: the demonstrations' poses and random start
   poses, all labelled by running the ProMP-conditioned strap motion in the sim check (IK-feasible,
   collision-free, reaches the shoulder);
@@ -18,6 +23,7 @@ from __future__ import annotations
 import argparse
 import csv
 import logging
+from dataclasses import replace
 from datetime import datetime, timezone
 from pathlib import Path
 
@@ -71,12 +77,13 @@ def generate(spec: Spec, seed: int = 0, command: str | None = None) -> dict:
         for r in rows:
             w.writerow([r["person"], r["request"]] + [f"{v:.5f}" for v in r["before"] + r["after"]])
     teacher = people[spec.data.people[0]]
+    posed = replace(teacher, start=replace(teacher.start, raised=1.0))  # the demonstration posture
     scene = StrapScene()
     try:
         demo_poses, demo_paths, tried = [], [], 0
         while len(demo_poses) < spec.data.demos:
             tried += 1
-            pose = np.array(teacher.random_body(rng).pose())
+            pose = np.array(posed.random_body(rng).pose())
             verdict = scene.check(pose)  # the teacher's search, standing in for kinesthetic teaching
             if verdict.feasible:
                 demo_poses.append(pose)
@@ -108,7 +115,8 @@ def generate(spec: Spec, seed: int = 0, command: str | None = None) -> dict:
         "responses": {"file": spec.data.responses.name, "people": sorted(people), "per_request": spec.data.per_request,
                       "rows": len(rows), "protocol": "fresh random start pose, one request, the response recorded"},
         "demos": {"file": spec.execute.demos.name, "count": len(demo_poses), "poses_tried": tried,
-                  "teacher": "IK search along the strap path from a few fixed starts (stands in for kinesthetic teaching)"},
+                  "teacher": "IK search along the strap path from a few fixed starts (stands in for kinesthetic teaching)",
+                  "posture": "right arm raised to the side, positions from the teacher's start area"},
         "poses": {"file": spec.data.poses.name, "count": len(labelled), "positive": positives,
                   "negative": len(labelled) - positives,
                   "label": "ProMP-conditioned strap motion is IK-feasible, collision-free and reaches the shoulder"},

@@ -6,6 +6,13 @@ feasible when every waypoint has an IK solution (position within 2 cm, approach 
 degrees), successive joint configurations stay close (one smooth motion, no flips), no robot link
 touches the person or the robot's stand, and the last waypoint reaches the shoulder.
 
+The check does not constrain the gripper's roll about its approach axis (the strap loop hangs around
+the arm either way), but IK needs a full orientation, so the motion holds one roll, ``ROLL``, along
+the whole path (teacher and primitive alike, so the demonstrations form one motion family). With the
+fingers' y axis along the arm (roll 0) IK failed at about a third of the raised-arm poses in front of
+the robot (65% feasible on 100 such poses); a quarter turn reaches 82% of them (measured over rolls
+0, +-45, +-90 and 180 degrees).
+
 This lives here because the shared robot layer (robots/) had no IK or collision API yet; it is
 meant to be folded into robots/ later.
 """
@@ -30,6 +37,7 @@ OFFSET = 0.11  # gripper to arm axis (the strap loop hangs from the fingers arou
 POS_TOL = 0.02
 ANGLE_TOL = math.radians(30)
 MAX_JUMP = 0.8  # radians between successive waypoints
+ROLL = math.pi / 2  # gripper roll about the approach axis, from the strap direction
 STAND_TOP = -0.02
 
 
@@ -62,6 +70,11 @@ class Verdict:
     reason: str
     joints: tuple[tuple[float, ...], ...] = ()  # the IK path, when one was found
     min_distance: float = float("nan")  # robot to person, metres
+
+
+def _rotate(v: np.ndarray, axis: np.ndarray, angle: float) -> np.ndarray:
+    """``v`` rotated by ``angle`` about the unit vector ``axis`` (Rodrigues)."""
+    return v * math.cos(angle) + np.cross(axis, v) * math.sin(angle) + axis * (axis @ v) * (1 - math.cos(angle))
 
 
 def _quat_from_axes(approach: np.ndarray, along: np.ndarray) -> tuple[float, ...]:
@@ -134,9 +147,12 @@ class StrapScene:
 
     def ee(self) -> tuple[np.ndarray, np.ndarray]:
         """Grasp-target position and approach axis (its z axis)."""
+        pos, m = self.ee_frame()
+        return pos, m[:, 2]
+
+    def ee_frame(self) -> tuple[np.ndarray, np.ndarray]:
         st = self._p.getLinkState(self.robot, EE_LINK, computeForwardKinematics=True, physicsClientId=self.cid)
-        m = np.array(self._p.getMatrixFromQuaternion(st[5])).reshape(3, 3)
-        return np.array(st[4]), m[:, 2]
+        return np.array(st[4]), np.array(self._p.getMatrixFromQuaternion(st[5])).reshape(3, 3)
 
     def min_distance(self, bodies, horizon: float = 0.05) -> float:
         best = horizon
@@ -181,7 +197,7 @@ class StrapScene:
         path, dmin = [], 0.05
         for i, (pos, app) in enumerate(zip(targets, approaches)):
             along = targets[min(i + 1, len(targets) - 1)] - targets[max(i - 1, 0)]
-            orn = _quat_from_axes(app, along)
+            orn = _quat_from_axes(app, _rotate(along, app / np.linalg.norm(app), ROLL))
             # with a primitive, IK starts from the last solution and is pulled toward the primitive's joints
             qn = self._ik(pos, orn, q, q if seeds is None else seeds[i])
             at, axis = self.ee()

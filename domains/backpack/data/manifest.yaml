@@ -1,6 +1,6 @@
 generated_by: python -m tamp.request_mdp.datagen domains/backpack --seed 0
 seed: 0
-generated_at: '2026-12-14T17:27:31Z'
+generated_at: '2026-12-14T18:04:02Z'
 responses:
   file: responses.csv
   people:
@@ -14,13 +14,14 @@ responses:
 demos:
   file: demos.npz
   count: 23
-  poses_tried: 89
+  poses_tried: 42
   teacher: IK search along the strap path from a few fixed starts (stands in for kinesthetic
     teaching)
+  posture: right arm raised to the side, positions from the teacher's start area
 poses:
   file: poses.csv
   count: 48
-  positive: 22
-  negative: 26
+  positive: 25
+  negative: 23
   label: ProMP-conditioned strap motion is IK-feasible, collision-free and reaches
     the shoulder
