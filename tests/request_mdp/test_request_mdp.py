@@ -193,6 +193,7 @@ def test_learn_caches_the_policy_and_reuses_it(tmp_path):
     d = tmp_path / "backpack"
     shutil.copytree(ROOT, d, ignore=shutil.ignore_patterns("cache"))
     text = (d / "domain.yaml").read_text().replace("iterations: 30000", "iterations: 3000")
+    text = text.replace("  sim_refinement: 150 ", "  sim_refinement: 0 ")  # stage 3 has its own (slow) test
     (d / "domain.yaml").write_text(text)
     from tamp.request_mdp.learn import learn
 
@@ -237,7 +238,7 @@ def test_learn_with_pybullet_refinement_caches_a_refitted_classifier(tmp_path):
 
     d = tmp_path / "backpack"
     shutil.copytree(ROOT, d, ignore=shutil.ignore_patterns("cache"))
-    text = (d / "domain.yaml").read_text().replace("  sim_refinement: 0 ", "  sim_refinement: 30 ")
+    text = (d / "domain.yaml").read_text().replace("  sim_refinement: 150 ", "  sim_refinement: 30 ")
     (d / "domain.yaml").write_text(text)
     dom = load_domain(d)
     report = learn(dom)
@@ -269,3 +270,31 @@ def test_plan_table_follows_the_greedy_policy_to_execute(domain):
     assert rows and rows[0]["step"]["action"] == policy.decide(state).action
     assert all(r["step"]["action"] != "execute" for r in rows[:-1])
     assert 0.0 <= policy.stats.goal_probability <= 1.0 and policy.stats.expected_steps >= 1
+
+
+def test_strap_primitive_reproduces_the_shipped_demonstrations_in_pybullet(domain):
+    # the demonstrations share one posture (arm raised) and one gripper roll, so the ProMP conditioned on a
+    # demonstrated pose runs a feasible strap motion there (the mixed-posture set reproduced 16 of 23)
+    from tamp.request_mdp.datagen import primitive_check
+    from tamp.request_mdp.feasibility import StrapScene
+    from tamp.request_mdp.promp import StrapPrimitive
+
+    with np.load(domain.spec.execute.demos) as a:
+        poses = a["poses"]
+    promp = StrapPrimitive.load(domain.spec.execute.demos)
+    scene = StrapScene()
+    try:
+        ok = [primitive_check(scene, promp, p).feasible for p in poses]
+    finally:
+        scene.close()
+    assert len(ok) == 23 and sum(ok) >= 21
+    assert poses[:, 5].min() > 0.3  # every demonstrated elbow is raised (shoulder height 0.45)
+
+
+@pytest.mark.slow
+def test_cooperative_user_succeeds_in_the_pybullet_world_most_of_the_time(domain):
+    from tamp.executive import run_seeded
+
+    user = domain.default_user()
+    eps = [run_seeded(domain, user, "sim", s) for s in range(20)]
+    assert sum(e.succeeded for e in eps) >= 16
