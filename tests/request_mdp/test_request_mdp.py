@@ -22,6 +22,18 @@ def domain():
 
 
 @pytest.fixture(scope="module")
+def stage2_domain(tmp_path_factory):
+    """The shipped domain without stage 3 (no pybullet refinement when it trains: keeps the tests fast)."""
+    d = tmp_path_factory.mktemp("stage2") / "backpack"
+    shutil.copytree(ROOT, d, ignore=shutil.ignore_patterns("cache"))
+    f = d / "domain.yaml"
+    text = f.read_text()
+    assert "  sim_refinement: 300 " in text
+    f.write_text(text.replace("  sim_refinement: 300 ", "  sim_refinement: 0 "))
+    return load_domain(d)
+
+
+@pytest.fixture(scope="module")
 def stage1(domain):
     from tamp.request_mdp.models import fit_stage1
 
@@ -146,7 +158,8 @@ def test_promp_conditioned_on_a_demo_pose_stays_near_that_demo(domain):
     assert np.abs(mean - trajs[0]).mean() < np.abs(other - trajs[0]).mean()
 
 
-def test_symbolic_episode_ends_with_execute_and_policy_stops_after(domain):
+def test_symbolic_episode_ends_with_execute_and_policy_stops_after(stage2_domain):
+    domain = stage2_domain
     user = domain.default_user()
     world = domain.make_world(WorldConfig("symbolic", user, np.random.default_rng(0)))
     obs = world.observe()
@@ -193,7 +206,7 @@ def test_learn_caches_the_policy_and_reuses_it(tmp_path):
     d = tmp_path / "backpack"
     shutil.copytree(ROOT, d, ignore=shutil.ignore_patterns("cache"))
     text = (d / "domain.yaml").read_text().replace("iterations: 30000", "iterations: 3000")
-    text = text.replace("  sim_refinement: 150 ", "  sim_refinement: 0 ")  # stage 3 has its own (slow) test
+    text = text.replace("  sim_refinement: 300 ", "  sim_refinement: 0 ")  # stage 3 has its own (slow) test
     (d / "domain.yaml").write_text(text)
     from tamp.request_mdp.learn import learn
 
@@ -238,7 +251,7 @@ def test_learn_with_pybullet_refinement_caches_a_refitted_classifier(tmp_path):
 
     d = tmp_path / "backpack"
     shutil.copytree(ROOT, d, ignore=shutil.ignore_patterns("cache"))
-    text = (d / "domain.yaml").read_text().replace("  sim_refinement: 150 ", "  sim_refinement: 30 ")
+    text = (d / "domain.yaml").read_text().replace("  sim_refinement: 300 ", "  sim_refinement: 30 ")
     (d / "domain.yaml").write_text(text)
     dom = load_domain(d)
     report = learn(dom)
@@ -260,7 +273,8 @@ def test_missing_recordings_say_how_to_record_them(tmp_path):
         dom.learn()
 
 
-def test_plan_table_follows_the_greedy_policy_to_execute(domain):
+def test_plan_table_follows_the_greedy_policy_to_execute(stage2_domain):
+    domain = stage2_domain
     from tamp.request_mdp.domain import PoseState
     from tamp.request_mdp.person import Body
 
