@@ -28,7 +28,10 @@ def _curve_stats(curves: list[list[float]], target: float) -> dict:
             "success_by_interactions_per_repeat": [[round(f, 3) for f in c] for c in curves],
             "first_interaction_at_target_per_repeat": [next((k + 1 for k, f in enumerate(c) if f >= target), None)
                                                        for c in curves],
-            "first_interaction_median_at_target": next((k + 1 for k, f in enumerate(med) if f >= target), None)}
+            "first_interaction_median_at_target": next((k + 1 for k, f in enumerate(med) if f >= target), None),
+            # stricter: the interaction from which the median curve never falls below the target again
+            "median_stays_at_target_from": next((k + 1 for k in range(len(med)) if (med[k:] >= target).all()), None),
+            "median_success_at_last_interaction": round(float(med[-1]), 3) if len(med) else None}
 
 
 def _acquisition(domain, quick: bool) -> dict:
@@ -43,7 +46,7 @@ def _acquisition(domain, quick: bool) -> dict:
     from ..goal_selection.acquisition import AcquisitionConfig, acquire, goal_report, held_out_scenes, success_rate
 
     base = domain.scene.with_objects(())
-    n_tests = 4 if quick else max(domain.parts.learning.test_scenes, 13)
+    n_tests = 4 if quick else 13  # the paper's thirteen test images
     limit = 2 if quick else domain.parts.learning.interactions
     repeats = 1 if quick else 3
     guided_repeats = 1 if quick else 2
@@ -52,7 +55,8 @@ def _acquisition(domain, quick: bool) -> dict:
     no_tie = replace(anneal, tie_tolerance=0.0)
     out = {"planner": {"default": {"shaping": anneal.shaping, "tie_tolerance": anneal.tie_tolerance,
                                    "polish": anneal.polish},
-                       "guided_ablation": {"shaping": guided.shaping, "tie_tolerance": 0.0, "polish": False}},
+                       "guided_ablation": {"shaping": guided.shaping, "tie_tolerance": 0.0, "polish": False},
+                       "polish_top": anneal.polish_top},
            "profile": {"alpha0": domain.parts.profile.alpha0, "beta0": domain.parts.profile.beta0,
                        "bandwidth_bounds": [domain.parts.profile.h_min, domain.parts.profile.h_max]}}
     for name in (USERS[:1] if quick else USERS):
@@ -62,7 +66,7 @@ def _acquisition(domain, quick: bool) -> dict:
                                 AcquisitionConfig(test_objects=(3, 6)))
         same = held_out_scenes(base, n_tests, np.random.default_rng(1000 + user.seed))
         t0 = time.perf_counter()
-        curves, same_curves, g_curves, g_same, spoken, labelled, selected = [], [], [], [], [], [], []
+        curves, same_curves, g_curves, spoken, labelled, selected = [], [], [], [], [], []
         reports: dict = {"after_first": [], "after_last": []}
         for r in range(repeats if paper or quick else 1):
             seed = [7, user.seed, r]
@@ -80,7 +84,6 @@ def _acquisition(domain, quick: bool) -> dict:
                 g = acquire(user, base, np.random.default_rng(seed), domain.parts.profile, guided,
                             tests=tests, until_good=False, max_interactions=limit)
                 g_curves.append(g.curve)
-                g_same.append([success_rate(user, p, same, np.random.default_rng(5), guided) for p in g.profiles])
             for key, k in (("after_first", 0), ("after_last", -1)):
                 rep = {"different_scenes": goal_report(user, acq.profiles[k], tests, np.random.default_rng(6), anneal),
                        "training_like_scenes": goal_report(user, acq.profiles[k], same, np.random.default_rng(6), anneal),
@@ -100,7 +103,6 @@ def _acquisition(domain, quick: bool) -> dict:
                 "training_like_test_scenes_4_objects": _curve_stats(same_curves, user.target_fraction),
                 "guided_planner_repeats": len(g_curves),
                 "guided_planner_different_scenes": _curve_stats(g_curves, user.target_fraction),
-                "guided_planner_training_like_scenes": _curve_stats(g_same, user.target_fraction),
             }
             entry["goal_reports_per_repeat"] = reports
         entry.update({"instructions_per_interaction_median": float(np.median(spoken)),

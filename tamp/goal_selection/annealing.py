@@ -33,7 +33,8 @@ class AnnealConfig:
     t_end: float = 0.0005
     shaping: float = 0.0  # guide weight of closeness in the chains' objective (0: anneal V only)
     tie_tolerance: float = 1e-3  # V tie band for the closeness tie-break (0: pure argmax V)
-    polish: bool = True  # steepest ascent on V from the best annealed placement
+    polish: bool = True  # steepest ascent on V from the best annealed placements
+    polish_top: int = 4  # how many chains' best placements are polished
 
 
 def random_placements(rng: np.random.Generator, free: np.ndarray, n_objects: int, count: int) -> np.ndarray:
@@ -124,12 +125,13 @@ def _anneal(profile: Profile, fmap: FeatureMap, free: np.ndarray, n_objects: int
     cand_v = np.concatenate([tb_v, bj_v])
     cand_s = np.concatenate([tb_s, bj_s])
     if config.polish:
-        top = cand_p[int(np.argmax(cand_v))]
-        pol, pv, ps, n_eval = _polish(profile, fmap, free, top, float(cand_v.max()), close)
-        evaluated += n_eval
-        cand_p = np.vstack([cand_p, pol])
-        cand_v = np.append(cand_v, pv)
-        cand_s = np.append(cand_s, ps)
+        # polish the chains' best few placements: annealing often ends one relocation short
+        for i in np.argsort(-bj_v, kind="stable")[:config.polish_top]:
+            pol, pv, ps, n_eval = _polish(profile, fmap, free, bj_p[i], float(bj_v[i]), close)
+            evaluated += n_eval
+            cand_p = np.vstack([cand_p, pol])
+            cand_v = np.append(cand_v, pv)
+            cand_s = np.append(cand_s, ps)
     k = _lexicographic(cand_v, cand_s, config.tie_tolerance if tie else 0.0)
     return Placement(tuple(int(c) for c in cand_p[k]), float(cand_v[k])), evaluated
 
