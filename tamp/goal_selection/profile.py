@@ -90,10 +90,10 @@ class Profile:
         return a / (a + b)
 
     def value_and_shaping(self, feats: np.ndarray, reference: float = 0.15) -> tuple[np.ndarray, np.ndarray]:
-        """V(f) and a shaping term: minus the mean squared distance (in units of ``reference``, the
-        same for every feature) to the nearest good example. It leads annealing out of the flat
-        prior region, and among placements of (nearly) equal V it prefers the one most like a
-        state the user called tidy."""
+        """V(f) and a closeness term: minus the mean squared distance (in units of ``reference``,
+        the same for every feature) to the nearest good example. The planner uses it only to break
+        ties among placements within a small tolerance of the best V (and, as an ablation, to
+        guide the annealing chains)."""
         f = np.atleast_2d(feats)
         if len(self.points) == 0 or not self.alpha.any():
             v = self.value(f)
