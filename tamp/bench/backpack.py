@@ -123,13 +123,16 @@ def sim_block(domain, quick: bool = False) -> dict:
     t0 = time.perf_counter()
     _q, s1 = load_or_train(spec)  # trains (and caches) when missing, as `tamp run` would
     train_wall = time.perf_counter() - t0
-    seeds = range(10) if quick else range(50)
+    seeds = range(10) if quick else range(100)  # 100 seeds: the standard error of a ~90% rate is then 3%
     users = {}
     t0 = time.perf_counter()
     for path in sorted(spec.users.glob("*.yaml")):
         user = domain.load_user(path)
         eps = [run_seeded(domain, user, "sim", s) for s in seeds]
-        users[path.stem] = {"episodes": len(eps), "success": round(float(np.mean([e.succeeded for e in eps])), 4),
+        ok = np.array([e.succeeded for e in eps], dtype=float)
+        users[path.stem] = {"episodes": len(eps), "success": round(float(ok.mean()), 4),
+                            "success_se": round(float(ok.std(ddof=1) / np.sqrt(len(ok))), 4),
+                            "success_first_50_seeds": round(float(ok[:50].mean()), 4),
                             "actions": round(float(np.mean([e.steps for e in eps])), 3)}
     run_wall = time.perf_counter() - t0
     held = holdout_poses(spec, 40 if quick else 200, seed=13)

@@ -4,7 +4,8 @@
 
 writes into the domain's data/ folder:
 - responses.csv: for every simulated person and request, ``per_request`` recorded responses
-  (pose before, request, pose after), each from a fresh random start pose;
+  (pose before, request, pose after), each from a fresh random start pose (for the raise request,
+  one with the arm down);
 - demos.npz: ``demos`` strap demonstrations (the person's pose and the joint path the teacher, an IK
   search along the strap path, found); the cooperative ProMP is fitted on them when loaded. As in
   the paper (Fig. 3), the teacher demonstrates with the person in the task posture, the right arm
@@ -30,7 +31,7 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-from .person import Person
+from .person import RAISE, Person
 from .promp import StrapPrimitive
 from .spec import Spec
 
@@ -49,9 +50,13 @@ def record_responses(people: dict[str, Person], requests: tuple[str, ...], per_r
                      rng: np.random.Generator) -> list[dict]:
     rows = []
     for name, person in people.items():
+        # a person is asked to raise the arm when it is down: recording the request at a start pose with
+        # the arm already raised would put "nothing happened" into the response model as often as the
+        # arm starts raised, and the model would then ask to raise about twice as often as it must
+        lowered = replace(person, start=replace(person.start, raised=0.0))
         for req in requests:
             for _ in range(per_request):
-                body = person.random_body(rng)
+                body = (lowered if req == RAISE else person).random_body(rng)
                 after, _what = person.respond(body, req, rng)
                 rows.append({"person": name, "request": req, "before": body.pose(), "after": after.pose()})
     return rows
@@ -113,7 +118,7 @@ def generate(spec: Spec, seed: int = 0, command: str | None = None) -> dict:
         "seed": seed,
         "generated_at": datetime.now(timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ"),
         "responses": {"file": spec.data.responses.name, "people": sorted(people), "per_request": spec.data.per_request,
-                      "rows": len(rows), "protocol": "fresh random start pose, one request, the response recorded"},
+                      "rows": len(rows), "protocol": "fresh random start pose (arm down for raise_right_arm), one request, the response recorded"},
         "demos": {"file": spec.execute.demos.name, "count": len(demo_poses), "poses_tried": tried,
                   "teacher": "IK search along the strap path from a few fixed starts (stands in for kinesthetic teaching)",
                   "posture": "right arm raised to the side, positions from the teacher's start area"},

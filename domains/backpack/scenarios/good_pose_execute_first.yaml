@@ -5,5 +5,5 @@ world: symbolic
 seed: 2
 events:
   - after: start
-    set: {x: 0.45, y: 0.1, elevation: 85, swing: 15, flexion: 15}
+    set: {x: 0.5, y: 0.45, elevation: 85, swing: 15, flexion: 15}
 expect: {goal: reached, actions_include: [execute], actions_exclude: [move_forward, move_backward, move_left, move_right, raise_right_arm], steps: {max: 1}}

@@ -2,7 +2,7 @@ person: reluctant
 description: Often ignores requests and takes small steps.
 compliance: 0.6
 sway: 0.01
-start: {x: [0.2, 0.75], y: [-0.2, 0.75], raised: 0.3}
+start: {x: [0.20, 0.75], y: [-0.05, 0.90], raised: 0.3}   # robot base frame; the raised-arm strap motion is feasible for y in about [0.2, 0.75]
 requests:
   move_forward: {step: 0.08, noise: 0.03}
   move_backward: {step: 0.08, noise: 0.03}
