@@ -23,6 +23,13 @@ def _plt():
     return plt
 
 
+def _save(plt, fig, path: Path) -> Path:
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
 def _ellipse(ax, mean: np.ndarray, cov: np.ndarray, color, n_std: float = 2.0) -> None:
     vals, vecs = np.linalg.eigh(cov)
     ang = np.linspace(0, 2 * np.pi, 60)
@@ -61,10 +68,7 @@ def plot_demos(demos: DemoSet, path: Path, title: str) -> Path:
     axes[0][0].plot([], [], "o", color="grey", label="start frame")
     axes[0][0].plot([], [], "o", color="k", label="target frame (arrow: x axis)")
     axes[0][0].legend(loc="best", fontsize=8)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+    return _save(plt, fig, path)
 
 
 def plot_states(model: TPHSMM, demos: DemoSet, path: Path, title: str) -> Path:
@@ -90,10 +94,7 @@ def plot_states(model: TPHSMM, demos: DemoSet, path: Path, title: str) -> Path:
                    ylabel=yl.replace("[m]", "(local) [m]"))
             ax.set_aspect("equal", adjustable="datalim")
             ax.grid(alpha=0.3)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+    return _save(plt, fig, path)
 
 
 def new_frames(demos: DemoSet, rng: np.random.Generator, n: int) -> list[tuple[list[Frame], np.ndarray]]:
@@ -142,10 +143,7 @@ def plot_reproductions(model: TPHSMM, demos: DemoSet, path: Path, title: str, rn
     ax.set(title=f"{title}: speed levels (same path)", xlabel="time [s]", ylabel="speed [m/s]")
     ax.legend(fontsize=8)
     ax.grid(alpha=0.3)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+    return _save(plt, fig, path)
 
 
 def plot_interaction(model: InteractionProMP, demos: DemoSet, path: Path, title: str) -> Path:
@@ -180,10 +178,7 @@ def plot_interaction(model: InteractionProMP, demos: DemoSet, path: Path, title:
     ax.set(title=f"{title}: conditioned distribution (dotted: demo)", xlabel="phase", ylabel="position [m]")
     ax.legend(fontsize=8)
     ax.grid(alpha=0.3)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+    return _save(plt, fig, path)
 
 
 def plot_primitive(model, demos: DemoSet, out_dir: Path, name: str, seed: int = 0) -> list[Path]:
