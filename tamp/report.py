@@ -19,12 +19,15 @@ def step_line(line: TraceLine) -> str:
         text += f'  says "{line.step.utterance}"'
     outcome = (f"{line.outcome}" + (f" ({line.why})" if line.why and line.why != line.outcome else "")) if line.outcome else None
     outcome = outcome or ("unexpected: " + ", ".join(line.observed) if isinstance(line.observed, list) else "unexpected")
-    text += f"\n     -> {outcome}" if line.expected else ""
+    if line.expected:
+        text += f"\n     -> {outcome}"
+    elif line.result.events:  # kinds without discrete outcomes: say what the world reported
+        text += "\n     -> " + "; ".join(line.result.events)
     if line.result.status.value != "done":
         text += f"\n     !! {line.result.status.value}: {line.result.reason}"
     motion = line.result.motion
     if motion:
-        keys = ("duration", "path_length", "peak_speed", "min_person_distance")
+        keys = ("duration", "path_length", "peak_speed", "min_person_distance", "p_success")
         parts = [f"{k} {motion[k]:.3g}" for k in keys if isinstance(motion.get(k), (int, float))]
         if parts:
             text += "\n     motion: " + ", ".join(parts)
