@@ -28,7 +28,7 @@ learning:
   online_step_size: 0.3               # stage 3: refinement with the person (eq. 2 on real steps)
   planning_steps: 50                  # Dyna planning updates per real step, with the adapted model
   exact_execute: true                 # Q(x, EXECUTE) = its cost from the classifier (false: approximate it, as the paper)
-  sim_refinement: 300                 # stage 3: `tamp learn` refines against pybullet for this many episodes (~0.1 s each; 0 = off)
+  sim_refinement: 500                 # stage 3: `tamp learn` refines against pybullet for this many episodes (~0.1 s each; 0 = off)
   seed: 0
 models:
   kde: {bandwidths: [0.005, 0.01, 0.02, 0.03, 0.05, 0.08], folds: 5}
@@ -38,7 +38,7 @@ data:
   poses: data/poses.csv               # labelled poses: is the strap motion feasible there?
   people: [cooperative, noisy]        # whose recordings build the response model (two users, as in the paper)
   per_request: 50
-  labelled: 48
-  demos: 23
+  labelled: 96                        # the 2 x 23 demonstrations (both postures) and 50 random start poses
+  demos: 23                           # per posture (arm raised, arm hanging)
 users: users
 default_user: cooperative

@@ -6,13 +6,13 @@ writes into the domain's data/ folder:
 - responses.csv: for every simulated person and request, ``per_request`` recorded responses
   (pose before, request, pose after), each from a fresh random start pose (for the raise request,
   one with the arm down);
-- demos.npz: ``demos`` strap demonstrations (the person's pose and the joint path the teacher, an IK
-  search along the strap path, found); the cooperative ProMP is fitted on them when loaded. As in
-  the paper (Fig. 3), the teacher demonstrates with the person in the task posture, the right arm
-  raised to the side, at different positions in front of the robot: one motion family, which one
-  Gaussian over the basis weights can represent. (Demonstrations drawn from all start postures mixed
-  the raised-arm motion with the hanging-arm one, whose feasible poses form thin bands; the ProMP
-  then reproduced only 16 of its 23 demonstrations and the feasible set was fragmented.);
+- demos.npz: ``demos`` strap demonstrations per posture (the person's pose, the joint path the
+  teacher, an IK search along the strap path, found, and the posture: 0 = right arm raised to the
+  side, 1 = arm hanging), at different positions in front of the robot (paper, Fig. 3). Each posture
+  is one motion family and gets its own cooperative ProMP when loaded; EXECUTE runs the one whose
+  demonstrated poses are nearest (see promp.py). (One ProMP over both postures reproduced only 16 of
+  23 demonstrations; raised-arm demonstrations alone left a person who cannot raise the arm with no
+  feasible strap motion anywhere.);
 - poses.csv: ``labelled`` poses with a feasibility label: the demonstrations' poses and random start
   poses, all labelled by running the ProMP-conditioned strap motion in the sim check (IK-feasible,
   collision-free, reaches the shoulder);
@@ -82,19 +82,24 @@ def generate(spec: Spec, seed: int = 0, command: str | None = None) -> dict:
         for r in rows:
             w.writerow([r["person"], r["request"]] + [f"{v:.5f}" for v in r["before"] + r["after"]])
     teacher = people[spec.data.people[0]]
-    posed = replace(teacher, start=replace(teacher.start, raised=1.0))  # the demonstration posture
     scene = StrapScene()
     try:
-        demo_poses, demo_paths, tried = [], [], 0
-        while len(demo_poses) < spec.data.demos:
-            tried += 1
-            pose = np.array(posed.random_body(rng).pose())
-            verdict = scene.check(pose)  # the teacher's search, standing in for kinesthetic teaching
-            if verdict.feasible:
-                demo_poses.append(pose)
-                demo_paths.append(np.array(verdict.joints))
-        promp = StrapPrimitive.fit(np.array(demo_poses), np.array(demo_paths))
-        np.savez(spec.execute.demos, poses=np.array(demo_poses), trajectories=np.array(demo_paths))
+        demo_poses, demo_paths, postures, tried = [], [], [], {}
+        for posture, raised in enumerate((1.0, 0.0)):  # the demonstration postures: arm raised, arm hanging
+            posed = replace(teacher, start=replace(teacher.start, raised=raised))
+            found = tried[posture] = 0
+            while found < spec.data.demos:
+                tried[posture] += 1
+                pose = np.array(posed.random_body(rng).pose())
+                verdict = scene.check(pose)  # the teacher's search, standing in for kinesthetic teaching
+                if verdict.feasible:
+                    demo_poses.append(pose)
+                    demo_paths.append(np.array(verdict.joints))
+                    postures.append(posture)
+                    found += 1
+        promp = StrapPrimitive.fit(np.array(demo_poses), np.array(demo_paths), groups=np.array(postures))
+        np.savez(spec.execute.demos, poses=np.array(demo_poses), trajectories=np.array(demo_paths),
+                 posture=np.array(postures))
         # every label comes from the motion the robot really executes (the ProMP-conditioned strap motion),
         # also at the demonstrations' poses: a demonstrated pose the primitive cannot reproduce is a failure
         labelled = []
@@ -119,9 +124,10 @@ def generate(spec: Spec, seed: int = 0, command: str | None = None) -> dict:
         "generated_at": datetime.now(timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ"),
         "responses": {"file": spec.data.responses.name, "people": sorted(people), "per_request": spec.data.per_request,
                       "rows": len(rows), "protocol": "fresh random start pose (arm down for raise_right_arm), one request, the response recorded"},
-        "demos": {"file": spec.execute.demos.name, "count": len(demo_poses), "poses_tried": tried,
+        "demos": {"file": spec.execute.demos.name, "count": len(demo_poses), "poses_tried": {"raised": tried[0], "hanging": tried[1]},
                   "teacher": "IK search along the strap path from a few fixed starts (stands in for kinesthetic teaching)",
-                  "posture": "right arm raised to the side, positions from the teacher's start area"},
+                  "posture": f"{spec.data.demos} with the right arm raised to the side, {spec.data.demos} with it hanging; "
+                              "positions from the teacher's start area; one ProMP per posture"},
         "poses": {"file": spec.data.poses.name, "count": len(labelled), "positive": positives,
                   "negative": len(labelled) - positives,
                   "label": "ProMP-conditioned strap motion is IK-feasible, collision-free and reaches the shoulder"},

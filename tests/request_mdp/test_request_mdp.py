@@ -28,8 +28,8 @@ def stage2_domain(tmp_path_factory):
     shutil.copytree(ROOT, d, ignore=shutil.ignore_patterns("cache"))
     f = d / "domain.yaml"
     text = f.read_text()
-    assert "  sim_refinement: 300 " in text
-    f.write_text(text.replace("  sim_refinement: 300 ", "  sim_refinement: 0 "))
+    assert "  sim_refinement: 500 " in text
+    f.write_text(text.replace("  sim_refinement: 500 ", "  sim_refinement: 0 "))
     return load_domain(d)
 
 
@@ -150,8 +150,8 @@ def test_promp_conditioned_on_a_demo_pose_stays_near_that_demo(domain):
     from tamp.request_mdp.promp import StrapPrimitive
 
     with np.load(domain.spec.execute.demos) as a:
-        poses, trajs = a["poses"], a["trajectories"]
-    promp = StrapPrimitive.fit(poses, trajs)
+        poses, trajs, groups = a["poses"], a["trajectories"], a["posture"]
+    promp = StrapPrimitive.fit(poses, trajs, groups=groups)
     mean = promp.condition(poses[0])
     other = promp.condition(poses[1])
     assert mean.shape == trajs[0].shape
@@ -206,7 +206,7 @@ def test_learn_caches_the_policy_and_reuses_it(tmp_path):
     d = tmp_path / "backpack"
     shutil.copytree(ROOT, d, ignore=shutil.ignore_patterns("cache"))
     text = (d / "domain.yaml").read_text().replace("iterations: 30000", "iterations: 3000")
-    text = text.replace("  sim_refinement: 300 ", "  sim_refinement: 0 ")  # stage 3 has its own (slow) test
+    text = text.replace("  sim_refinement: 500 ", "  sim_refinement: 0 ")  # stage 3 has its own (slow) test
     (d / "domain.yaml").write_text(text)
     from tamp.request_mdp.learn import learn
 
@@ -251,7 +251,7 @@ def test_learn_with_pybullet_refinement_caches_a_refitted_classifier(tmp_path):
 
     d = tmp_path / "backpack"
     shutil.copytree(ROOT, d, ignore=shutil.ignore_patterns("cache"))
-    text = (d / "domain.yaml").read_text().replace("  sim_refinement: 300 ", "  sim_refinement: 30 ")
+    text = (d / "domain.yaml").read_text().replace("  sim_refinement: 500 ", "  sim_refinement: 30 ")
     (d / "domain.yaml").write_text(text)
     dom = load_domain(d)
     report = learn(dom)
@@ -287,22 +287,39 @@ def test_plan_table_follows_the_greedy_policy_to_execute(stage2_domain):
 
 
 def test_strap_primitive_reproduces_the_shipped_demonstrations_in_pybullet(domain):
-    # the demonstrations share one posture (arm raised) and one gripper roll, so the ProMP conditioned on a
-    # demonstrated pose runs a feasible strap motion there (the mixed-posture set reproduced 16 of 23)
+    # one CoProMP per demonstrated posture (arm raised, arm hanging), each one motion family with one
+    # gripper roll, so the primitive conditioned on a demonstrated pose runs a feasible strap motion there
+    # (a single ProMP over both postures reproduced 16 of 23)
     from tamp.request_mdp.datagen import primitive_check
     from tamp.request_mdp.feasibility import StrapScene
     from tamp.request_mdp.promp import StrapPrimitive
 
     with np.load(domain.spec.execute.demos) as a:
-        poses = a["poses"]
+        poses, posture = a["poses"], a["posture"]
     promp = StrapPrimitive.load(domain.spec.execute.demos)
     scene = StrapScene()
     try:
-        ok = [primitive_check(scene, promp, p).feasible for p in poses]
+        ok = np.array([primitive_check(scene, promp, p).feasible for p in poses])
     finally:
         scene.close()
-    assert len(ok) == 23 and sum(ok) >= 21
-    assert poses[:, 5].min() > 0.3  # every demonstrated elbow is raised (shoulder height 0.45)
+    raised, hanging = posture == 0, posture == 1
+    assert raised.sum() == 23 and hanging.sum() == 23
+    assert poses[raised, 5].min() > 0.3 and poses[hanging, 5].max() < 0.3  # elbow height (shoulder at 0.45)
+    assert ok[raised].sum() >= 21 and ok[hanging].sum() >= 17
+
+
+def test_execute_runs_the_primitive_of_the_nearest_demonstrated_posture(domain):
+    from tamp.request_mdp.person import Body
+    from tamp.request_mdp.promp import StrapPrimitive
+
+    with np.load(domain.spec.execute.demos) as a:
+        poses, posture = a["poses"], a["posture"]
+    promp = StrapPrimitive.load(domain.spec.execute.demos)
+    assert [promp.family(p) for p in poses] == list(posture)
+    up = np.array(Body(0.5, 0.4, np.radians(85), np.radians(15), np.radians(15)).pose())
+    down = np.array(Body(0.5, 0.4, np.radians(10), np.radians(15), np.radians(15)).pose())
+    assert promp.family(up) == 0 and promp.family(down) == 1
+    assert not np.allclose(promp.condition(up), promp.condition(down), atol=0.1)
 
 
 @pytest.mark.slow
@@ -312,3 +329,15 @@ def test_cooperative_user_succeeds_in_the_pybullet_world_most_of_the_time(domain
     user = domain.default_user()
     eps = [run_seeded(domain, user, "sim", s) for s in range(20)]
     assert sum(e.succeeded for e in eps) >= 16
+
+
+@pytest.mark.slow
+def test_broken_arm_user_is_helped_in_the_pybullet_world_sometimes(domain):
+    # the hanging-arm strap motion is feasible only in a band near the robot and depends on the arm's
+    # swing and elbow flexion, which no request changes: about 60% over 100 seeds, never 0 as with
+    # raised-arm demonstrations only
+    from tamp.executive import run_seeded
+
+    user = domain.load_user(domain.spec.users / "broken_arm.yaml")
+    eps = [run_seeded(domain, user, "sim", s) for s in range(20)]
+    assert sum(e.succeeded for e in eps) >= 8

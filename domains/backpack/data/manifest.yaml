@@ -1,6 +1,6 @@
 generated_by: python -m tamp.request_mdp.datagen domains/backpack --seed 0
 seed: 0
-generated_at: '2026-12-14T18:22:23Z'
+generated_at: '2026-12-14T18:39:34Z'
 responses:
   file: responses.csv
   people:
@@ -14,15 +14,18 @@ responses:
     response recorded
 demos:
   file: demos.npz
-  count: 23
-  poses_tried: 35
+  count: 46
+  poses_tried:
+    raised: 35
+    hanging: 154
   teacher: IK search along the strap path from a few fixed starts (stands in for kinesthetic
     teaching)
-  posture: right arm raised to the side, positions from the teacher's start area
+  posture: 23 with the right arm raised to the side, 23 with it hanging; positions
+    from the teacher's start area; one ProMP per posture
 poses:
   file: poses.csv
-  count: 48
-  positive: 24
-  negative: 24
+  count: 96
+  positive: 61
+  negative: 35
   label: ProMP-conditioned strap motion is IK-feasible, collision-free and reaches
     the shoulder

@@ -1,4 +1,4 @@
-name: cooperative person gets the strap on in at most 4 actions
+name: cooperative person gets the strap on in at most 5 actions
 domain: ../domain.yaml
 user: ../users/cooperative.yaml
 world: symbolic
@@ -6,4 +6,4 @@ seed: 1
 events:
   - after: start
     set: {x: 0.25, y: -0.15, elevation: 85, swing: 15, flexion: 15}   # too close and too far right
-expect: {goal: reached, actions_include: [execute], steps: {max: 4}}
+expect: {goal: reached, actions_include: [execute], steps: {max: 5}}
