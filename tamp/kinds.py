@@ -9,7 +9,7 @@ from pathlib import Path
 from typing import Callable
 
 from .contracts import Domain, DomainKind
-from .errors import InputError, did_you_mean  # noqa: F401 (did_you_mean re-exported)
+from .errors import InputError
 from .yamlsource import YMap, load_file
 
 ENTRY_POINT_GROUP = "tamp.domain_kinds"

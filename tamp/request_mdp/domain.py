@@ -12,7 +12,7 @@ import numpy as np
 
 from ..contracts import Budget, Expected, PlanStats, Step, WorldConfig
 from ..errors import Collector, InputError
-from ..kinds import did_you_mean
+from ..errors import did_you_mean
 from ..yamlsource import YList, YMap
 from .person import Person
 from .spec import Spec

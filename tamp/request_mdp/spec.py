@@ -7,7 +7,7 @@ from pathlib import Path
 from typing import Any
 
 from ..errors import Collector
-from ..kinds import did_you_mean
+from ..errors import did_you_mean
 from ..yamlsource import YList, YMap
 
 TOP_KEYS = ("domain", "kind", "description", "state", "requests", "execute", "cost", "discount", "features",

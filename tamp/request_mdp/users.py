@@ -7,7 +7,7 @@ from pathlib import Path
 from typing import Any
 
 from ..errors import Collector, InputError
-from ..kinds import did_you_mean
+from ..errors import did_you_mean
 from ..yamlsource import YMap, load_file
 from .person import RAISE, Person, RequestResponse, StartDistribution
 
