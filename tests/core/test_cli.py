@@ -99,3 +99,22 @@ def test_scenario_with_unknown_names_or_missing_domain_is_bad_input(tmp_path):
         result = tamp("test", tmp_path / name)
         assert result.returncode == 2, result.stdout
         assert f"{name}:" in result.stdout and words in result.stdout
+
+
+def test_validate_a_folder_of_domains_checks_each_domain_users_and_scenarios():
+    result = tamp("validate", ROOT / "domains")
+    assert result.returncode == 0, result.stderr
+    for name in ("shoe_fitting", "backpack", "tidying"):
+        assert f"domains/{name}/domain.yaml" in result.stdout
+    assert "scenarios/users/never_complies.yaml" in result.stdout
+
+
+def test_broken_scene_is_reported_by_validate(tmp_path):
+    import shutil
+
+    copy = tmp_path / "shoe"
+    shutil.copytree(ROOT / "domains" / "shoe_fitting", copy, ignore=shutil.ignore_patterns("cache"))
+    scene = copy / "scene.yaml"
+    scene.write_text(scene.read_text().replace("robot: panda", "robot: panda2", 1))
+    result = tamp("validate", copy / "domain.yaml")
+    assert result.returncode == 2 and "scene.yaml:2:8" in result.stderr and "unknown robot 'panda2'" in result.stderr
