@@ -210,7 +210,9 @@ def find_scenarios(paths: list[str | Path]) -> list[Path]:
     found: list[Path] = []
     for raw in paths:
         p = Path(raw)
-        if p.is_file():
+        if p.is_file() and p.name == "domain.yaml":  # a domain: run its scenarios
+            found.extend(sorted((p.parent / "scenarios").glob("*.yaml")))
+        elif p.is_file():
             found.append(p)
         elif p.is_dir():
             found.extend(sorted(p.glob("**/scenarios/*.yaml")) or sorted(p.glob("*.yaml")))
