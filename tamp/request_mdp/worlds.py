@@ -3,6 +3,7 @@
 
 from __future__ import annotations
 
+import abc
 import logging
 from dataclasses import replace
 
@@ -16,8 +17,10 @@ from .person import Body
 log = logging.getLogger(__name__)
 
 
-class PersonWorld:
-    """Shared part: the simulated person, scripted events, the state the robot observes."""
+class PersonWorld(abc.ABC):
+    """Shared part: the simulated person, scripted events, the state the robot observes.
+
+    Subclasses decide how EXECUTE is judged (:meth:`strap`)."""
 
     def __init__(self, domain: RequestMdpDomain, config: WorldConfig):
         self.domain, self.spec = domain, domain.spec
@@ -54,8 +57,9 @@ class PersonWorld:
         self.body = self._apply(step.action, self.body)
         return StepResult(StepStatus.DONE, 2.0, (f"person {what}",))
 
+    @abc.abstractmethod
     def strap(self, pose: np.ndarray) -> tuple[bool, dict, str]:
-        raise NotImplementedError
+        """Whether the strap motion succeeds at ``pose``, its motion statistics, and why not."""
 
     def close(self) -> None:
         pass

@@ -7,6 +7,7 @@ from typing import Any
 
 from ..contracts import WorldConfig
 from ..errors import InputError
+from .conditions import holds
 from .model import Atom, SymbolicDomain, UserModel
 from .planner import SymbolicPlanner
 
@@ -52,8 +53,6 @@ class Symbolic:
         return self._planners[user]
 
     def is_goal(self, state: frozenset[Atom]) -> bool:
-        from .conditions import holds
-
         return holds(self.model.goal, state)
 
     def same_state(self, a, b) -> bool:
