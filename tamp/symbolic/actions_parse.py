@@ -9,13 +9,14 @@ from typing import Any, Mapping
 from ..errors import Collector
 from ..errors import did_you_mean
 from ..yamlsource import Pos, YList, YMap, position_of
-from .conditions_parse import Scope, parse_atom_list, parse_condition
+from .conditions_parse import Scope, parse_atom_list, parse_condition, spellings
 from .model import STYLE_MODES, TRUE, Action, Outcome, PrimitiveBinding, Prob
 from .probability_parse import check_distribution, parse_prob
-from .sections import check_keys, describe, flow_split, misspelled, want_map, want_name, want_number, want_text
+from .effects_parse import flatten_nested, read_reward, read_when
+from .sections import check_keys, describe, flow_split, misspelled, want_bool, want_map, want_name, want_number, want_text
 
-ACTION_KEYS = ("params", "pre", "outcomes", "reward", "primitive", "speech", "inform", "description")
-OUTCOME_KEYS = ("name", "p", "add", "del", "why", "person")
+ACTION_KEYS = ("params", "pre", "outcomes", "reward", "primitive", "speech", "inform", "plain", "description")
+OUTCOME_KEYS = ("name", "p", "add", "del", "why", "person", "reward", "when", "outcomes")
 PRIMITIVE_KEYS = ("name", "frames")
 
 
@@ -34,11 +35,13 @@ class Context:
     any_predicate: bool = False
     any_term: bool = False
     reactions: tuple[str, ...] | None = None  # person reactions outcomes may name; None: not checked
+    type_parents: tuple[tuple[str, str], ...] = ()  # (subtype, parent)
 
     def scope(self, params: Mapping[str, str], broken_params: set[str], what: str) -> Scope:
         return Scope(self.predicates, self.objects, dict(params), what, False, self.broken_predicates,
                      self.broken_terms | frozenset(broken_params), self.any_predicate,
-                     self.any_term or "*" in broken_params)
+                     self.any_term or "*" in broken_params, dict(self.type_parents),
+                     frozenset(self.types) if self.types is not None else None)
 
 
 def read_action(name: str, node: Any, pos: Pos | None, ctx: Context, c: Collector) -> Action | None:
@@ -76,9 +79,14 @@ def read_action(name: str, node: Any, pos: Pos | None, ctx: Context, c: Collecto
     if "primitive" in node and "speech" in node:
         c.error(node.where_key("speech"), f"{what} has both primitive: and speech:; a motion speaks through inform:",
                 "rename speech: to inform: (said before the motion when the user likes to be informed), or split the action")
-    if "primitive" not in node and "speech" not in node:
+    plain = bool(want_bool(node["plain"], node.where("plain"), c, f"plain: of {what}")) if "plain" in node else False
+    if plain and ("primitive" in node or "speech" in node):
+        c.error(node.where_key("plain"), f"{what} is plain: true but also has {'primitive:' if 'primitive' in node else 'speech:'}",
+                "drop plain: (a motion or an ask action is not plain), or drop the primitive:/speech:")
+    if "primitive" not in node and "speech" not in node and not plain:
         c.error(node.pos, f"{what} has neither primitive: (a motion) nor speech: (an ask action)",
-                "add primitive: {name: <primitive>, frames: {target: <param>}} or speech: \"<what the robot says>\"")
+                "add primitive: {name: <primitive>, frames: {target: <param>}} or speech: \"<what the robot says>\"; "
+                "for an action that is neither (e.g. from PPDDL) write plain: true")
     if "inform" in node and "primitive" not in node:
         c.error(node.where_key("inform"), f"inform: of {what} is only used before motions, but it has no primitive:",
                 "use speech: for what an ask action says, or add a primitive:")
@@ -87,7 +95,7 @@ def read_action(name: str, node: Any, pos: Pos | None, ctx: Context, c: Collecto
     if len(c.errors) > before or outcomes is None:
         return None
     return Action(name, tuple(params.items()), pre, tuple(outcomes), reward if reward is not None else -1.0,
-                  primitive, speech, inform)
+                  primitive, speech, inform, plain)
 
 
 def _params(node: YMap, ctx: Context, c: Collector, what: str) -> tuple[dict[str, str], set[str]]:
@@ -101,7 +109,7 @@ def _params(node: YMap, ctx: Context, c: Collector, what: str) -> tuple[dict[str
         pname = want_name(key, raw.where_key(key), c, f"a parameter of {what}")
         tname = want_name(typ, raw.where(key), c, f"the type of parameter '{key}' of {what}")
         if pname is None or tname is None:
-            broken.add(str(key))
+            broken.update(spellings(key))
             continue
         if ctx.types is not None and tname not in ctx.types:
             broken.add(pname)
@@ -146,18 +154,19 @@ def _outcomes(node: YMap, scope: Scope, ctx: Context, c: Collector, what: str) -
     outcomes, seen, ok = [], {}, True
     probs: list[tuple[str, Prob, Pos | None]] = []
     for i, (key_name, spec, opos) in enumerate(items, start=1):
-        out = _outcome(i, key_name, spec, opos, scope, ctx, c, what)
-        if out is None:
+        flat = _outcome(i, key_name, spec, opos, scope, ctx, c, what)
+        if flat is None:
             ok = False
             continue
-        if out.name in seen:
-            c.error(opos, f"{what} has two outcomes named '{out.name}' (the first at line {seen[out.name][0] if seen[out.name] else '?'})",
-                    "give each outcome of an action its own name:")
-            ok = False
-            continue
-        seen[out.name] = opos
-        outcomes.append(out)
-        probs.append((out.name, out.prob, opos))
+        for out in flat:
+            if out.name in seen:
+                c.error(opos, f"{what} has two outcomes named '{out.name}' (the first at line {seen[out.name][0] if seen[out.name] else '?'})",
+                        "give each outcome of an action its own name:")
+                ok = False
+                continue
+            seen[out.name] = opos
+            outcomes.append(out)
+            probs.append((out.name, out.prob, opos))
     if not ok:
         return None
     if not check_distribution(probs, ctx.speed_levels, ctx.verbosity_levels, c, node.where("outcomes"), what):
@@ -166,7 +175,8 @@ def _outcomes(node: YMap, scope: Scope, ctx: Context, c: Collector, what: str) -
 
 
 def _outcome(index: int, key_name: str | None, spec: Any, pos: Pos | None, scope: Scope, ctx: Context,
-             c: Collector, what: str) -> Outcome | None:
+             c: Collector, what: str) -> list[Outcome] | None:
+    """One outcome, or the outcomes its nested ``outcomes:`` flatten into; None when it has problems."""
     spec = want_map(spec, pos, c, f"outcome {index} of {what}", "{name: done, p: 0.9, add: [pred(x)], del: [other(x)]}")
     if spec is None:
         return None
@@ -200,9 +210,15 @@ def _outcome(index: int, key_name: str | None, spec: Any, pos: Pos | None, scope
                     f"use one of: {', '.join(known)} (the scene's reaction vocabulary; declare a new one under "
                     "person: reactions: in scene.yaml)")
             person = None
+    reward = read_reward(spec, c, label)
+    when = read_when(spec, scope, c, label)
     if len(c.errors) > before or prob is None or name is None:
         return None
-    return Outcome(name, prob, tuple(add), tuple(a for a in delete if a not in both), why, person)
+    outcome = Outcome(name, prob, tuple(add), tuple(a for a in delete if a not in both), why, person, reward, when)
+    if "outcomes" not in spec:
+        return [outcome]
+    return flatten_nested(outcome, spec, lambda i, item, ipos: _outcome(i, None, item, ipos, scope, ctx, c, label),
+                          c, label, ctx.speed_levels, ctx.verbosity_levels)
 
 
 def _primitive(node: YMap, params: dict[str, str], scope: Scope, ctx: Context, c: Collector,

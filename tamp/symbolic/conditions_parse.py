@@ -9,14 +9,14 @@ all problems are reported at once.
 from __future__ import annotations
 
 import re
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any, Mapping
 
 from ..errors import Collector
 from ..errors import did_you_mean
 from ..yamlsource import Pos, YList, YMap, position_of
-from .model import And, Atom, Condition, Eq, Lit, Not, Or
+from .model import And, Atom, CondEffect, Condition, Eq, Exists, Forall, Lit, Not, Or, is_subtype
 
 NAME = re.compile(r"^[A-Za-z_][A-Za-z0-9_\-]*$")
 _ATOM = re.compile(r"^([A-Za-z_][A-Za-z0-9_\-]*)\s*(?:\((.*)\))?$", re.S)
@@ -37,11 +37,14 @@ class Scope:
     broken_terms: frozenset[str] = frozenset()
     any_predicate: bool = False  # the predicates: section itself is broken
     any_term: bool = False  # the objects: section itself is broken
+    parents: Mapping[str, str] = field(default_factory=dict)  # subtype -> parent type
+    types: frozenset[str] | None = None  # declared types (quantified variables are checked against them)
 
     @classmethod
     def of(cls, domain: Any, params: Mapping[str, str] | None = None, what: str = "") -> "Scope":
         """The scope of a loaded :class:`SymbolicDomain` (for scenario events and tests)."""
-        return cls(dict(domain.predicates), dict(domain.objects), dict(params or {}), what)
+        return cls(dict(domain.predicates), dict(domain.objects), dict(params or {}), what,
+                   parents=dict(domain.type_parents), types=frozenset(domain.types))
 
     def type_of(self, term: str) -> str | None:
         if term in self.params:
@@ -74,10 +77,11 @@ def _check_term(term: str, expected: str | None, scope: Scope, pos: Pos | None, 
         c.error(pos, f"'{term}' in '{atom_text}' is not {kind}{_where(scope)}{did_you_mean(term, list(scope.params) + list(scope.objects))}",
                 f"use one of: {_names_hint(scope)}; or declare it under {'params:' if scope.params else 'objects:'}")
         return False
-    if expected is not None and actual != expected:
+    if expected is not None and not is_subtype(actual, expected, scope.parents):
         what = "parameter" if term in scope.params else "object"
+        fitting = [n for n, t in {**scope.objects, **scope.params}.items() if is_subtype(t, expected, scope.parents)]
         c.error(pos, f"type mismatch in '{atom_text}': {what} '{term}' is a {actual}, but this argument must be a {expected}",
-                f"use a {expected} here ({', '.join(n for n, t in {**scope.objects, **scope.params}.items() if t == expected) or 'none declared'})")
+                f"use a {expected} here ({', '.join(fitting) or 'none declared'})")
         return False
     return True
 
@@ -181,9 +185,41 @@ def _strip_not(s: str) -> tuple[str, bool]:
     return s, positive
 
 
+#: what YAML 1.1 (PyYAML) reads as booleans: a name such as 'on' must be quoted
+YAML11_TRUE = ("true", "True", "TRUE", "yes", "Yes", "YES", "on", "On", "ON")
+YAML11_FALSE = ("false", "False", "FALSE", "no", "No", "NO", "off", "Off", "OFF")
+_EXPONENT_ONLY = re.compile(r"^[-+]?[0-9][0-9_]*[eE][-+]?[0-9]+$")
+
+
+def spellings(value: Any) -> set[str]:
+    """The names ``value`` may have been written as (YAML 1.1 turns 'on', 'yes', 'no' ... into booleans)."""
+    if isinstance(value, bool):
+        return set(YAML11_TRUE if value else YAML11_FALSE)
+    return {str(value)}
+
+
+def yaml11_trap(value: Any) -> str:
+    """An explanation and fix when ``value`` is what YAML 1.1 made of a word or a number, else ''."""
+    if isinstance(value, bool):
+        words = "on, yes, true" if value else "off, no, false"
+        return (f" (YAML 1.1 reads the unquoted words {words} as the boolean {str(value).lower()}; "
+                f"quote a name that is one of them: \"on\")")
+    if isinstance(value, str) and _EXPONENT_ONLY.match(value.strip()):
+        return (f" (YAML 1.1 reads '{value}' as text: a number with an exponent needs a '.', "
+                f"write {_exponent_fix(value.strip())})")
+    return ""
+
+
+def _exponent_fix(text: str) -> str:
+    mantissa, exponent = re.split("[eE]", text)
+    number = float(text)
+    plain = f"{int(number)}" if number.is_integer() and abs(number) < 1e16 else f"{number!r}"
+    return f"{plain} or {mantissa}.0e{exponent}"
+
+
 def _describe(value: Any) -> str:
     if isinstance(value, bool):
-        return f"the boolean {str(value).lower()}"
+        return f"the boolean {str(value).lower()}{yaml11_trap(value)}"
     if isinstance(value, (int, float)):
         return f"the number {value}"
     if value is None:
@@ -192,7 +228,7 @@ def _describe(value: Any) -> str:
         return "a mapping"
     if isinstance(value, list):
         return "a list"
-    return f"'{value}'"
+    return f"'{value}'{yaml11_trap(value)}"
 
 
 def join_split_atoms(items: YList, c: Collector, what: str) -> list[tuple[Any, Pos | None]]:
@@ -302,7 +338,16 @@ def _parse(node: Any, scope: Scope, c: Collector, what: str, pos: Pos | None) ->
     return None
 
 
+_QUANTIFIERS = {"forall": Forall, "exists": Exists}
+_FORMS = "and:, or:, not:, {forall: {x: type}, holds: [...]}, {exists: {x: type}, holds: [...]} or {if: [...], then: [...]}"
+
+
 def _parse_mapping(node: dict, scope: Scope, c: Collector, what: str, pos: Pos | None) -> Condition | None:
+    keys = set(node)
+    if keys & set(_QUANTIFIERS) or "holds" in keys:
+        return _parse_quantifier(node, scope, c, what, pos)
+    if keys & {"if", "then"}:
+        return _parse_imply(node, scope, c, what, pos)
     if len(node) != 1:
         c.error(pos, f"a condition mapping in {what} must have exactly one key (and, or, not), found {len(node)}: "
                      f"{', '.join(map(str, node))}", "split it into several list items, e.g. - {or: [a(x), b(x)]}")
@@ -311,19 +356,12 @@ def _parse_mapping(node: dict, scope: Scope, c: Collector, what: str, pos: Pos |
     vpos = node.where(key) if isinstance(node, YMap) else pos
     if key not in _COND_KEYS:
         c.error(node.where_key(key) if isinstance(node, YMap) else pos,
-                f"unknown condition operator '{key}' in {what}{did_you_mean(key, _COND_KEYS)}", "use and:, or: or not:")
+                f"unknown condition operator '{key}' in {what}{did_you_mean(key, _COND_KEYS + tuple(_QUANTIFIERS) + ('if',))}",
+                f"use {_FORMS}")
         return None
     if key == "not":
         inner = _parse(value, scope, c, what, vpos)
-        if inner is None:
-            return None
-        if isinstance(inner, And) and len(inner.parts) == 1:
-            inner = inner.parts[0]
-        if isinstance(inner, Lit):
-            return Lit(inner.atom, not inner.positive)
-        if isinstance(inner, Eq):
-            return Eq(inner.left, inner.right, not inner.positive)
-        return Not(inner)
+        return negate(inner) if inner is not None else None
     if not isinstance(value, list):
         c.error(vpos, f"'{key}:' in {what} needs a list of conditions, found {_describe(value)}",
                 f"write {{{key}: [cond1, cond2]}} or a block list under {key}:")
@@ -333,6 +371,93 @@ def _parse_mapping(node: dict, scope: Scope, c: Collector, what: str, pos: Pos |
         return None
     assert isinstance(inner, And)
     return inner if key == "and" else Or(inner.parts)
+
+
+def negate(cond: Condition) -> Condition:
+    """``not cond``, written as simply as possible (a negated literal stays a literal)."""
+    if isinstance(cond, And) and len(cond.parts) == 1:
+        cond = cond.parts[0]
+    if isinstance(cond, Lit):
+        return Lit(cond.atom, not cond.positive)
+    if isinstance(cond, Eq):
+        return Eq(cond.left, cond.right, not cond.positive)
+    return Not(cond)
+
+
+def _as_and(cond: Condition) -> And:
+    return cond if isinstance(cond, And) else And((cond,))
+
+
+def _key_pos(node: dict, key: str, pos: Pos | None) -> Pos | None:
+    return node.where_key(key) if isinstance(node, YMap) else pos
+
+
+def _parse_imply(node: dict, scope: Scope, c: Collector, what: str, pos: Pos | None) -> Condition | None:
+    """``{if: A, then: B}`` (A implies B) reads as ``{or: [not A, B]}``."""
+    extra = [k for k in node if k not in ("if", "then")]
+    missing = [k for k in ("if", "then") if k not in node]
+    if extra or missing:
+        c.error(_key_pos(node, str(extra[0]), pos) if extra else pos,
+                f"an implication in {what} has the keys if: and then: only"
+                + (f", found {', '.join(map(str, extra))}" if extra else f"; {missing[0]}: is missing"),
+                "write {if: [a(x)], then: [b(x)]} (if a(x) holds, b(x) must hold)")
+        return None
+    vpos = node.where("if") if isinstance(node, YMap) else pos
+    premise = _parse(node["if"], scope, c, what, vpos)
+    conclusion = _parse(node["then"], scope, c, what, node.where("then") if isinstance(node, YMap) else pos)
+    if premise is None or conclusion is None:
+        return None
+    return Or((negate(premise), conclusion))
+
+
+def _parse_quantifier(node: dict, scope: Scope, c: Collector, what: str, pos: Pos | None) -> Condition | None:
+    """``{forall: {x: type, ...}, holds: cond}`` and ``{exists: ...}``: the body sees the variables."""
+    quantifiers = [k for k in node if k in _QUANTIFIERS]
+    extra = [k for k in node if k not in _QUANTIFIERS and k != "holds"]
+    if len(quantifiers) != 1 or extra or "holds" not in node:
+        problem = ("holds: is missing" if "holds" not in node and len(quantifiers) == 1 and not extra else
+                   f"it has the keys {', '.join(map(str, node))}")
+        c.error(pos, f"a quantified condition in {what} needs exactly one of forall:/exists: and holds:; {problem}",
+                "write {forall: {p: person}, holds: [not boarding(p)]} (or exists: instead of forall:)")
+        return None
+    key = quantifiers[0]
+    variables = read_variables(node[key], node.where(key) if isinstance(node, YMap) else pos, scope, c, f"{key}: in {what}")
+    if variables is None:
+        return None
+    inner_scope = replace(scope, params={**scope.params, **dict(variables)})
+    body = _parse(node["holds"], inner_scope, c, what, node.where("holds") if isinstance(node, YMap) else pos)
+    if body is None:
+        return None
+    return _QUANTIFIERS[key](variables, _as_and(body))
+
+
+def read_variables(raw: Any, pos: Pos | None, scope: Scope, c: Collector, what: str) -> tuple[tuple[str, str], ...] | None:
+    """Quantified variables ``{x: type}``: new names (not objects or parameters) of declared types."""
+    if not isinstance(raw, dict) or not raw:
+        c.error(position_of(raw) or pos, f"{what} must map variable names to types, found {_describe(raw)}",
+                "write e.g. forall: {p: person, a: aircraft}")
+        return None
+    out, ok = [], True
+    for name, typ in raw.items():
+        kpos = _key_pos(raw, name, pos)
+        if not isinstance(name, str) or not NAME.match(name) or not isinstance(typ, str) or not NAME.match(typ):
+            c.error(kpos, f"'{name}: {typ}' in {what} is not a variable name with a type{yaml11_trap(name) or yaml11_trap(typ)}",
+                    "write variable: type with names made of letters, digits and '_'")
+            ok = False
+            continue
+        if name in scope.objects or name in scope.params:
+            c.error(kpos, f"the variable '{name}' in {what} is already {'an object' if name in scope.objects else 'a parameter'}",
+                    f"give the variable a new name (e.g. '{name}2')")
+            ok = False
+            continue
+        if scope.types is not None and typ not in scope.types:
+            c.error(raw.where(name) if isinstance(raw, YMap) else pos,
+                    f"the variable '{name}' in {what} has the unknown type '{typ}'{did_you_mean(typ, scope.types)}",
+                    f"use one of the declared types: {', '.join(sorted(scope.types)) or '(none)'}")
+            ok = False
+            continue
+        out.append((str(name), str(typ)))
+    return tuple(out) if ok else None
 
 
 def _parse_string(node: str, scope: Scope, c: Collector, what: str, pos: Pos | None) -> Condition | None:
@@ -371,6 +496,9 @@ def format_condition(cond: Condition) -> Any:
         return {"or": [format_condition(p) for p in cond.parts]}
     if isinstance(cond, Not):
         return {"not": format_condition(cond.part)}
+    if isinstance(cond, (Forall, Exists)):
+        key = "forall" if isinstance(cond, Forall) else "exists"
+        return {key: dict(cond.params), "holds": format_top(cond.part)}
     return {"and": [format_condition(p) for p in cond.parts]}
 
 
@@ -379,3 +507,17 @@ def format_top(cond: Condition) -> list:
     if isinstance(cond, And):
         return [format_condition(p) for p in cond.parts]
     return [format_condition(cond)]
+
+
+def format_effect(effect: CondEffect) -> dict:
+    """A conditional / universal effect as the ``when:`` item :mod:`effects_parse` reads back."""
+    data: dict[str, Any] = {}
+    if effect.params:
+        data["forall"] = dict(effect.params)
+    if effect.cond != And(()):
+        data["if"] = format_top(effect.cond)
+    if effect.add:
+        data["add"] = [str(a) for a in effect.add]
+    if effect.delete:
+        data["del"] = [str(a) for a in effect.delete]
+    return data

@@ -9,7 +9,7 @@ from __future__ import annotations
 import os
 from typing import Any
 
-from .conditions_parse import format_top
+from .conditions_parse import format_condition, format_effect, format_top
 from .model import Action, Outcome, SymbolicDomain, UserModel
 from .probability_parse import format_prob
 from .sections import thaw
@@ -25,6 +25,10 @@ def _outcome(out: Outcome) -> dict[str, Any]:
         data["why"] = out.why
     if out.person:
         data["person"] = out.person
+    if out.reward:
+        data["reward"] = out.reward
+    if out.when:
+        data["when"] = [format_effect(w) for w in out.when]
     return data
 
 
@@ -38,6 +42,8 @@ def _action(act: Action) -> dict[str, Any]:
         data["speech"] = act.speech
     if act.inform is not None:
         data["inform"] = act.inform
+    if act.plain:
+        data["plain"] = True
     data["pre"] = format_top(act.pre)
     data["outcomes"] = [_outcome(o) for o in act.outcomes]
     data["reward"] = act.reward
@@ -54,7 +60,8 @@ def dump_symbolic(domain: SymbolicDomain) -> dict[str, Any]:
         data["description"] = domain.description
     if domain.scene is not None:
         data["scene"] = os.path.relpath(domain.scene, domain.source.parent)
-    data["types"] = list(domain.types)
+    parents = dict(domain.type_parents)
+    data["types"] = [{t: parents[t]} if t in parents else t for t in domain.types]
     data["objects"] = objects
     data["predicates"] = {name: list(args) for name, args in domain.predicates}
     data["preferences"] = {
@@ -70,6 +77,8 @@ def dump_symbolic(domain: SymbolicDomain) -> dict[str, Any]:
         data["sensing"] = dict(domain.sensing)
     data["init"] = sorted(str(a) for a in domain.init)
     data["goal"] = format_top(domain.goal)
+    if domain.invariants:
+        data["invariants"] = [format_condition(inv) for inv in domain.invariants]
     data["limits"] = {"max_steps": domain.max_steps, "max_replans": domain.max_replans,
                       "dead_end_penalty": domain.dead_end_penalty, "plan_seconds": domain.plan_seconds,
                       "plan_states": domain.plan_states}

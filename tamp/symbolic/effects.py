@@ -1,4 +1,4 @@
-"""Applying lifted actions to ground states: substitution and outcome distributions.
+"""Applying lifted actions to ground states: substitution, outcome distributions, invariants.
 
 Used by the symbolic world (to sample what the person does) and by the user-model
 adapter (to see which outcome happened). The planner has its own compiled form.
@@ -7,8 +7,10 @@ adapter (to see which outcome happened). The planner has its own compiled form.
 from __future__ import annotations
 
 from dataclasses import dataclass
-
-from .model import Action, Atom, Outcome, Prob, SymbolicDomain, UserModel
+from ..errors import InputError
+from .conditions import extend, holds
+from .conditions_parse import format_condition
+from .model import Action, Atom, CondEffect, Condition, Outcome, Prob, SymbolicDomain, UserModel
 
 
 @dataclass(frozen=True)
@@ -17,9 +19,19 @@ class GroundOutcome:
     probability: float
     add: frozenset[Atom]
     delete: frozenset[Atom]
+    # conditional / universal effects with the step's binding, evaluated on the state before the step
+    when: tuple[tuple[CondEffect, tuple[tuple[str, str], ...]], ...] = ()
+    domain: SymbolicDomain | None = None
 
     def apply(self, state: frozenset[Atom]) -> frozenset[Atom]:
-        return (state - self.delete) | self.add
+        """PDDL semantics: every condition is read in ``state``; all deletes, then all adds."""
+        add, delete = set(self.add), set(self.delete)
+        for effect, binding in self.when:
+            for b in extend(dict(binding), effect.params, self.domain.objects_of):
+                if holds(effect.cond, state, b, self.domain.objects_of):
+                    add.update(a.ground(b) for a in effect.add)
+                    delete.update(a.ground(b) for a in effect.delete)
+        return (state - delete) | add
 
 
 def binding_of(action: Action, args: tuple[str, ...]) -> dict[str, str]:
@@ -52,6 +64,7 @@ def outcome_distribution(
         probs.append(None if prob.mode == "rest" else prob.resolve(speed, verbosity, user, domain.speed.levels))
     known = sum(p for p in probs if p is not None)
     rest = max(0.0, 1.0 - known)
+    frozen_binding = tuple(binding.items())
     result = []
     for outcome, p in zip(action.outcomes, probs):
         result.append(GroundOutcome(
@@ -59,6 +72,8 @@ def outcome_distribution(
             rest if p is None else p,
             frozenset(a.ground(binding) for a in outcome.add),
             frozenset(a.ground(binding) for a in outcome.delete),
+            tuple((effect, frozen_binding) for effect in outcome.when),
+            domain,
         ))
     return result
 
@@ -67,3 +82,20 @@ def matching_outcome(outcomes: list[GroundOutcome], before: frozenset[Atom], aft
     """The most probable outcome that explains the observed transition, if any does."""
     candidates = [o for o in outcomes if o.probability > 0 and o.apply(before) == after]
     return max(candidates, key=lambda o: o.probability) if candidates else None
+
+
+def violated_invariants(domain: SymbolicDomain, state: frozenset[Atom]) -> list[Condition]:
+    """The domain's invariants that ``state`` breaks (none for a consistent model)."""
+    return [inv for inv in domain.invariants if not holds(inv, state, {}, domain.objects_of)]
+
+
+def check_invariants(domain: SymbolicDomain, state: frozenset[Atom], after: str) -> None:
+    """Raise a clear :class:`InputError` (a modelling mistake) when ``state`` breaks an invariant."""
+    broken = violated_invariants(domain, state)
+    if broken:
+        shown = "; ".join(str(format_condition(inv)) for inv in broken)
+        raise InputError.at(domain.source, None, None,
+                            f"after {after} the state breaks the invariant(s) {shown} of invariants: "
+                            f"(state: {', '.join(str(a) for a in sorted(state)) or 'empty'})",
+                            "fix the outcome's add:/del: effects (or the event) so that every state keeps the "
+                            "invariants, or correct the invariant")

@@ -15,7 +15,8 @@ import logging
 from dataclasses import dataclass
 from typing import Iterable, Mapping
 
-from .model import Action, And, Atom, Condition, Eq, Lit, Not, Or, Prob, SymbolicDomain
+from .conditions import ObjectsOf, extend
+from .model import Action, And, Atom, Condition, Eq, Exists, Forall, Lit, Not, Or, Prob, SymbolicDomain
 
 log = logging.getLogger(__name__)
 
@@ -31,6 +32,30 @@ class GroundOutcome:
     add: int
     delete: int
     why: str = ""
+    reward: float = 0.0
+    # conditional effects (DNF of the condition, add mask, delete mask), read in the state before the step
+    when: tuple[tuple[tuple[tuple[int, int], ...], int, int], ...] = ()
+
+    def apply(self, state: int) -> int:
+        """The successor of ``state``: all deletes, then all adds (unconditional and triggered)."""
+        add, delete = self.add, self.delete
+        for dnf, cadd, cdel in self.when:
+            if any((state & pos) == pos and not state & neg for pos, neg in dnf):
+                add |= cadd
+                delete |= cdel
+        return (state & ~delete) | add
+
+    @property
+    def may_add(self) -> int:
+        """Every atom this outcome can add (conditional adds included): for relaxations."""
+        mask = self.add
+        for _, cadd, _ in self.when:
+            mask |= cadd
+        return mask
+
+    @property
+    def changes_nothing(self) -> bool:
+        return not (self.add or self.delete or self.when)
 
 
 @dataclass(frozen=True)
@@ -72,8 +97,11 @@ def _and(a: list[_Clause], b: list[_Clause]) -> list[_Clause]:
 
 
 def compile_dnf(cond: Condition, binding: Mapping[str, str], static_preds: frozenset[str],
-                static_true: frozenset[Atom], positive: bool = True) -> list[_Clause]:
-    """The ground DNF of ``cond`` (negated when not ``positive``) with static atoms and equalities folded."""
+                static_true: frozenset[Atom], positive: bool = True, objects_of: ObjectsOf | None = None) -> list[_Clause]:
+    """The ground DNF of ``cond`` (negated when not ``positive``) with static atoms and equalities folded.
+
+    ``forall`` / ``exists`` expand over ``objects_of`` (the domain's objects by type).
+    """
     if isinstance(cond, Lit):
         atom = cond.atom.ground(binding)
         want = cond.positive == positive
@@ -84,10 +112,17 @@ def compile_dnf(cond: Condition, binding: Mapping[str, str], static_preds: froze
         same = binding.get(cond.left, cond.left) == binding.get(cond.right, cond.right)
         return _TRUE if (same == cond.positive) == positive else []
     if isinstance(cond, Not):
-        return compile_dnf(cond.part, binding, static_preds, static_true, not positive)
+        return compile_dnf(cond.part, binding, static_preds, static_true, not positive, objects_of)
+    if isinstance(cond, (Forall, Exists)):
+        if objects_of is None:
+            raise ValueError("compiling forall/exists needs objects_of")
+        expanded = [_Bound(cond.part, b) for b in extend(binding, cond.params, objects_of)]
+        cond = And(tuple(expanded)) if isinstance(cond, Forall) else Or(tuple(expanded))
+    if isinstance(cond, _Bound):
+        return compile_dnf(cond.part, cond.binding, static_preds, static_true, positive, objects_of)
     if isinstance(cond, (And, Or)):
         conj = isinstance(cond, And) == positive  # De Morgan: a negated Or is a conjunction
-        parts = [compile_dnf(p, binding, static_preds, static_true, positive) for p in cond.parts]
+        parts = [compile_dnf(p, binding, static_preds, static_true, positive, objects_of) for p in cond.parts]
         if conj:
             result = _TRUE
             for part in parts:
@@ -104,9 +139,18 @@ def compile_dnf(cond: Condition, binding: Mapping[str, str], static_preds: froze
     raise TypeError(f"unknown condition {cond!r}")
 
 
+@dataclass(frozen=True)
+class _Bound:
+    """One instance of a quantifier's body: the body with the variables' binding."""
+
+    part: Condition
+    binding: Mapping[str, str]
+
+
 def static_predicates(domain: SymbolicDomain) -> frozenset[str]:
     """Predicates no outcome of any action adds or deletes."""
-    changed = {a.predicate for act in domain.actions for o in act.outcomes for a in (*o.add, *o.delete)}
+    changed = {a.predicate for act in domain.actions for o in act.outcomes
+               for a in (*o.add, *o.delete, *(x for w in o.when for x in (*w.add, *w.delete)))}
     return frozenset(name for name, _ in domain.predicates if name not in changed)
 
 
@@ -228,6 +272,19 @@ def _bindings(act: Action, domain: SymbolicDomain) -> Iterable[dict[str, str]]:
         yield dict(zip(names, combo))
 
 
+def _ground_when(outcome, binding: Mapping[str, str], static_preds: frozenset[str], static: frozenset[Atom],
+                 objects_of: ObjectsOf) -> list[tuple[list[_Clause], frozenset[Atom], frozenset[Atom]]]:
+    """The conditional effects of one outcome under ``binding``, one per binding of their variables;
+    effects whose condition is statically false are dropped."""
+    out = []
+    for effect in outcome.when:
+        for b in extend(binding, effect.params, objects_of):
+            dnf = compile_dnf(effect.cond, b, static_preds, static, objects_of=objects_of)
+            if dnf:
+                out.append((dnf, frozenset(a.ground(b) for a in effect.add), frozenset(a.ground(b) for a in effect.delete)))
+    return out
+
+
 def ground(domain: SymbolicDomain, seed: frozenset[Atom] | None = None) -> Grounding:
     """Ground ``domain`` reachably from ``seed`` (default ``domain.init``).
 
@@ -238,13 +295,17 @@ def ground(domain: SymbolicDomain, seed: frozenset[Atom] | None = None) -> Groun
     static_preds = static_predicates(domain)
     static = frozenset(a for a in seed if a.predicate in static_preds)
     # Candidate ground actions: typed bindings whose precondition survives static folding.
+    objects_of = domain.objects_of
     cands = []
     for act in domain.actions:
         for binding in _bindings(act, domain):
-            pre = compile_dnf(act.pre, binding, static_preds, static)
+            pre = compile_dnf(act.pre, binding, static_preds, static, objects_of=objects_of)
             if pre:
                 cands.append((act, binding, pre))
     reached = {a for a in seed if a.predicate not in static_preds}
+    # conditional effects ground per candidate: (condition DNF, atoms added, atoms deleted)
+    conditional = [{id(o): _ground_when(o, binding, static_preds, static, objects_of) for o in act.outcomes}
+                   for act, binding, _ in cands]
     enabled = [False] * len(cands)
     changed = True
     while changed:  # delete-free fixpoint: negative literals are ignored (an over-approximation)
@@ -256,7 +317,9 @@ def ground(domain: SymbolicDomain, seed: frozenset[Atom] | None = None) -> Groun
             for o in act.outcomes:
                 if _may_happen(o.prob):
                     reached.update(a.ground(binding) for a in o.add)
-    goal_dnf = compile_dnf(domain.goal, {}, static_preds, static)
+                    for _, add, _ in conditional[k][id(o)]:
+                        reached.update(add)
+    goal_dnf = compile_dnf(domain.goal, {}, static_preds, static, objects_of=objects_of)
     atoms = tuple(sorted(reached))
     index = {a: i for i, a in enumerate(atoms)}
 
@@ -286,8 +349,17 @@ def ground(domain: SymbolicDomain, seed: frozenset[Atom] | None = None) -> Groun
                 ga = a.ground(binding)
                 if ga in index:
                     dele |= 1 << index[ga]
+            when = []
+            for dnf, cadd, cdel in conditional[k][id(o)]:
+                clauses = masks(dnf)
+                cadd_mask = sum(1 << index[a] for a in cadd if a in index)
+                cdel_mask = sum(1 << index[a] for a in cdel if a in index)
+                if clauses == ((0, 0),):  # always triggers (e.g. an unconditional forall)
+                    add, dele = add | cadd_mask, dele | cdel_mask
+                elif clauses and (cadd_mask or cdel_mask):
+                    when.append((clauses, cadd_mask, cdel_mask))
             dele &= ~add  # PDDL semantics: delete first, then add
-            outs.append(GroundOutcome(o.name, o.prob, add, dele, o.why))
+            outs.append(GroundOutcome(o.name, o.prob, add, dele, o.why, o.reward, tuple(when)))
         args = tuple(binding[p] for p, _ in act.params)
         ground_actions.append(GroundAction(len(ground_actions), act, args, masks(pre), tuple(outs)))
     log.debug("grounded %s: %d atoms, %d actions (of %d candidates)", domain.name, len(atoms),

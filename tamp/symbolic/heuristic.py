@@ -36,7 +36,7 @@ class HMax:
             cost = max(0.0, mdp.min_cost(ga))  # Dijkstra needs non-negative costs
             if cost == math.inf:
                 continue  # nothing ever happens: useless in the relaxation too
-            adds = sorted({i for o in ga.outcomes for i in bits(o.add)})
+            adds = sorted({i for o in ga.outcomes for i in bits(o.may_add)})
             for pos, _ in ga.pre:
                 self._clause(pos, cost, adds, False)
         for pos, _ in g.goal:

@@ -76,7 +76,7 @@ class Symbolic(Domain, Learnable, SceneChecked, Personal):
         return self.model.init
 
     def is_goal(self, state: frozenset[Atom]) -> bool:
-        return holds(self.model.goal, state)
+        return holds(self.model.goal, state, objects_of=self.model.objects_of)
 
     def describe_state(self, state: frozenset[Atom]) -> list[str]:
         return sorted(str(a) for a in state)

@@ -18,6 +18,9 @@ from .actions_parse import Context, read_action
 from .conditions_parse import NAME, Scope, parse_atom, parse_atom_list, parse_condition, parse_literal  # noqa: F401 (re-export)
 from .dump import dump_symbolic  # noqa: F401 (re-export)
 from .conditions import holds
+from .effects import violated_invariants
+from .conditions_parse import format_condition, spellings
+from .types_parse import read_type_hierarchy
 from .model import And, SpeedPreference, SymbolicDomain, VerbosityPreference
 from .reachability import never_applicable, unreachable_goal_atoms
 from .sensing_parse import read_sensing
@@ -30,7 +33,7 @@ __all__ = ["load_symbolic", "load_user", "parse_atom", "parse_literal", "parse_c
 log = logging.getLogger(__name__)
 
 TOP_KEYS = ("domain", "kind", "description", "scene", "types", "objects", "predicates", "preferences", "primitives",
-            "actions", "sensing", "init", "goal", "limits")
+            "actions", "sensing", "init", "goal", "invariants", "limits")
 REQUIRED = {
     "domain": "domain: my_domain",
     "types": "types: [shoe, foot]",
@@ -62,7 +65,7 @@ def load_symbolic(node: Any, source: Path) -> tuple[SymbolicDomain, list[Problem
     if "kind" in node and node["kind"] != "symbolic":
         c.error(node.where("kind"), f"kind: is '{node['kind']}', but this loader reads symbolic domains", "write kind: symbolic")
     description = want_text(node.get("description", ""), node.where("description"), c, "description:") or ""
-    types = _types(node, c)
+    types, parents = read_type_hierarchy(node, c)
     objects, broken_objects, objects_broken = _objects(node, types, c)
     predicates, broken_preds, preds_broken = _predicates(node, types, c)
     speed, verbosity = _preferences(node, c)
@@ -72,7 +75,7 @@ def load_symbolic(node: Any, source: Path) -> tuple[SymbolicDomain, list[Problem
     ctx = Context(tuple(types) if types is not None else None, predicates, objects, speed.levels, verbosity.levels,
                   _declared_primitives(node),
                   frozenset(broken_preds), frozenset(broken_objects), preds_broken, objects_broken,
-                  reactions=tuple(reactions) if reactions is not None else None)
+                  reactions=tuple(reactions) if reactions is not None else None, type_parents=tuple(parents.items()))
     actions = _actions(node, ctx, c)
     scope = ctx.scope({}, set(), "the domain's objects")
     init = parse_atom_list(node.get("init"), scope, c, "init:", node.where("init"))
@@ -84,6 +87,8 @@ def load_symbolic(node: Any, source: Path) -> tuple[SymbolicDomain, list[Problem
             if node["goal"] is not None else None
         if node["goal"] is None or goal == And(()):
             c.error(node.where("goal"), "goal: is empty", "list the atoms that must hold at the end, e.g.\n        - fitted(shoe, right_foot)")
+    invariants = parse_condition(node["invariants"], scope, c, what="invariants:", pos=node.where("invariants")) \
+        if node.get("invariants") is not None else And(())
     sensing = read_sensing(node, ctx, c)
     limits = _limits(node, c)
     if goal is None and not c.errors:  # only reachable through a bug in the silencing of repeated problems
@@ -93,8 +98,13 @@ def load_symbolic(node: Any, source: Path) -> tuple[SymbolicDomain, list[Problem
         name=name, source=source, types=tuple(types or ()), objects=tuple(objects.items()),
         predicates=tuple(predicates.items()), actions=tuple(actions), init=frozenset(init), goal=goal,
         speed=speed, verbosity=verbosity, sensing=tuple(sensing), scene=scene, primitives=tuple(primitives),
-        description=description, reactions=tuple((reactions or {}).items()), **limits,
+        description=description, reactions=tuple((reactions or {}).items()), type_parents=tuple(parents.items()),
+        invariants=tuple(invariants.parts) if invariants is not None else (), **limits,
     )
+    for inv in violated_invariants(domain, domain.init):
+        c.error(node.where("invariants"), f"the initial state breaks the invariant {format_condition(inv)}",
+                "fix init: (or the invariant): every state, the first included, must satisfy invariants:")
+    c.raise_if_errors()
     _warn_unreachable(domain, node, c)
     if scene is not None:
         sensed = {s.split("(")[0].strip() for s, _ in sensing}
@@ -109,7 +119,7 @@ def load_symbolic(node: Any, source: Path) -> tuple[SymbolicDomain, list[Problem
 
 def read_types(node: YMap, c: Collector) -> list[str] | None:
     """The ``types:`` section of any mapping (other kinds write their tasks with it too)."""
-    return _types(node, c)
+    return read_type_hierarchy(node, c)[0]
 
 
 def read_objects(node: YMap, types: list[str] | None, c: Collector) -> tuple[dict[str, str], set[str], bool]:
@@ -118,16 +128,6 @@ def read_objects(node: YMap, types: list[str] | None, c: Collector) -> tuple[dic
 
 def read_predicates(node: YMap, types: list[str] | None, c: Collector) -> tuple[dict[str, tuple[str, ...]], set[str], bool]:
     return _predicates(node, types, c)
-
-
-def _types(node: YMap, c: Collector) -> list[str] | None:
-    """The declared types; None when the section is missing or broken (reported), so uses are not checked."""
-    if "types" not in node:
-        return None
-    if not isinstance(node["types"], list):
-        name_list(node["types"], node.where("types"), c, "types:", "types: [shoe, foot]")
-        return None
-    return [n for n, _ in name_list(node["types"], node.where("types"), c, "types:", "types: [shoe, foot]")]
 
 
 def _objects(node: YMap, types: list[str] | None, c: Collector) -> tuple[dict[str, str], set[str], bool]:
@@ -152,6 +152,7 @@ def _objects(node: YMap, types: list[str] | None, c: Collector) -> tuple[dict[st
                 broken.add(str(names))
         if isinstance(names, list):  # invalid names are reported once, not again where they are used
             broken.update(suggested_name(str(n)) for n in names if isinstance(n, str) and not NAME.match(str(n)))
+            broken.update(w for n in names if isinstance(n, bool) for w in spellings(n))
         for obj, pos in name_list(names, raw.where(typ), c, f"the objects of type '{typ}'", f"{typ}: [name1, name2]"):
             if obj in objects:
                 c.error(pos, f"object '{obj}' is declared twice (as a {objects[obj]} at line {where[obj][0] if where[obj] else '?'} "
@@ -193,6 +194,8 @@ def _predicates(node: YMap, types: list[str] | None, c: Collector) -> tuple[dict
                 continue
         if pname is not None:
             preds[pname] = tuple(args_list)
+        else:  # its uses are not reported again (a YAML 1.1 boolean such as on: under all its spellings)
+            broken.update(spellings(key))
     return preds, broken, False
 
 
@@ -399,7 +402,7 @@ def _reactions(scene: Path | None, c: Collector) -> dict[str, str | None] | None
 
 
 def _warn_unreachable(domain: SymbolicDomain, node: YMap, c: Collector) -> None:
-    if holds(domain.goal, domain.init):
+    if holds(domain.goal, domain.init, objects_of=domain.objects_of):
         c.warning(node.where("goal"), "the goal already holds in the initial state, so there is nothing to plan",
                   "check init: and goal:")
     actions = node.get("actions") if isinstance(node.get("actions"), YMap) else YMap()

@@ -67,8 +67,10 @@ class GroundMDP:
         for ga in grounding.actions:
             choices = []
             for speed, verbosity in self._styles(ga):
-                choices.append(Choice(ga, speed, verbosity, self._reward(ga, speed, verbosity),
-                                      self._resolve(ga, speed, verbosity), rank))
+                probs = self._resolve(ga, speed, verbosity)
+                outcome_reward = sum(p * ga.outcomes[k].reward for k, p in probs if k != NO_EFFECT)
+                choices.append(Choice(ga, speed, verbosity, self._reward(ga, speed, verbosity) + outcome_reward,
+                                      probs, rank))
                 rank += 1
             self._all.append(tuple(choices))
             self._kept.append(self._undominated(choices))
@@ -135,7 +137,7 @@ class GroundMDP:
         outs = choice.action.outcomes
         merged: dict[int, list] = {}
         for k, p in choice.probs:
-            nxt = state if k == NO_EFFECT else (state & ~outs[k].delete) | outs[k].add
+            nxt = state if k == NO_EFFECT else outs[k].apply(state)
             if nxt in merged:
                 merged[nxt][0] += p
                 merged[nxt][2].append(k)
@@ -147,7 +149,7 @@ class GroundMDP:
         """Every undominated applicable choice with its merged transitions, in tie-break order."""
         out = []
         for ga in self.grounding.applicable(state):
-            nexts = [(state & ~o.delete) | o.add for o in ga.outcomes]
+            nexts = [o.apply(state) for o in ga.outcomes]
             for c in self._kept[ga.index]:
                 merged: dict[int, float] = {}
                 for k, p in c.probs:
@@ -181,7 +183,7 @@ class GroundMDP:
         best = math.inf
         for c in self._all[ga.index]:
             noop = sum(p for k, p in c.probs
-                       if k == NO_EFFECT or not (ga.outcomes[k].add or ga.outcomes[k].delete))
+                       if k == NO_EFFECT or ga.outcomes[k].changes_nothing)
             if noop < 1.0 - PROB_EPS:
                 best = min(best, -c.reward / (1.0 - noop))
         return best

@@ -57,7 +57,23 @@ class Not:
     part: "Condition"
 
 
-Condition = Union[Lit, Eq, And, Or, Not]
+@dataclass(frozen=True)
+class Forall:
+    """``part`` holds for every binding of ``params`` (variable, type) to objects."""
+
+    params: tuple[tuple[str, str], ...]
+    part: "Condition"
+
+
+@dataclass(frozen=True)
+class Exists:
+    """``part`` holds for some binding of ``params`` (variable, type) to objects."""
+
+    params: tuple[tuple[str, str], ...]
+    part: "Condition"
+
+
+Condition = Union[Lit, Eq, And, Or, Not, Forall, Exists]
 TRUE = And(())
 
 # ----------------------------------------------------------------------------- probabilities
@@ -101,6 +117,17 @@ class Prob:
 
 
 @dataclass(frozen=True)
+class CondEffect:
+    """A conditional and/or universal effect: for every binding of ``params`` under which ``cond``
+    holds in the state before the step, delete ``delete`` and add ``add`` (PDDL ``forall``/``when``)."""
+
+    params: tuple[tuple[str, str], ...]
+    cond: "Condition"
+    add: tuple[Atom, ...] = ()
+    delete: tuple[Atom, ...] = ()
+
+
+@dataclass(frozen=True)
 class Outcome:
     name: str
     prob: Prob
@@ -108,6 +135,8 @@ class Outcome:
     delete: tuple[Atom, ...] = ()
     why: str = ""
     person: str | None = None  # a reaction of the scene's vocabulary the simulated person performs (sim world)
+    reward: float = 0.0  # added to the action's reward when this outcome happens
+    when: tuple[CondEffect, ...] = ()  # effects that depend on the state (evaluated before the step)
 
 
 @dataclass(frozen=True)
@@ -128,6 +157,7 @@ class Action:
     primitive: PrimitiveBinding | None = None
     speech: str | None = None  # template such as "Could you put your {f} back, please?"
     inform: str | None = None  # what an informative robot says before this motion
+    plain: bool = False  # neither a motion nor speech (e.g. an imported PPDDL action)
 
     @property
     def is_motion(self) -> bool:
@@ -198,6 +228,8 @@ class SymbolicDomain:
     # the person reactions outcomes may name (the scene's vocabulary, else robots' default one):
     # reaction name -> evidence class for adaptation (too_quick, too_slow, uninformed, complying) or None
     reactions: tuple[tuple[str, str | None], ...] = ()
+    type_parents: tuple[tuple[str, str], ...] = ()  # (subtype, its parent type) for type hierarchies
+    invariants: tuple[Condition, ...] = ()  # conditions every reachable state must satisfy
 
     def action(self, name: str) -> Action:
         for act in self.actions:
@@ -206,8 +238,23 @@ class SymbolicDomain:
         raise KeyError(name)
 
     def objects_of(self, type_name: str) -> tuple[str, ...]:
-        return tuple(o for o, t in self.objects if t == type_name)
+        """The objects of ``type_name`` and of its subtypes, in declaration order."""
+        parents = dict(self.type_parents)
+        return tuple(o for o, t in self.objects if is_subtype(t, type_name, parents))
 
     @property
     def predicate_arity(self) -> dict[str, int]:
         return {name: len(args) for name, args in self.predicates}
+
+
+def is_subtype(sub: str, sup: str, parents: Mapping[str, str]) -> bool:
+    """Whether type ``sub`` is ``sup`` or one of its descendants under ``parents`` (child -> parent)."""
+    seen = set()
+    while sub not in seen:
+        if sub == sup:
+            return True
+        seen.add(sub)
+        if sub not in parents:
+            return False
+        sub = parents[sub]
+    return False

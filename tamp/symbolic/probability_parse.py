@@ -4,14 +4,18 @@ from __future__ import annotations
 
 import itertools
 import math
+import re
+from fractions import Fraction
 from typing import Any, Sequence
 
 from ..errors import Collector
 from ..errors import did_you_mean
 from ..yamlsource import Pos, YMap
+from .conditions_parse import yaml11_trap
 from .model import RELATIVE_KEYS, Prob, UserModel
 
 TOLERANCE = 1e-9
+FRACTION = re.compile(r"^\s*\d+\s*/\s*\d+\s*$")  # 3/4, as PPDDL writes probabilities
 
 
 def _is_number(value: Any) -> bool:
@@ -21,7 +25,7 @@ def _is_number(value: Any) -> bool:
 def _check_value(value: Any, pos: Pos | None, c: Collector, what: str) -> float | None:
     if not _is_number(value):
         c.error(pos, f"the probability of {what} must be a number between 0 and 1, found {value!r}",
-                "write a number such as 0.8, a table such as {slow: 0.9, medium: 0.8, quick: 0.6}, or 'rest'")
+                "write a number such as 0.8 or 3/4, a table such as {slow: 0.9, medium: 0.8, quick: 0.6}, or 'rest'")
         return None
     if not (0.0 <= float(value) <= 1.0) or math.isnan(float(value)):
         c.error(pos, f"the probability of {what} is {value}, outside [0, 1]",
@@ -38,8 +42,15 @@ def parse_prob(value: Any, pos: Pos | None, speed_levels: Sequence[str], verbosi
             c.error(pos, f"'rest' is not allowed for {what}", "give a number or a table; the domain's 'rest' outcome absorbs the difference")
             return None
         return Prob("rest")
+    if isinstance(value, str) and FRACTION.match(value):
+        numerator, denominator = (int(part) for part in value.split("/"))
+        if denominator == 0:
+            c.error(pos, f"the probability of {what} is '{value}', a division by zero", "write a fraction such as 3/4")
+            return None
+        v = _check_value(float(Fraction(numerator, denominator)), pos, c, what)
+        return Prob("const", v) if v is not None else None
     if isinstance(value, str) and _looks_numeric(str(value)):
-        c.error(pos, f"the probability of {what} is the text '{value}', not a number",
+        c.error(pos, f"the probability of {what} is the text '{value}', not a number{yaml11_trap(value)}",
                 f"write it without quotes or '%': p: {_numeric_hint(str(value))}")
         return None
     if isinstance(value, str):

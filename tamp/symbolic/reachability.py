@@ -9,6 +9,7 @@ from __future__ import annotations
 import itertools
 from typing import Iterator
 
+from .conditions import extend
 from .model import And, Atom, Condition, Eq, Lit, Not, Or, SymbolicDomain
 
 MAX_BINDINGS = 200_000  # per action; above this the check is skipped rather than slow
@@ -58,12 +59,21 @@ def reachable_atoms(domain: SymbolicDomain) -> set[Atom] | None:
                 if not _maybe(act.pre, b, reached):
                     continue
                 for out in act.outcomes:
-                    for atom in out.add:
-                        g = atom.ground(b)
+                    for atom, ab in _adds(domain, out, b):  # conditional adds too: optimistic
+                        g = atom.ground(ab)
                         if g not in reached:
                             reached.add(g)
                             changed = True
     return reached
+
+
+def _adds(domain: SymbolicDomain, out, binding: dict[str, str]) -> Iterator[tuple[Atom, dict[str, str]]]:
+    for atom in out.add:
+        yield atom, binding
+    for effect in out.when:
+        for b in extend(binding, effect.params, domain.objects_of):
+            for atom in effect.add:
+                yield atom, b
 
 
 def unreachable_goal_atoms(domain: SymbolicDomain) -> list[Atom] | None:

@@ -9,7 +9,7 @@ from typing import Any, Iterable, Mapping
 from ..errors import Collector
 from ..errors import did_you_mean
 from ..yamlsource import Pos, YList, YMap, position_of
-from .conditions_parse import NAME, _describe
+from .conditions_parse import NAME, _describe, yaml11_trap
 
 describe = _describe
 
@@ -67,7 +67,9 @@ def want_name(value: Any, pos: Pos | None, c: Collector, what: str) -> str | Non
         c.error(position_of(value) or pos, f"{what} '{value}' is not a valid name",
                 "use letters, digits, '_' and '-', starting with a letter or '_'")
     else:
-        c.error(position_of(value) or pos, f"{what} must be a name, found {describe(value)}", "write a name such as my_name")
+        fix = "quote it: \"on\" (YAML 1.1 reads on/off/yes/no unquoted as booleans)" if isinstance(value, bool) \
+            else "write a name such as my_name"
+        c.error(position_of(value) or pos, f"{what} must be a name, found {describe(value)}", fix)
     return None
 
 
@@ -81,7 +83,9 @@ def want_text(value: Any, pos: Pos | None, c: Collector, what: str) -> str | Non
 def want_number(value: Any, pos: Pos | None, c: Collector, what: str, example: str = "3") -> float | None:
     if isinstance(value, (int, float)) and not isinstance(value, bool):
         return float(value)
-    c.error(position_of(value) or pos, f"{what} must be a number, found {describe(value)}", f"write a number such as {example}")
+    trap = yaml11_trap(value)
+    fix = f"write a number such as {example}" if not trap else trap.strip(" ()")
+    c.error(position_of(value) or pos, f"{what} must be a number, found {describe(value)}", fix)
     return None
 
 

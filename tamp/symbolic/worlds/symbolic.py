@@ -12,7 +12,7 @@ from dataclasses import replace
 
 from ...sdk import Alert, AlertKind, Observation, Preempted, Step, StepResult, StepRun, StepStatus, SteppedWorld, Tick, WorldConfig
 from ..conditions import holds
-from ..effects import binding_of, outcome_distribution
+from ..effects import binding_of, check_invariants, outcome_distribution
 from ..events import Event
 from ..model import Atom, SymbolicDomain, UserModel
 
@@ -54,13 +54,14 @@ class SymbolicWorld(SteppedWorld):
             for k in range(1, ticks + 1):
                 progress = k / ticks
                 alerts = self._during(step, progress, notes)
-                if step.motion and not holds(action.pre, self.state, binding):
+                if step.motion and not holds(action.pre, self.state, binding, self.domain.objects_of):
                     alerts.append(Alert(AlertKind.TARGET_LOST, f"{step.label()}: its precondition no longer holds"))
                 yield Tick(StepStatus.RUNNING, progress * duration, progress, tuple(alerts))
         except Preempted as stop:
             notes.append(f"stopped at {100 * progress:.0f}% of the step: {stop.reason}")
             return StepResult(StepStatus.PREEMPTED, progress * duration, tuple(notes), reason=stop.reason)
         self.state = chosen.apply(self.state)
+        check_invariants(self.domain, self.state, f"{step.label()} (outcome '{chosen.outcome.name}')")
         notes.insert(0, f"outcome: {chosen.outcome.name}" + (f" ({chosen.outcome.why})" if chosen.outcome.why else ""))
         for index, event in enumerate(self.events):
             if index not in self.fired and event.fires(step.action, self.executions[step.action], self.steps):
