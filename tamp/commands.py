@@ -21,6 +21,7 @@ from .sdk import Domain, Learnable, Personal, PlanStatus, SceneChecked, Tabulate
 from .worlds import check_world, open_world
 from .yamlsource import YMap, load_file
 from .sweep_command import cmd_sweep  # noqa: F401
+from .interop_command import cmd_export, cmd_import  # noqa: F401
 
 
 def _err(text: str) -> None:

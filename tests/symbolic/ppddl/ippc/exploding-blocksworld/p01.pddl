@@ -1,0 +1,10 @@
+;; Transcribed for tamp's tests from the IPPC 2008 exploding-blocksworld problem definitions (as distributed with mdp-lib, data/ppddl).
+(define (problem p01)
+  (:domain exploding-blocksworld)
+  (:objects b1 b2 b3 b4 b5 - block)
+  (:init (emptyhand) (on b1 b4) (on-table b2) (on b3 b2) (on b4 b5) (on-table b5) (clear b1) (clear b3) (no-detonated b1) (no-destroyed b1) (no-detonated b2) (no-destroyed b2) (no-detonated b3) (no-destroyed b3) (no-detonated b4) (no-destroyed b4) (no-detonated b5) (no-destroyed b5) (no-destroyed-table))
+  (:goal (and (on b2 b4) (on-table b4)  )
+)
+  (:goal-reward 1)
+  (:metric maximize (reward))
+)
