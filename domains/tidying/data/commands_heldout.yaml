@@ -49,7 +49,7 @@ phrasings:
   - say: drop it in the upper right hand corner
     slots: [{action: put, object: it, target: corner, target_description: top_right}]
   - say: put that in the lower left corner
-    slots: [{action: put, object: that, target: corner, target_description: bottom_left}]
+    slots: [{action: put, object: it, target: corner, target_description: bottom_left}]
   - say: leave it in the top right
     slots: [{action: put, object: it, target: corner, target_description: top_right}]
   - say: set it down in the bottom left
