@@ -168,62 +168,80 @@ def _unrestricted(domain, quick: bool) -> dict:
 
 
 def _restricted(domain, quick: bool) -> dict:
+    """The restricted planner alone (its goal test from the profile and its own search) against the
+    unrestricted planner's V on the same scenes; its A* paths against breadth-first search."""
     from ..goal_selection.acquisition import select_goal
     from ..goal_selection.features import feature_map
-    from ..goal_selection.restricted import astar, bfs_depth
+    from ..goal_selection.restricted import RestrictedConfig, bfs_depth, restricted_plan
 
     cfg = domain.parts.planner
-    out: dict = {}
-    t_astar4, len4, found4 = [], [], []
-    t_astar3, t_bfs3, ratios, bfs_states = [], [], [], []
-    for name in PAPER_USERS:
+    rconf = RestrictedConfig(slack=cfg.slack)
+    sizes = ((3, 1, 21), (4, 1, 22)) if quick else ((3, 3, 21), (4, 4, 22), (5, 2, 23), (6, 2, 24))
+    rows, path_ratios, bfs_states = [], [], []
+    for name in USERS:
         prof = _profile(domain, name)
-        for n_obj, count, seed in ((3, 1 if quick else 3, 21), (4, 1 if quick else 4, 22)):
+        for n_obj, count, seed in sizes:
             for scene, state in _instances(domain, n_obj, count, seed):
                 fmap = feature_map(scene)
                 goal, _ = select_goal(prof, scene, state, np.random.default_rng(seed), cfg.annealing)
-                tau = (1 - cfg.slack) * goal.value  # the domain's goal test
-                t0 = time.perf_counter()
-                res = astar(prof, scene, fmap, state.cells, tau, cfg.max_states)
-                dt = time.perf_counter() - t0
-                if n_obj == 4:
-                    t_astar4.append(dt)
-                    len4.append(len(res.path))
-                    found4.append(res.found)
-                    continue
-                t_astar3.append(dt)
-                t0 = time.perf_counter()
-                depth, visited = bfs_depth(prof, scene, fmap, state.cells, tau)
-                t_bfs3.append(time.perf_counter() - t0)
-                bfs_states.append(visited)
-                if depth:
-                    ratios.append(len(res.path) / depth)
-    out.update({
-        "median_seconds_4x45": round(_median(t_astar4), 4),
-        "path_relocations_4x45": len4,
-        "found_4x45": all(found4),
-        "median_seconds_3x45": round(_median(t_astar3), 4),
-        "median_bfs_seconds_3x45": round(_median(t_bfs3), 4),
-        "bfs_over_astar_seconds_3x45": round(_median(t_bfs3) / max(_median(t_astar3), 1e-9), 3),
-        "max_path_ratio_vs_bfs_3x45": round(max(ratios), 4) if ratios else None,
+                t0 = time.process_time()
+                plan = restricted_plan(prof, scene, fmap, state.cells, rconf)
+                cpu = time.process_time() - t0
+                rows.append({"user": name, "objects": n_obj, "v_restricted": round(plan.search.value, 4),
+                             "v_unrestricted": round(goal.value, 4),
+                             "ratio": round(plan.search.value / goal.value, 4), "cpu_seconds": round(cpu, 3),
+                             "relocations": len(plan.search.path), "shortest": plan.shortest,
+                             "goal_test_tau": round(plan.tau, 4)})
+                if n_obj == 3 and plan.shortest:
+                    depth, visited = bfs_depth(prof, scene, fmap, state.cells, plan.tau)
+                    bfs_states.append(visited)
+                    if depth:
+                        path_ratios.append(len(plan.search.path) / depth)
+    paper = [r for r in rows if r["objects"] <= 4]
+    return {
+        "goal_test": "V >= (1 - slack) min(V at the best state called tidy, best V its beam search reached)",
+        "slack": rconf.slack, "beam": rconf.beam, "astar_budget_states": rconf.max_states,
+        "scenes": len(rows), "per_scene": rows,
+        "min_ratio_vs_unrestricted": min(r["ratio"] for r in rows),
+        "max_cpu_seconds": max(r["cpu_seconds"] for r in rows),
+        "max_cpu_seconds_3_4_objects": max(r["cpu_seconds"] for r in paper),
+        "median_cpu_seconds_4x45": round(_median([r["cpu_seconds"] for r in rows if r["objects"] == 4]), 3),
+        "max_path_ratio_vs_bfs_3x45": round(max(path_ratios), 4) if path_ratios else None,
         "bfs_states_visited_3x45": bfs_states,
         "primitive_steps_per_relocation": 4,
         "paper": "breadth-first search took several minutes on 4 x 45",
-    })
+    }
+
+
+def _score(path: Path, classes: tuple[str, ...], exclude: frozenset = frozenset()) -> dict:
+    from ..goal_selection.commands import parse
+    from ..yamlsource import load_file
+
+    data = load_file(path)
+    items = [i for i in data["phrasings"] if str(i["say"]).lower() not in exclude]
+    missed = [item["say"] for item in items
+              if [c.as_dict() for c in parse(item["say"], classes).clauses] != [dict(s) for s in item["slots"]]]
+    n = len(items)
+    out = {"file": path.name, "phrasings": n, "parsed_right": n - len(missed),
+           "fraction": round((n - len(missed)) / n, 3), "missed": missed}
+    if exclude:
+        out["left_out_as_in_the_development_set"] = len(data["phrasings"]) - n
+    if "garbled" in data:
+        out["garbled"] = len(data["garbled"])
+        out["clear_replies"] = sum(1 for text in data["garbled"] if not (p := parse(text, classes)).ok and p.reply)
     return out
 
 
 def _commands(domain) -> dict:
-    from ..goal_selection.commands import parse
+    """The development set (the parser was written against it) and the held-out set (written
+    before the parser was run on it, never tuned to)."""
     from ..yamlsource import load_file
 
-    data = load_file(domain.parts.commands)
-    ok = sum(1 for item in data["phrasings"]
-             if [c.as_dict() for c in parse(item["say"], domain.scene.classes).clauses] == [dict(s) for s in item["slots"]])
-    clear = sum(1 for text in data["garbled"]
-                if not (p := parse(text, domain.scene.classes)).ok and p.reply)
-    return {"phrasings": len(data["phrasings"]), "parsed_right": ok,
-            "garbled": len(data["garbled"]), "clear_replies": clear}
+    dev = frozenset(str(i["say"]).lower() for i in load_file(domain.parts.commands)["phrasings"])
+    held = domain.parts.commands.parent / "commands_heldout.yaml"
+    return {"development": _score(domain.parts.commands, domain.scene.classes),
+            "held_out": _score(held, domain.scene.classes),
+            "held_out_not_in_development": _score(held, domain.scene.classes, dev)}
 
 
 def run(quick: bool = False) -> dict:
@@ -247,10 +265,12 @@ def run(quick: bool = False) -> dict:
         "unrestricted_under_0.5s": un["median_seconds_4x45"] < 0.5,
         "unrestricted_within_1pct": min(un["min_value_ratio_vs_exhaustive_3x45"],
                                         un["min_value_ratio_vs_best_of_long_runs_4x45"]) >= 0.99,
-        "restricted_under_2s": re_["median_seconds_4x45"] < 2.0,
-        "restricted_within_10pct": (re_["max_path_ratio_vs_bfs_3x45"] or 99) <= 1.1,
-        "commands_50": result["commands"]["parsed_right"] >= 50,
-        "garbled_20": result["commands"]["clear_replies"] >= 20,
+        "restricted_alone_within_10pct_of_unrestricted_every_scene": re_["min_ratio_vs_unrestricted"] >= 0.9,
+        "restricted_alone_under_2s_every_3_4_object_scene": re_["max_cpu_seconds_3_4_objects"] < 2.0,
+        "restricted_astar_paths_shortest_3x45": (re_["max_path_ratio_vs_bfs_3x45"] or 99) <= 1.0,
+        "commands_held_out_90pct": min(result["commands"]["held_out"]["fraction"],
+                                       result["commands"]["held_out_not_in_development"]["fraction"]) >= 0.9,
+        "garbled_20": result["commands"]["development"]["clear_replies"] >= 20,
     }
     result["seconds"] = round(time.perf_counter() - t0, 1)
     return result

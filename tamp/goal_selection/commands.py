@@ -20,7 +20,7 @@ from .model import HELD, Scene, TidyState
 GET = ("get", "pick", "pickup", "grab", "take", "fetch", "lift", "collect", "grasp", "hold")
 PUT = ("put", "place", "drop", "set", "leave", "release", "deposit", "lay", "stick")
 MOVE = ("move", "bring", "carry", "shift", "transfer", "relocate", "push", "slide")
-GOOD = ("tidy", "neat", "good", "perfect", "done", "nice", "great", "clean", "fine", "correct", "right?")
+GOOD = ("tidy", "neat", "good", "perfect", "done", "nice", "great", "clean", "fine", "correct")
 BAD = ("messy", "untidy", "bad", "wrong", "dirty", "incorrect")
 NEGATION = ("not", "isn't", "isnt", "no", "nope")
 SHAPES = {"block": ("block", "blocks", "cube", "cubes", "brick", "bricks"),
@@ -32,12 +32,14 @@ NEXT_TO = ("next", "beside", "near", "by", "alongside", "nearby", "adjacent", "c
 CENTRE = ("middle", "centre", "center")
 VERTICAL = {"upper": "top", "top": "top", "lower": "bottom", "bottom": "bottom"}
 HORIZONTAL = {"left": "left", "right": "right"}
+# Words heard and ignored. Every vocabulary entry is a token ``_tokens`` can produce (a test checks
+# it): entries like "now," or "upper-left" could never match and were removed.
 STOP = {"the", "a", "an", "me", "please", "in", "on", "into", "onto", "to", "at", "of", "then", "hand", "now",
         "could", "you", "can", "would", "robot", "go", "there", "up", "down", "over", "for", "and", "is", "this",
         "that's", "thats", "it's", "its", "looks", "very", "really", "so", "ok", "okay", "all", "just",
         "again", "side", "handed", "part", "area", "table", "from", "back", "with", "let's", "lets", "thanks",
-        "thank", "some", "other", "another", "kindly", "will", "should", "be", "now,", "hey", "y'know", "there's",
-        "upper-left", "to,", "i", "want", "like", "need", "see", "be", "too", "also", "will", "we", "our", "my",
+        "thank", "some", "other", "another", "kindly", "will", "should", "be", "hey", "y'know", "there's",
+        "i", "want", "like", "need", "see", "too", "also", "we", "our", "my",
         "your"}
 CAPABILITIES = ("I can get a block or basket (say its colour), put it in a corner (top left, top right, bottom "
                 "left, bottom right), in the middle or next to another object, or hear 'this is tidy'.")

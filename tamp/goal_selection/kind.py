@@ -24,7 +24,7 @@ from .commands import History, Resolution, parse, resolve
 from .model import HELD, Scene, TidyState
 from .plan import StepPolicy, assign, expand, relocations, rollout
 from .profile import Dataset, Profile, fit_profile
-from .restricted import astar
+from .restricted import RestrictedConfig, restricted_plan
 from .users import Rule, SimUser
 from .world import MoveEvent, SymbolicTidyWorld
 
@@ -283,8 +283,9 @@ class TidyPlanner(Planner):
         budget = budget or Budget()
         cfg = self.domain.parts.planner
         scene = self.domain.scene
-        fmap = feature_map(scene)
         t0 = time.perf_counter()
+        if cfg.method == "restricted" and not state.held:
+            return self._restricted(state, budget, t0)
         rng = np.random.default_rng([cfg.seed] + [c + 1 for c in state.cells] + [state.robot])
         goal, evaluated = select_goal(self.profile, scene, state, rng, cfg.annealing)
         # The goal: a placement the profile rates (almost) as well as the best one found. A looser
@@ -294,21 +295,30 @@ class TidyPlanner(Planner):
             log.warning("the best placement found has V = %.2f < threshold %.2f: the profile knows little "
                         "about this user yet", goal.value, cfg.threshold)
         self.domain._active.profile, self.domain._active.tau = self.profile, tau
-        method = cfg.method
         if not state.held and self.domain.value(state, self.profile) >= tau:
             steps: list = []
             value = self.domain.value(state, self.profile)
-        elif method == "restricted" and not state.held:
-            res = astar(self.profile, scene, fmap, state.cells, tau, min(cfg.max_states, budget.max_states))
-            evaluated += res.generated
-            target = res.cells if res.found else assign(scene, state.cells, goal.cells)
-            moves = list(res.path) if res.found else relocations(scene, state.cells, target)
-            steps, value = expand(scene, state, moves), (res.value if res.found else goal.value)
-            method = "restricted A*" if res.found else "restricted A* (budget) -> unrestricted goal"
         else:
             target = assign(scene, state.cells, goal.cells)
             steps = expand(scene, state, relocations(scene, state.cells, target))
-            value, method = goal.value, "unrestricted annealing"
+            value = goal.value
+        return self._policy(state, steps, value, tau, evaluated, "unrestricted annealing", t0)
+
+    def _restricted(self, state: TidyState, budget: Budget, t0: float) -> StepPolicy:
+        """The restricted planner alone: its goal test comes from the profile and its own search."""
+        cfg = self.domain.parts.planner
+        scene = self.domain.scene
+        rconf = RestrictedConfig(slack=cfg.slack, max_states=min(cfg.max_states, budget.max_states))
+        plan = restricted_plan(self.profile, scene, feature_map(scene), state.cells, rconf)
+        self.domain._active.profile, self.domain._active.tau = self.profile, plan.tau
+        steps = expand(scene, state, list(plan.search.path))
+        method = "restricted A*" if plan.shortest else "restricted beam search (A* budget)"
+        return self._policy(state, steps, plan.search.value, plan.tau, plan.search.generated, method, t0)
+
+    def _policy(self, state: TidyState, steps: list, value: float, tau: float, evaluated: int, method: str,
+                t0: float) -> StepPolicy:
+        scene = self.domain.scene
+        fmap = feature_map(scene)
         states = rollout(scene, state, steps)
         stats = PlanStats(seconds=time.perf_counter() - t0, states_expanded=int(evaluated), value=float(value),
                           goal_probability=float(value), expected_steps=float(len(steps)), method=method)

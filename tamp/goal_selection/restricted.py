@@ -1,12 +1,12 @@
 """Restricted planner (paper Sec. 4.2), made informed: A* over the states reachable by relocating
 one object at a time (a pick-and-place), to the nearest state with V >= tau.
 
-Admissible heuristic: an upper bound on V over *all* placements with object o at cell c (interval
-bounds on each feature, the other objects anywhere) says whether o may stay there in any goal state;
-the same bound with two objects fixed says whether a pair may stay together. h(s) = the number of
-objects minus the largest set that may all stay; each relocation moves one object, so h never
-overestimates (and is consistent). ``bfs`` is the uninformed baseline
-that verifies optimal path lengths on small instances.
+Standalone (``restricted_plan``): a beam search over reachable states (one relocation per level,
+the ``beam`` best distinct placements kept; n levels reach any placement of n objects) finds how
+tidy this scene can be made; the goal test is V >= (1 - slack) x min(V at the best state the
+person called tidy, the best V reached), both from the profile and this search alone; A* then
+finds the shortest relocation sequence passing that test (the beam's own path when A* runs out of
+its budget).
 """
 
 from __future__ import annotations
@@ -31,6 +31,7 @@ class SearchResult:
     expanded: int
     generated: int
     found: bool
+    exhausted: bool = False  # not found and every admissible state was searched (no budget cut)
 
 
 def feature_boxes(fmap: FeatureMap, fixed: tuple[int, ...], cells: np.ndarray) -> np.ndarray:
@@ -148,6 +149,7 @@ def _astar(profile: Profile, scene: Scene, fmap: FeatureMap, start: tuple[int, .
     best_g = {start: 0}
     value = {start: v0}
     expanded = generated = 0
+    cut = False
     while heap:
         f, neg_g, neg_v, _, cells = heapq.heappop(heap)
         g = -neg_g
@@ -157,6 +159,7 @@ def _astar(profile: Profile, scene: Scene, fmap: FeatureMap, start: tuple[int, .
             return SearchResult(_path(parent, cells), cells, -neg_v, expanded, generated, True)
         expanded += 1
         if generated > max_states:
+            cut = True
             break
         occupied = set(cells)
         moves = [(o, c) for o in range(n) for c in targets[o] if c not in occupied]
@@ -176,7 +179,80 @@ def _astar(profile: Profile, scene: Scene, fmap: FeatureMap, start: tuple[int, .
             generated += 1
             heapq.heappush(heap, (g + 1 + hk, -(g + 1), -v, next(tie), child))
     best = max(value, key=value.get)
-    return SearchResult(_path(parent, best), best, value[best], expanded, generated, False)
+    return SearchResult(_path(parent, best), best, value[best], expanded, generated, False, not cut)
+
+
+@dataclass(frozen=True)
+class RestrictedConfig:
+    beam: int = 48  # placements kept per level of the beam search
+    slack: float = 0.02  # the goal test: V within this fraction of the level the profile sets
+    max_states: int = 30_000  # A* budget; past it the beam's own path is the plan
+
+
+@dataclass(frozen=True)
+class RestrictedPlan:
+    search: SearchResult
+    tau: float  # the goal test the plan passes: V >= tau
+    tidy_level: float  # V at the best state the person called tidy
+    best_reached: float  # the best V the beam search reached from this state
+    shortest: bool  # the path is A*'s (shortest); else the beam's
+
+
+def tidy_level(profile: Profile) -> float:
+    """V at the best state the person called tidy (the prior mean when nothing was called tidy)."""
+    good = profile.points[profile.alpha > 0]
+    if len(good) == 0:
+        return profile.alpha0 / (profile.alpha0 + profile.beta0)
+    return float(profile.value(good).max())
+
+
+def beam_search(profile: Profile, scene: Scene, fmap: FeatureMap, start: tuple[int, ...],
+                width: int) -> tuple[tuple[int, ...], float, tuple[tuple[int, int], ...]]:
+    """Best placement found by relocating one object per level (a level per object), its V and path."""
+    free = scene.grid.free_cells()
+    n = len(start)
+    beam = [(start, ())]
+    best = (start, float(profile.value(fmap(np.array([start])))[0]), ())
+    for _ in range(n):
+        kids, paths = [], []
+        for cells, path in beam:
+            occupied = set(cells)
+            for o in range(n):
+                for c in free:
+                    if c not in occupied:
+                        row = list(cells)
+                        row[o] = int(c)
+                        kids.append(row)
+                        paths.append(path + ((o, int(c)),))
+        if not kids:
+            break
+        arr = np.array(kids)
+        v, close = profile.value_and_shaping(fmap(arr))
+        _, first = np.unique(arr, axis=0, return_index=True)
+        # half the beam by V, half by closeness to a state the person called tidy: where V is
+        # flat (far from every labelled state) closeness still leads toward the tidy region
+        by_v = first[np.argsort(-v[first], kind="stable")[:width // 2]]
+        rest = np.setdiff1d(first, by_v)
+        by_close = rest[np.argsort(-close[rest], kind="stable")[:width - len(by_v)]]
+        keep = np.concatenate([by_v, by_close])
+        beam = [(tuple(int(x) for x in arr[i]), paths[i]) for i in keep]
+        if v[keep[0]] > best[1]:  # keep[0] is the level's best V
+            best = (beam[0][0], float(v[keep[0]]), beam[0][1])
+    return best
+
+
+def restricted_plan(profile: Profile, scene: Scene, fmap: FeatureMap, start: tuple[int, ...],
+                    config: RestrictedConfig = RestrictedConfig()) -> RestrictedPlan:
+    """The shortest relocation sequence to a placement the profile rates tidy enough (see module doc)."""
+    with single_thread():
+        cells, v_best, path = beam_search(profile, scene, fmap, start, config.beam)
+    level = tidy_level(profile)
+    tau = (1.0 - config.slack) * min(level, v_best)
+    res = astar(profile, scene, fmap, start, tau, config.max_states)
+    if res.found:
+        return RestrictedPlan(res, tau, level, v_best, True)
+    beam_res = SearchResult(path, cells, v_best, res.expanded, res.generated, True)
+    return RestrictedPlan(beam_res, tau, level, v_best, False)
 
 
 def _heuristic(profile: Profile, fmap: FeatureMap, allowed: np.ndarray, tau: float, n: int,

@@ -25,6 +25,21 @@ def test_garbled_or_out_of_domain_command_gets_a_clear_reply(text):
     assert not p.ok and "I can get a block" in p.reply
 
 
+def test_every_vocabulary_word_is_a_token_the_tokenizer_can_produce():
+    from tamp.goal_selection.commands import _tokens, _vocabulary
+    for word in _vocabulary(CLASSES):
+        assert _tokens(word) == [word], word  # an entry no utterance can produce can never fire
+
+
+def test_held_out_phrasings_parse_at_least_90_percent_right():
+    held = load_file(DOMAIN.parent / "data" / "commands_heldout.yaml")["phrasings"]
+    dev = {str(i["say"]).lower() for i in TESTSET["phrasings"]}
+    unseen = [i for i in held if str(i["say"]).lower() not in dev]  # the paper's own lines are in both
+    right = sum([c.as_dict() for c in parse(i["say"], CLASSES).clauses] == [dict(s) for s in i["slots"]]
+                for i in unseen)
+    assert len(unseen) >= 50 and right / len(unseen) >= 0.9
+
+
 def test_test_set_is_large_enough():
     assert len(TESTSET["phrasings"]) >= 50 and len(TESTSET["garbled"]) >= 20
 

@@ -4,7 +4,8 @@ from tamp.goal_selection.annealing import AnnealConfig, anneal, exhaustive, rand
 from tamp.goal_selection.features import feature_map
 from tamp.goal_selection.plan import assign, expand, relocations, rollout
 from tamp.goal_selection.profile import Dataset, fit_profile
-from tamp.goal_selection.restricted import astar, bfs_depth, feature_intervals, value_upper_bound
+from tamp.goal_selection.restricted import (astar, bfs_depth, feature_intervals, restricted_plan, tidy_level,
+                                           value_upper_bound)
 from tamp.goal_selection.model import TidyState
 
 
@@ -61,6 +62,22 @@ def test_astar_path_is_as_short_as_breadth_first_search(small_scene, rng):
         depth, _ = bfs_depth(prof, small_scene, fmap, start, tau)
         assert res.found and len(res.path) == depth
         assert prof.value(fmap(np.array([res.cells])))[0] >= tau
+
+
+def test_restricted_planner_alone_reaches_near_the_exhaustive_optimum(small_scene, rng):
+    prof = corner_profile(small_scene, rng)
+    fmap = feature_map(small_scene)
+    g = small_scene.grid
+    best, _ = exhaustive(prof, fmap, g.free_cells(), 3)
+    for start in [(g.cell(0, 0), g.cell(1, 0), g.cell(0, 1)), (g.cell(3, 2), g.cell(0, 0), g.cell(1, 1))]:
+        plan = restricted_plan(prof, small_scene, fmap, start)
+        assert plan.search.found and plan.search.value >= plan.tau >= 0.9 * best.value
+        assert plan.tau <= 0.98 * tidy_level(prof) + 1e-12  # the goal test comes from the profile
+        cells = list(start)
+        for o, c in plan.search.path:  # the path is a sequence of legal relocations
+            assert c not in cells
+            cells[o] = c
+        assert tuple(cells) == plan.search.cells
 
 
 def test_plan_steps_reach_the_goal_through_a_swap(small_scene):

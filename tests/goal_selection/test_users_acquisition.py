@@ -76,8 +76,8 @@ def test_quick_benchmark_returns_one_json_object():
     from tamp.bench.tidying import run
     r = run(quick=True)
     json.dumps(r)
-    assert r["commands"]["parsed_right"] == r["commands"]["phrasings"] >= 50
-    assert r["restricted"]["max_path_ratio_vs_bfs_3x45"] <= 1.1
+    assert r["commands"]["development"]["parsed_right"] == r["commands"]["development"]["phrasings"] >= 50
+    assert r["restricted"]["min_ratio_vs_unrestricted"] >= 0.9
 
 
 def test_after_one_demonstration_goals_on_training_like_scenes_reproduce_the_demonstrated_features(base):
