@@ -108,13 +108,13 @@ def build_parser(help_requested: bool = True) -> argparse.ArgumentParser:
     p.add_argument("--force", action="store_true", help="refit even when the cache is up to date")
 
     p = sub.add_parser("import", parents=[common], help="translate a PPDDL domain and problem into a domain.yaml")
-    p.add_argument("format", choices=("ppddl",))
+    p.add_argument("format", choices=("ppddl",), help="the file format (ppddl: the IPPC subset of PPDDL)")
     p.add_argument("domain", type=Path)
     p.add_argument("problem", type=Path)
     p.add_argument("-o", "--out", type=Path, required=True, help="the domain.yaml to write")
 
     p = sub.add_parser("export", parents=[common], help="write a symbolic domain as PPDDL (domain.pddl, problem.pddl)")
-    p.add_argument("format", choices=("ppddl",))
+    p.add_argument("format", choices=("ppddl",), help="the file format (ppddl: the IPPC subset of PPDDL)")
     p.add_argument("path", type=Path)
     p.add_argument("--user", type=Path, help="whose preferences price the motions (default: the domain's default user)")
     p.add_argument("-o", "--out", type=Path, required=True, help="the folder to write")

@@ -1,35 +1,30 @@
-"""``tamp import ppddl DOMAIN PROBLEM -o domain.yaml`` and ``tamp export ppddl DOMAIN -o DIR``."""
+"""``tamp import FORMAT FILES... -o OUT`` and ``tamp export FORMAT DOMAIN -o OUT``.
+
+A format's converter lives with the kind it reads and writes and is found by module name (as
+kinds are found by entry point), so the core does not import any kind.
+"""
 
 from __future__ import annotations
 
-from pathlib import Path
+import importlib
 
-import yaml
-
-from .artifacts import write_text_atomic
 from .cli import EXIT_OK
 from .errors import InputError
-from .symbolic.kind import Symbolic
-from .symbolic.loader import load_symbolic
-from .symbolic.ppddl.reader import read_ppddl
-from .symbolic.ppddl.writer import write_domain, write_problem
-from .yamlsource import load_text
+
+#: format name -> module with import_files(*files, out) and export_domain(domain, user, path, out)
+CONVERTERS = {"ppddl": "tamp.symbolic.ppddl.command"}
 
 
-def import_ppddl(domain_file: Path, problem_file: Path, out: Path) -> str:
-    """Translate, check (the YAML loads as a tamp domain) and only then write ``out``; the YAML text."""
-    text = yaml.safe_dump(read_ppddl(domain_file, problem_file), sort_keys=False, width=120)
-    load_symbolic(load_text(text, str(out)), out)  # nothing is written when the result would not load
-    write_text_atomic(out, text)
-    return text
+def _converter(name: str):
+    return importlib.import_module(CONVERTERS[name])
 
 
 def cmd_import(args) -> int:
     for path in (args.domain, args.problem):
         if not path.is_file():
-            raise InputError.at(path, None, None, "no such PPDDL file", "give the domain and the problem .pddl files")
-    import_ppddl(args.domain, args.problem, args.out)
-    print(f"wrote {args.out}")
+            raise InputError.at(path, None, None, f"no such {args.format.upper()} file", "give the domain and the problem files")
+    for path in _converter(args.format).import_files(args.domain, args.problem, args.out):
+        print(f"wrote {path}")
     return EXIT_OK
 
 
@@ -37,11 +32,6 @@ def cmd_export(args) -> int:
     from .commands import _domain_and_user
 
     domain, user = _domain_and_user(args)
-    if not isinstance(domain, Symbolic):
-        raise InputError.at(args.path, None, None, f"'{domain.name}' is not a kind: symbolic domain",
-                            "export ppddl writes symbolic domains only")
-    args.out.mkdir(parents=True, exist_ok=True)
-    write_text_atomic(args.out / "domain.pddl", write_domain(domain.model, user))
-    write_text_atomic(args.out / "problem.pddl", write_problem(domain.model))
-    print(f"wrote {args.out / 'domain.pddl'} and {args.out / 'problem.pddl'}")
+    for path in _converter(args.format).export_domain(domain, user, args.path, args.out):
+        print(f"wrote {path}")
     return EXIT_OK

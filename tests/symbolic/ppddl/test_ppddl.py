@@ -10,7 +10,7 @@ from pathlib import Path
 import pytest
 
 from tamp.cli import main
-from tamp.interop_command import import_ppddl
+from tamp.symbolic.ppddl.command import import_files as import_ppddl
 from tamp.symbolic.loader import load_symbolic
 from tamp.symbolic.model import Atom, UserModel
 from tamp.symbolic.planner import SymbolicPlanner
