@@ -204,17 +204,20 @@ def yaml11_trap(value: Any) -> str:
         words = "on, yes, true" if value else "off, no, false"
         return (f" (YAML 1.1 reads the unquoted words {words} as the boolean {str(value).lower()}; "
                 f"quote a name that is one of them: \"on\")")
-    if isinstance(value, str) and _EXPONENT_ONLY.match(value.strip()):
-        return (f" (YAML 1.1 reads '{value}' as text: a number with an exponent needs a '.', "
-                f"write {_exponent_fix(value.strip())})")
+    fix = number_fix(value)
+    if fix:
+        return f" (YAML 1.1 reads '{value}' as text: a number with an exponent needs a '.', {fix})"
     return ""
 
 
-def _exponent_fix(text: str) -> str:
-    mantissa, exponent = re.split("[eE]", text)
-    number = float(text)
+def number_fix(value: Any) -> str:
+    """For text YAML 1.1 did not read as a number (``1e+06``): how to write it; else ''."""
+    if not isinstance(value, str) or not _EXPONENT_ONLY.match(value.strip()):
+        return ""
+    mantissa, exponent = re.split("[eE]", value.strip())
+    number = float(value)
     plain = f"{int(number)}" if number.is_integer() and abs(number) < 1e16 else f"{number!r}"
-    return f"{plain} or {mantissa}.0e{exponent}"
+    return f"write {plain} or {mantissa}.0e{exponent}"
 
 
 def _describe(value: Any) -> str:

@@ -9,7 +9,7 @@ from typing import Any, Iterable, Mapping
 from ..errors import Collector
 from ..errors import did_you_mean
 from ..yamlsource import Pos, YList, YMap, position_of
-from .conditions_parse import NAME, _describe, yaml11_trap
+from .conditions_parse import NAME, _describe, number_fix
 
 describe = _describe
 
@@ -83,8 +83,7 @@ def want_text(value: Any, pos: Pos | None, c: Collector, what: str) -> str | Non
 def want_number(value: Any, pos: Pos | None, c: Collector, what: str, example: str = "3") -> float | None:
     if isinstance(value, (int, float)) and not isinstance(value, bool):
         return float(value)
-    trap = yaml11_trap(value)
-    fix = f"write a number such as {example}" if not trap else trap.strip(" ()")
+    fix = number_fix(value) or f"write a number such as {example}"
     c.error(position_of(value) or pos, f"{what} must be a number, found {describe(value)}", fix)
     return None
 

@@ -47,8 +47,7 @@ def test_subtype_objects_belong_to_the_parent_type(depot):
 
 def test_a_parent_type_object_is_rejected_where_a_subtype_is_required():
     text = DEPOT.read_text().replace("  delivered: [vehicle]", "  delivered: [truck]")
-    assert any("'v1' is a van, but this argument must be a truck" in e or "parameter 'w' is a vehicle" in e
-               for e in _errors(text))
+    assert any("parameter 'w' is a vehicle, but this argument must be a truck" in e for e in _errors(text))
 
 
 def test_forall_goal_needs_every_vehicle(depot):

@@ -257,6 +257,15 @@ class _Reader:
             return [(Fraction(1), _Effect(delete=[self.atom(_literal(self, args[0]))]))]
         return [(Fraction(1), _Effect(add=[self.atom(node)]))]
 
+    def top_reward(self, node: Node) -> Fraction:
+        """The reward every branch gets: the reward effects outside any probabilistic (the action's reward)."""
+        parts = node.items[1:] if isinstance(node, SList) and node.head() == "and" else (node,)
+        total = Fraction(0)
+        for part in parts:
+            if isinstance(part, SList) and part.head() in ("increase", "decrease"):
+                total += self.effect(part)[0][1].reward
+        return total
+
     def number(self, node: Node) -> Fraction:
         text = self.sym(node, "a number")
         try:
@@ -288,8 +297,7 @@ class _Reader:
         if ":precondition" in fields and fields[":precondition"].items:
             data["pre"] = self.top(fields[":precondition"])
         branches = self.effect(fields[":effect"]) if ":effect" in fields else [(Fraction(1), _Effect())]
-        rewards = {e.reward for _, e in branches}
-        common = rewards.pop() if len(rewards) == 1 else Fraction(0)
+        common = self.top_reward(fields[":effect"]) if ":effect" in fields else Fraction(0)
         data["outcomes"] = [_outcome(k, p, e, common, rest=_nothing(e, common) and k == len(branches) and p < 1)
                             for k, (p, e) in enumerate(branches, start=1)]
         data["reward"] = float(common) if common else DEFAULT_COST

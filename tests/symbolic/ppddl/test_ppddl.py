@@ -12,13 +12,13 @@ import pytest
 from tamp.cli import main
 from tamp.symbolic.ppddl.command import import_files as import_ppddl
 from tamp.symbolic.loader import load_symbolic
-from tamp.symbolic.model import Atom, UserModel
+from tamp.symbolic.model import Atom, Forall, UserModel
 from tamp.symbolic.planner import SymbolicPlanner
 from tamp.symbolic.ppddl.writer import write_domain, write_problem
 from tamp.yamlsource import load_file
 
 IPPC = Path(__file__).parent / "ippc"
-PROBLEMS = sorted(p for p in IPPC.glob("*/p*.pddl"))
+PROBLEMS = sorted(p for p in IPPC.glob("*/p*.pddl")) + [Path(__file__).parent / "constructs" / "p01.pddl"]
 SLOW_TO_SOLVE = {"exploding-blocksworld-p01", "triangle-tireworld-p03", "zenotravel-p01"}  # VI takes seconds
 SLOW_TO_LOAD = {"zenotravel-p01"}  # load-time reachability warnings over ~9,000 bindings per action take seconds
 USER = UserModel("default", "medium", "informative")
@@ -46,6 +46,17 @@ def _round_trip(problem: Path, tmp_path: Path):
 
 def test_the_shipped_ippc_problems_cover_four_domains():
     assert {p.parent.name for p in PROBLEMS} >= {"triangle-tireworld", "exploding-blocksworld", "rectangle-tireworld", "zenotravel"}
+
+
+def test_every_construct_of_the_subset_is_read(tmp_path: Path):
+    base = Path(__file__).parent / "constructs"
+    domain = _import(base / "domain.pddl", base / "p01.pddl", tmp_path / "d.yaml")
+    assert dict(domain.type_parents) == {"truck": "vehicle", "van": "vehicle"} and domain.objects_of("vehicle") == ("t1", "v1")
+    drive = domain.action("drive")
+    assert [o.prob.value for o in drive.outcomes] == pytest.approx([0.9, 0.05, 0.05])  # nested probabilistic, exact
+    assert [o.reward for o in drive.outcomes] == [0.0, -4.0, 0.0] and drive.reward == -1.0  # no top-level reward: cost 1
+    assert domain.action("open-place").reward == -2.0 and domain.action("load").outcomes[0].prob.value == 0.75
+    assert isinstance(domain.goal.parts[0], Forall) and domain.action("reset").outcomes[0].when[0].params == (("w", "vehicle"),)
 
 
 @pytest.mark.parametrize("problem", [pytest.param(p, marks=pytest.mark.slow) if _id(p) in SLOW_TO_LOAD else p

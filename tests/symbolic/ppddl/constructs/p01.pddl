@@ -1,0 +1,7 @@
+(define (problem depot-p01)
+  (:domain depot-ppddl)
+  (:objects t1 - truck v1 - van shop - place)
+  (:init (at t1 depot) (at v1 depot))
+  (:goal (forall (?w - vehicle) (delivered ?w)))
+  (:goal-reward 100)
+  (:metric maximize (reward)))
