@@ -27,6 +27,7 @@ from .heuristic import HMax
 from .mdp import GroundMDP
 from .model import Atom, SymbolicDomain, UserModel
 from .policy import SymbolicPolicy
+from .relevance import Relevance
 from .search import SearchGraph
 from .vi import StateLimit, ValueTable, enumerate_space, value_iteration
 
@@ -62,7 +63,7 @@ class _Context:
 
     def search_graph(self) -> SearchGraph:
         if self.graph is None:
-            self.graph = SearchGraph(self.mdp, HMax(self.mdp))
+            self.graph = SearchGraph(self.mdp, HMax(self.mdp), Relevance(self.grounding).reduce)
         return self.graph
 
 
@@ -138,7 +139,7 @@ class SymbolicPlanner(Planner):
             before = graph.expanded
             graph.solve(mask, deadline=deadline, max_states=budget.max_states)
             # values are exact on the greedy solution graph only, so that is what the policy covers
-            policy = SymbolicPolicy(ctx.grounding, ctx.mdp, mask, graph.greedy, graph.value, None)
+            policy = SymbolicPolicy(ctx.grounding, ctx.mdp, mask, graph.greedy, graph.value, None, graph.reduce)
             return policy.finish(t0, graph.expanded - before, "search")
         except StateLimit as exc:
             raise PlanningBudgetExceeded(f"{exc} (budget: {budget.max_states} states)", PlanStatus.STATE_LIMIT) from exc

@@ -31,13 +31,17 @@ class SymbolicPolicy(Policy, Tabulated):
 
     Covered states: for value iteration every state of the enumerated reachable space; for
     heuristic search the states the policy reaches from the solve state (where values are exact).
+    ``reduce`` maps a state to the node it is solved as (heuristic search drops the atoms that can
+    no longer matter, see :mod:`tamp.symbolic.relevance`); statistics and tables are over nodes.
     """
 
     stats: PlanStats
 
     def __init__(self, grounding: Grounding, mdp: GroundMDP, start: int, greedy: Greedy,
-                 value: Callable[[int], float], covers: Callable[[int], bool] | None):
-        self.grounding, self.mdp, self.start = grounding, mdp, start
+                 value: Callable[[int], float], covers: Callable[[int], bool] | None,
+                 reduce: Callable[[int], int] | None = None):
+        self._reduce = reduce or (lambda s: s)
+        self.grounding, self.mdp, self.start = grounding, mdp, self._reduce(start)
         self._greedy_fn, self._value_fn, self._covers_fn = greedy, value, covers
         self._snap: dict[int, tuple[Choice | None, list]] = {}
         self._chains: dict[int, dict[int, tuple[float, float]]] = {}
@@ -70,12 +74,11 @@ class SymbolicPolicy(Policy, Tabulated):
 
     # -- contracts.Policy
     def _mask(self, state: Any) -> int | None:
-        if isinstance(state, int):
-            return state
-        m = self.grounding.try_mask(state)
-        if m is None or not self._covers(m):
+        m = state if isinstance(state, int) else self.grounding.try_mask(state)
+        if m is None:
             return None
-        return m
+        m = self._reduce(m)
+        return m if isinstance(state, int) or self._covers(m) else None
 
     def _covers(self, m: int) -> bool:
         return m in self.reachable or (self._covers_fn is not None and self._covers_fn(m))
@@ -158,7 +161,7 @@ class SymbolicPolicy(Policy, Tabulated):
             if step is not None:
                 c = self.mdp.choice(self._greedy(m)[0].action, step.speed, step.verbosity)
                 outs = [OutcomeRow(self.mdp.outcome_names(c, ks), p, self.mdp.outcome_label(c, ks),
-                                   tuple(sorted(map(str, self.grounding.atoms_of(nxt)))))
+                                   tuple(sorted(map(str, self.grounding.atoms_of(self._reduce(nxt))))))
                         for p, nxt, ks in self.mdp.successors(m, c)]
             rows.append(PolicyRow(tuple(sorted(map(str, self.grounding.atoms_of(m)))), step, self._values[m], g,
                                   self.mdp.is_goal(m), n, tuple(outs)))

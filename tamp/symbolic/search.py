@@ -7,6 +7,10 @@ below ``tol``; the search stops only when a further pass finds no tip and the re
 still below ``tol``. Values start at an upper bound (``HMax``), so the converged solution
 graph is optimal. The graph (values, expansions) persists across solves, so a replan from a
 nearby state reuses everything already computed.
+
+The graph's nodes are relevance-reduced states (:mod:`tamp.symbolic.relevance`): states that
+differ only in atoms no reachable action reads share one node and one value. Callers
+may ask about full states: :meth:`SearchGraph.greedy` and :meth:`SearchGraph.value` reduce them.
 """
 
 from __future__ import annotations
@@ -27,9 +31,11 @@ log = logging.getLogger(__name__)
 class SearchGraph:
     """The explicit graph of heuristic search over a :class:`GroundMDP`."""
 
-    def __init__(self, mdp: GroundMDP, heuristic: Callable[[int], float]):
+    def __init__(self, mdp: GroundMDP, heuristic: Callable[[int], float],
+                 reduce: Callable[[int], int] | None = None):
         self.mdp = mdp
         self.h = heuristic
+        self.reduce = reduce or (lambda s: s)
         self.v: dict[int, float] = {}
         self.exp: dict[int, list] = {}
         self.pol: dict[int, Choice | None] = {}
@@ -40,6 +46,10 @@ class SearchGraph:
         return len(self.exp)
 
     def value(self, s: int) -> float:
+        """The current value (an upper bound until converged) of any state."""
+        return self._value(self.reduce(s))
+
+    def _value(self, s: int) -> float:
         v = self.v.get(s)
         if v is None:
             if self.mdp.is_goal(s):
@@ -54,12 +64,23 @@ class SearchGraph:
 
     def _backup(self, s: int, watch: bool = False) -> float:
         """Bellman backup of s; the residual, or inf when ``watch`` and the greedy choice changed."""
-        new, c = backup(self.exp[s], self.value, self.mdp.penalty)
+        new, c = backup(self.exp[s], self._value, self.mdp.penalty)
         res = abs(new - self.v[s])
         if watch and self.pol.get(s, c) is not c:
             res = float("inf")
         self.v[s], self.pol[s] = new, c
         return res
+
+    def _expand(self, s: int) -> list:
+        """The expansion of node s with successors reduced (and merged when they reduce alike)."""
+        out = []
+        for c, trans in self.mdp.expand(s):
+            merged: dict[int, float] = {}
+            for p, n in trans:
+                k = self.reduce(n)
+                merged[k] = merged.get(k, 0.0) + p
+            out.append((c, [(p, k) for k, p in merged.items()]))
+        return out
 
     def _children(self, s: int) -> list[int]:
         c = self.pol.get(s)
@@ -80,15 +101,15 @@ class SearchGraph:
         while stack:
             s, it = stack[-1]
             if it is None:
-                self.value(s)
+                self._value(s)
                 if s in self.terminal:
                     stack.pop()
                     continue
                 if s not in self.exp:
-                    self.exp[s] = self.mdp.expand(s)
+                    self.exp[s] = self._expand(s)
                     for _, trans in self.exp[s]:
                         for _, n in trans:
-                            self.value(n)
+                            self._value(n)
                     expanded += 1
                     if max_states is not None and len(self.exp) > max_states:
                         raise StateLimit(f"heuristic search expanded more than {max_states} states")
@@ -117,6 +138,7 @@ class SearchGraph:
 
         Raises ``TimeoutError`` past ``deadline`` and :class:`StateLimit` once more than
         ``max_states`` states have been expanded (counted over the graph's lifetime)."""
+        start = self.reduce(start)
         passes = idle = 0
         while True:
             passes += 1
@@ -172,7 +194,7 @@ class SearchGraph:
             for p, nxt in next(t for cc, t in self.exp[s] if cc is c):
                 j = index.get(nxt)
                 if j is None:
-                    b[i] += p * self.value(nxt)
+                    b[i] += p * self._value(nxt)
                 else:
                     a[i, j] -= p
         try:
@@ -188,6 +210,8 @@ class SearchGraph:
         return True
 
     def greedy(self, s: int) -> tuple[Choice | None, list]:
+        """The greedy choice at (the node of) any state and its transitions to successor nodes."""
+        s = self.reduce(s)
         c = self.pol.get(s)
         if c is None:
             return None, []
