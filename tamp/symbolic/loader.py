@@ -19,7 +19,7 @@ from .conditions_parse import NAME, Scope, parse_atom, parse_atom_list, parse_co
 from .dump import dump_symbolic  # noqa: F401 (re-export)
 from .conditions import holds
 from .model import And, SpeedPreference, SymbolicDomain, VerbosityPreference
-from .reachability import never_applicable, unreachable_goal_atoms
+from .reachability import analyse, never_applicable, unreachable_goal_atoms
 from .sensing_parse import read_sensing
 from .sections import (check_keys, freeze, misspelled, name_list, suggested_name, want_int, want_list, want_map,
                        want_name, want_number, want_text)
@@ -403,11 +403,12 @@ def _warn_unreachable(domain: SymbolicDomain, node: YMap, c: Collector) -> None:
         c.warning(node.where("goal"), "the goal already holds in the initial state, so there is nothing to plan",
                   "check init: and goal:")
     actions = node.get("actions") if isinstance(node.get("actions"), YMap) else YMap()
-    for name in never_applicable(domain):
+    analysis = analyse(domain)  # once per load: both checks read the same fixpoint
+    for name in never_applicable(domain, analysis):
         c.warning(actions.where_key(name), f"action '{name}' can never be applied: no reachable state satisfies its pre: "
                                            "(even ignoring deletes)",
                   "check its pre: against init: and the other actions' add: effects")
-    missing = unreachable_goal_atoms(domain)
+    missing = unreachable_goal_atoms(domain, analysis)
     for atom in missing or []:
         c.warning(node.where("goal"), f"the goal needs {atom}, but no action can ever make it true (it is not in init: "
                                       "and no reachable outcome adds it, even ignoring deletes)",

@@ -22,6 +22,8 @@ class Atom:
     terms: tuple[str, ...] = ()
 
     def __str__(self) -> str:
+        if not self.terms:  # zero-arity atoms print as written: flattire, not flattire()
+            return self.predicate
         return f"{self.predicate}({', '.join(self.terms)})"
 
     def ground(self, binding: Mapping[str, str]) -> "Atom":

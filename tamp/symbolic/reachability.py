@@ -1,28 +1,64 @@
 """Relaxed reachability: which ground atoms can ever become true (deletes ignored).
 
-Used to warn when a goal atom can never hold. Negative literals and equalities
-are treated optimistically, so a warning means the goal is surely unreachable.
+Used to warn when a goal atom can never hold or an action can never run. Negative literals
+and equalities are treated optimistically, so a warning means the goal is surely unreachable.
+:func:`analyse` computes the fixpoint once per load; bindings are enumerated parameter by
+parameter and cut by the precondition's static atoms as soon as their terms are bound (a
+join), so a road map of a few hundred locations costs a few thousand checks, not the square.
 """
 
 from __future__ import annotations
 
-import itertools
+from dataclasses import dataclass
 from typing import Iterator
 
 from .model import And, Atom, Condition, Eq, Lit, Not, Or, SymbolicDomain
 
-MAX_BINDINGS = 200_000  # per action; above this the check is skipped rather than slow
+MAX_BINDINGS = 200_000  # per action after the static join; above this the check is skipped rather than slow
 
 
-def _bindings(domain: SymbolicDomain, params: tuple[tuple[str, str], ...]) -> Iterator[dict[str, str]] | None:
-    pools = [domain.objects_of(t) for _, t in params]
-    total = 1
-    for pool in pools:
-        total *= len(pool)
-    if total > MAX_BINDINGS:
-        return None
+@dataclass(frozen=True)
+class Reachability:
+    """The relaxed fixpoint from ``init`` (None: an action had too many bindings to check)."""
+
+    reached: frozenset[Atom] | None
+    dead_actions: tuple[str, ...] = ()  # actions no reachable state lets run
+
+
+def _static_lits(cond: Condition, static_preds: frozenset[str]) -> list[Atom]:
+    """Positive static atoms every way of satisfying ``cond`` needs (its top-level conjunction)."""
+    if isinstance(cond, Lit):
+        return [cond.atom] if cond.positive and cond.atom.predicate in static_preds else []
+    if isinstance(cond, And):
+        return [a for p in cond.parts for a in _static_lits(p, static_preds)]
+    return []
+
+
+def _bindings(domain: SymbolicDomain, params: tuple[tuple[str, str], ...], needs: list[Atom],
+              static_true: frozenset[Atom]) -> Iterator[dict[str, str]] | None:
+    """Typed bindings whose needed static atoms hold, by backtracking; None when too many."""
     names = [p for p, _ in params]
-    return (dict(zip(names, combo)) for combo in itertools.product(*pools))
+    pools = [domain.objects_of(t) for _, t in params]
+    # check each needed atom as soon as its last parameter is bound
+    last = {a: max((names.index(t) for t in a.terms if t in names), default=-1) for a in needs}
+    checks = [[a for a in needs if last[a] == k] for k in range(len(names))]
+    if any(a not in static_true for a in needs if last[a] == -1):  # ground atoms of constants
+        return iter(())
+    out: list[dict[str, str]] = []
+    binding: dict[str, str] = {}
+
+    def extend(k: int) -> bool:
+        if k == len(names):
+            out.append(dict(binding))
+            return len(out) <= MAX_BINDINGS
+        for obj in pools[k]:
+            binding[names[k]] = obj
+            if all(a.ground(binding) in static_true for a in checks[k]) and not extend(k + 1):
+                return False
+        binding.pop(names[k], None)
+        return True
+
+    return iter(out) if extend(0) else None
 
 
 def _maybe(cond: Condition, binding: dict[str, str], reached: set[Atom]) -> bool:
@@ -36,42 +72,50 @@ def _maybe(cond: Condition, binding: dict[str, str], reached: set[Atom]) -> bool
         return all(_maybe(p, binding, reached) for p in cond.parts)
     if isinstance(cond, Or):
         return any(_maybe(p, binding, reached) for p in cond.parts)
-    if isinstance(cond, Not):
-        return True
-    return True
+    return True  # Not and anything else: optimistic
 
 
-def reachable_atoms(domain: SymbolicDomain) -> set[Atom] | None:
-    """The relaxed fixpoint from ``init``; None when an action has too many bindings to check."""
+def analyse(domain: SymbolicDomain) -> Reachability:
+    """The relaxed fixpoint from ``init`` and the actions it never enables."""
+    changed_preds = {a.predicate for act in domain.actions for o in act.outcomes for a in (*o.add, *o.delete)}
+    static_preds = frozenset(name for name, _ in domain.predicates if name not in changed_preds)
+    static_true = frozenset(a for a in domain.init if a.predicate in static_preds)
     reached = set(domain.init)
-    grounded = []
+    pending = []
     for act in domain.actions:
-        bindings = _bindings(domain, act.params)
+        bindings = _bindings(domain, act.params, _static_lits(act.pre, static_preds), static_true)
         if bindings is None:
-            return None
-        grounded.append((act, list(bindings)))
+            return Reachability(None)
+        pending.append((act, list(bindings)))
+    enabled: set[str] = set()
     changed = True
     while changed:
         changed = False
-        for act, bindings in grounded:
+        for act, bindings in pending:
+            left = []
             for b in bindings:
                 if not _maybe(act.pre, b, reached):
+                    left.append(b)
                     continue
+                enabled.add(act.name)
                 for out in act.outcomes:
                     for atom in out.add:
                         g = atom.ground(b)
                         if g not in reached:
                             reached.add(g)
                             changed = True
-    return reached
+            bindings[:] = left  # an enabled binding stays enabled (deletes are ignored)
+    dead = tuple(act.name for act in domain.actions if act.name not in enabled)
+    return Reachability(frozenset(reached), dead)
 
 
-def unreachable_goal_atoms(domain: SymbolicDomain) -> list[Atom] | None:
+def unreachable_goal_atoms(domain: SymbolicDomain, analysis: Reachability | None = None) -> list[Atom] | None:
     """Positive goal atoms that no sequence of actions can make true (None: check skipped)."""
-    reached = reachable_atoms(domain)
+    reached = (analysis or analyse(domain)).reached
     if reached is None:
         return None
     missing: list[Atom] = []
+    reached_set = set(reached)
 
     def visit(cond: Condition, required: bool) -> None:
         # only atoms that every way of satisfying the goal needs (under And, outside Or/Not)
@@ -80,7 +124,7 @@ def unreachable_goal_atoms(domain: SymbolicDomain) -> list[Atom] | None:
         elif isinstance(cond, And):
             for p in cond.parts:
                 visit(p, required)
-        elif isinstance(cond, Or) and required and not _maybe(cond, {}, reached):
+        elif isinstance(cond, Or) and required and not _maybe(cond, {}, reached_set):
             for p in cond.parts:
                 visit(p, True)
 
@@ -88,14 +132,7 @@ def unreachable_goal_atoms(domain: SymbolicDomain) -> list[Atom] | None:
     return missing
 
 
-def never_applicable(domain: SymbolicDomain) -> list[str]:
+def never_applicable(domain: SymbolicDomain, analysis: Reachability | None = None) -> list[str]:
     """Names of actions that no reachable state lets run, even ignoring deletes (empty: check skipped)."""
-    reached = reachable_atoms(domain)
-    if reached is None:
-        return []
-    dead = []
-    for act in domain.actions:
-        bindings = _bindings(domain, act.params)
-        if bindings is None or not any(_maybe(act.pre, b, reached) for b in bindings):
-            dead.append(act.name)
-    return dead
+    analysis = analysis or analyse(domain)
+    return [] if analysis.reached is None else list(analysis.dead_actions)

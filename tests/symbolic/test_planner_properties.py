@@ -18,6 +18,19 @@ def _conditions(cond):
         yield from _conditions(cond.part)
 
 
+def _walk(policy, start):
+    """The full states ``policy`` reaches from ``start`` (its own tables may hold reduced states)."""
+    seen, todo = {start}, [start]
+    while todo:
+        state = todo.pop()
+        step = policy.decide(state)
+        for e in policy.expected(state, step) if step else ():
+            if e.state not in seen:
+                seen.add(e.state)
+                todo.append(e.state)
+    return seen
+
+
 def _compare(seeds):
     worst = 0.0
     for seed in seeds:
@@ -27,8 +40,7 @@ def _compare(seeds):
         err = abs(vi.stats.value - search.stats.value)
         assert err < 1e-6, f"seed {seed}: vi {vi.stats} vs search {search.stats}"
         assert search.stats.goal_probability == pytest.approx(vi.stats.goal_probability, abs=1e-6)
-        for m in search.reachable:  # exact on every state the search policy reaches, not only the start
-            state = search.grounding.atoms_of(m)
+        for state in _walk(search, d.init):  # exact on every state the search policy reaches, not only the start
             assert abs(search.value(state) - vi.value(state)) < 1e-6, f"seed {seed}"
         worst = max(worst, err)
     return worst
