@@ -12,7 +12,9 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Iterator
 
-from .model import And, Atom, Condition, Eq, Lit, Not, Or, SymbolicDomain
+from .conditions import extend
+from .grounding import static_predicates
+from .model import And, Atom, Condition, Eq, Lit, Or, SymbolicDomain
 
 MAX_BINDINGS = 200_000  # per action after the static join; above this the check is skipped rather than slow
 
@@ -77,8 +79,7 @@ def _maybe(cond: Condition, binding: dict[str, str], reached: set[Atom]) -> bool
 
 def analyse(domain: SymbolicDomain) -> Reachability:
     """The relaxed fixpoint from ``init`` and the actions it never enables."""
-    changed_preds = {a.predicate for act in domain.actions for o in act.outcomes for a in (*o.add, *o.delete)}
-    static_preds = frozenset(name for name, _ in domain.predicates if name not in changed_preds)
+    static_preds = static_predicates(domain)
     static_true = frozenset(a for a in domain.init if a.predicate in static_preds)
     reached = set(domain.init)
     pending = []
@@ -99,14 +100,23 @@ def analyse(domain: SymbolicDomain) -> Reachability:
                     continue
                 enabled.add(act.name)
                 for out in act.outcomes:
-                    for atom in out.add:
-                        g = atom.ground(b)
+                    for atom, ab in _adds(domain, out, b):  # conditional adds too: optimistic
+                        g = atom.ground(ab)
                         if g not in reached:
                             reached.add(g)
                             changed = True
             bindings[:] = left  # an enabled binding stays enabled (deletes are ignored)
     dead = tuple(act.name for act in domain.actions if act.name not in enabled)
     return Reachability(frozenset(reached), dead)
+
+
+def _adds(domain: SymbolicDomain, out, binding: dict[str, str]) -> Iterator[tuple[Atom, dict[str, str]]]:
+    for atom in out.add:
+        yield atom, binding
+    for effect in out.when:
+        for b in extend(binding, effect.params, domain.objects_of):
+            for atom in effect.add:
+                yield atom, b
 
 
 def unreachable_goal_atoms(domain: SymbolicDomain, analysis: Reachability | None = None) -> list[Atom] | None:
