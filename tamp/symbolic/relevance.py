@@ -1,7 +1,8 @@
 """State relevance: atoms no action reachable from a state can ever read are dropped from it.
 
 From a state s, the delete-free fixpoint (negative literals ignored, as in h_max) over-approximates
-which precondition clauses can ever hold. Atoms that neither such a clause nor the goal reads can
+which precondition clauses can ever hold. Atoms that neither such a clause (with the conditions of
+its action's conditional effects) nor the goal reads can
 change later but are never looked at, so s and ``s & R(s)`` (R: the atoms read) have the same
 value under every policy. The reduction is canonical: R(s & R(s)) = R(s), since every clause fired
 from s still fires from the reduced state. Search keys its graph by reduced states, which merges
@@ -23,11 +24,14 @@ class Relevance:
         self.adds: list[int] = []  # atoms its action may add
         watch: dict[int, list[int]] = {}
         for ga in grounding.actions:
-            adds = 0
+            adds = reads = 0
             for o in ga.outcomes:
-                adds |= o.add
+                adds |= o.may_add
+                for dnf, _, _ in o.when:  # a conditional effect reads its condition when the action runs
+                    for pos, neg in dnf:
+                        reads |= pos | neg
             for pos, neg in ga.pre:
-                self._clause(pos, pos | neg, adds, watch)
+                self._clause(pos, pos | neg | reads, adds, watch)
         self.always_read = 0
         for pos, neg in grounding.goal:
             self.always_read |= pos | neg
