@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import logging
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any, Callable
 
 import numpy as np
@@ -153,7 +153,7 @@ def run_episode(
 
     def plan(state: Any) -> tuple[PlanResult, float]:
         start = time.perf_counter()
-        result = domain.planner(user).solve(state, budget)
+        result = domain.planner(user).solve(state, replace(budget, steps_taken=episode.steps))
         return result, (time.perf_counter() - start) * 1000.0
 
     state = world.observe().state

@@ -157,6 +157,7 @@ class Budget:
 
     seconds: float = 10.0
     max_states: int = 5_000_000
+    steps_taken: int = 0  # steps of the episode so far (a finite-horizon planner plans the rest)
 
 
 @dataclass(frozen=True)

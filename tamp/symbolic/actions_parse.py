@@ -12,9 +12,10 @@ from ..yamlsource import Pos, YList, YMap, position_of
 from .conditions_parse import Scope, parse_atom_list, parse_condition
 from .model import STYLE_MODES, TRUE, Action, Outcome, PrimitiveBinding, Prob
 from .probability_parse import check_distribution, parse_prob
-from .sections import check_keys, describe, flow_split, misspelled, want_map, want_name, want_number, want_text
+from .rewards_parse import read_penalties, read_reward
+from .sections import check_keys, describe, flow_split, misspelled, want_map, want_name, want_text
 
-ACTION_KEYS = ("params", "pre", "outcomes", "reward", "primitive", "speech", "inform", "description")
+ACTION_KEYS = ("params", "pre", "outcomes", "reward", "penalty", "primitive", "speech", "inform", "description")
 OUTCOME_KEYS = ("name", "p", "add", "del", "why", "person")
 PRIMITIVE_KEYS = ("name", "frames")
 
@@ -34,6 +35,8 @@ class Context:
     any_predicate: bool = False
     any_term: bool = False
     reactions: tuple[str, ...] | None = None  # person reactions outcomes may name; None: not checked
+    axes: Mapping[str, tuple[str, ...]] | None = None  # every preference axis -> levels (reward rules test them)
+    horizon: int | None = None  # a finite horizon allows positive rewards
 
     def scope(self, params: Mapping[str, str], broken_params: set[str], what: str) -> Scope:
         return Scope(self.predicates, self.objects, dict(params), what, False, self.broken_predicates,
@@ -63,13 +66,9 @@ def read_action(name: str, node: Any, pos: Pos | None, ctx: Context, c: Collecto
                 c.error(node.where("outcomes"), f"outcome '{outcome.name}' of {what} depends on the {outcome.prob.mode}, "
                         f"but {what} is not a motion, so the planner chooses no speed or verbosity for it",
                         "give its p: as a number (or rest)")
-    reward = -1.0
-    if "reward" in node:
-        reward = want_number(node["reward"], node.where("reward"), c, f"reward: of {what}", "-1")
-        if reward is not None and reward >= 0:
-            c.error(node.where("reward"), f"reward: of {what} is {node['reward']}, but it must be negative (it is the action's cost)",
-                    f"write a negative number such as reward: -{reward if reward > 0 else 1:g}; "
-                    "the planner subtracts the preference penalties from it")
+    axes = ctx.axes if ctx.axes is not None else {"speed": ctx.speed_levels, "verbosity": ctx.verbosity_levels}
+    reward, rules = read_reward(node, what, "primitive" in node, axes, ctx.horizon, c)
+    penalties = read_penalties(node, what, "primitive" in node, c)
     primitive = _primitive(node, params, scope, ctx, c, what) if "primitive" in node else None
     speech = _template(node, "speech", params, scope, c, what)
     inform = _template(node, "inform", params, scope, c, what)
@@ -87,7 +86,7 @@ def read_action(name: str, node: Any, pos: Pos | None, ctx: Context, c: Collecto
     if len(c.errors) > before or outcomes is None:
         return None
     return Action(name, tuple(params.items()), pre, tuple(outcomes), reward if reward is not None else -1.0,
-                  primitive, speech, inform)
+                  primitive, speech, inform, rules, penalties)
 
 
 def _params(node: YMap, ctx: Context, c: Collector, what: str) -> tuple[dict[str, str], set[str]]:

@@ -11,6 +11,7 @@ from ..sdk import (Domain, DomainInfo, DomainKind, Learnable, Limits, Personal, 
                    WorldConfig, WorldSpec)
 from .conditions import holds
 from .model import Atom, SymbolicDomain, UserModel
+from .horizon import HorizonPlanner
 from .planner import SymbolicPlanner
 
 
@@ -66,10 +67,11 @@ class Symbolic(Domain, Learnable, SceneChecked, Personal):
         return self._info
 
     # planning
-    def planner(self, user: UserModel) -> SymbolicPlanner:
+    def planner(self, user: UserModel) -> SymbolicPlanner | HorizonPlanner:
         # one planner per user model, so grounding is done once and replans are cheap
         if user not in self._planners:
-            self._planners[user] = SymbolicPlanner(self.model, user)
+            planner = HorizonPlanner if self.model.horizon is not None else SymbolicPlanner
+            self._planners[user] = planner(self.model, user)
         return self._planners[user]
 
     def initial_state(self, user: UserModel) -> frozenset[Atom]:

@@ -18,7 +18,7 @@ from .actions_parse import Context, read_action
 from .conditions_parse import NAME, Scope, parse_atom, parse_atom_list, parse_condition, parse_literal  # noqa: F401 (re-export)
 from .dump import dump_symbolic  # noqa: F401 (re-export)
 from .conditions import holds
-from .model import And, SpeedPreference, SymbolicDomain, VerbosityPreference
+from .model import And, PreferenceAxis, SpeedPreference, SymbolicDomain, VerbosityPreference
 from .reachability import never_applicable, unreachable_goal_atoms
 from .sensing_parse import read_sensing
 from .sections import (check_keys, freeze, misspelled, name_list, suggested_name, want_int, want_list, want_map,
@@ -30,7 +30,7 @@ __all__ = ["load_symbolic", "load_user", "parse_atom", "parse_literal", "parse_c
 log = logging.getLogger(__name__)
 
 TOP_KEYS = ("domain", "kind", "description", "scene", "types", "objects", "predicates", "preferences", "primitives",
-            "actions", "sensing", "init", "goal", "limits")
+            "actions", "sensing", "init", "goal", "goal_reward", "horizon", "limits")
 REQUIRED = {
     "domain": "domain: my_domain",
     "types": "types: [shoe, foot]",
@@ -41,6 +41,7 @@ REQUIRED = {
 }
 SPEED_KEYS = ("levels", "penalty", "duration_factors")
 VERBOSITY_KEYS = ("levels", "penalty", "informs")
+AXIS_KEYS = ("levels",)
 LIMIT_KEYS = ("max_steps", "max_replans", "dead_end_penalty", "plan_seconds", "plan_states")
 
 
@@ -65,14 +66,18 @@ def load_symbolic(node: Any, source: Path) -> tuple[SymbolicDomain, list[Problem
     types = _types(node, c)
     objects, broken_objects, objects_broken = _objects(node, types, c)
     predicates, broken_preds, preds_broken = _predicates(node, types, c)
-    speed, verbosity = _preferences(node, c)
+    speed, verbosity, axes = _preferences(node, c)
+    horizon = _horizon(node, c)
+    goal_reward = _goal_reward(node, c)
     primitives = _primitives(node, source, c)
     scene = _scene(node, source, c)
     reactions = _reactions(scene, c)
     ctx = Context(tuple(types) if types is not None else None, predicates, objects, speed.levels, verbosity.levels,
                   _declared_primitives(node),
                   frozenset(broken_preds), frozenset(broken_objects), preds_broken, objects_broken,
-                  reactions=tuple(reactions) if reactions is not None else None)
+                  reactions=tuple(reactions) if reactions is not None else None,
+                  axes={"speed": speed.levels, "verbosity": verbosity.levels, **{a.name: a.levels for a in axes}},
+                  horizon=horizon)
     actions = _actions(node, ctx, c)
     scope = ctx.scope({}, set(), "the domain's objects")
     init = parse_atom_list(node.get("init"), scope, c, "init:", node.where("init"))
@@ -93,7 +98,8 @@ def load_symbolic(node: Any, source: Path) -> tuple[SymbolicDomain, list[Problem
         name=name, source=source, types=tuple(types or ()), objects=tuple(objects.items()),
         predicates=tuple(predicates.items()), actions=tuple(actions), init=frozenset(init), goal=goal,
         speed=speed, verbosity=verbosity, sensing=tuple(sensing), scene=scene, primitives=tuple(primitives),
-        description=description, reactions=tuple((reactions or {}).items()), **limits,
+        description=description, reactions=tuple((reactions or {}).items()), axes=tuple(axes),
+        goal_reward=goal_reward, horizon=horizon, **limits,
     )
     _warn_unreachable(domain, node, c)
     if scene is not None:
@@ -196,14 +202,15 @@ def _predicates(node: YMap, types: list[str] | None, c: Collector) -> tuple[dict
     return preds, broken, False
 
 
-def _preferences(node: YMap, c: Collector) -> tuple[SpeedPreference, VerbosityPreference]:
+def _preferences(node: YMap, c: Collector) -> tuple[SpeedPreference, VerbosityPreference, list[PreferenceAxis]]:
     speed, verbosity = SpeedPreference(), VerbosityPreference()
     if "preferences" not in node:
-        return speed, verbosity
+        return speed, verbosity, []
     raw = want_map(node["preferences"], node.where("preferences"), c, "preferences:", "{speed: {...}, verbosity: {...}}")
     if raw is None:
-        return speed, verbosity
-    check_keys(raw, ("speed", "verbosity"), c, "preferences:")
+        return speed, verbosity, []
+    axes = [axis for key in raw if key not in ("speed", "verbosity")
+            for axis in [_axis(key, raw[key], raw.where(key), c)] if axis is not None]
     if "speed" in raw:
         sp = want_map(raw["speed"], raw.where("speed"), c, "preferences: speed:", "{levels: [slow, medium, quick], penalty: 3}")
         if sp is not None:
@@ -241,11 +248,43 @@ def _preferences(node: YMap, c: Collector) -> tuple[SpeedPreference, VerbosityPr
             informs = verbosity.informs
             if "informs" in vb:
                 informs = want_name(vb["informs"], vb.where("informs"), c, "informs:") or informs
-            if informs not in levels:
+            if informs == "none":  # motions never speak first (informs may be actions of their own)
+                informs = None
+            elif informs not in levels:
                 c.error(vb.where("informs"), f"informs: is '{informs}', which is not a verbosity level{did_you_mean(informs, levels)}",
                         f"use one of: {', '.join(levels)}")
             verbosity = VerbosityPreference(levels, penalty, informs)
-    return speed, verbosity
+    return speed, verbosity, axes
+
+
+def _axis(key: Any, spec: Any, pos, c: Collector) -> PreferenceAxis | None:
+    """A further preference axis (force, information, ...): the user's level on it feeds reward rules."""
+    name = want_name(key, pos, c, "a preference axis")
+    spec = want_map(spec, pos, c, f"preferences: {key}:", "{levels: [low, medium, high]}")
+    if name is None or spec is None:
+        return None
+    check_keys(spec, AXIS_KEYS, c, f"preferences: {key}:")
+    if "levels" not in spec:
+        c.error(spec.pos, f"preferences: {key}: has no levels:", "add levels: [low, medium, high]")
+        return None
+    return PreferenceAxis(name, _levels(spec, (), c, name))
+
+
+def _horizon(node: YMap, c: Collector) -> int | None:
+    if node.get("horizon") is None:
+        return None
+    return want_int(node["horizon"], node.where("horizon"), c, "horizon: (the number of steps to plan)", 1)
+
+
+def _goal_reward(node: YMap, c: Collector) -> float:
+    if node.get("goal_reward") is None:
+        return 0.0
+    v = want_number(node["goal_reward"], node.where("goal_reward"), c, "goal_reward:", "50")
+    if v is not None and v < 0:
+        c.error(node.where("goal_reward"), f"goal_reward: is {node['goal_reward']}; it must be >= 0 (paid on reaching the goal)",
+                "write a non-negative number such as 50")
+        return 0.0
+    return v or 0.0
 
 
 def _levels(node: YMap, default: tuple[str, ...], c: Collector, what: str) -> tuple[str, ...]:

@@ -21,6 +21,7 @@ from dataclasses import dataclass
 
 from .grounding import GroundAction, Grounding
 from .model import SymbolicDomain, UserModel
+from .rewards import step_reward
 
 log = logging.getLogger(__name__)
 
@@ -40,19 +41,6 @@ class Choice:
     order: int  # global tie-break rank: file order of actions, then speed, then verbosity
 
 
-def eq1_reward(domain: SymbolicDomain, user: UserModel, base: float, motion: bool,
-               speed: str | None, verbosity: str | None) -> float:
-    """Eq. (1): the action's reward minus the penalties for violating the user model."""
-    if not motion:
-        return base
-    r = base
-    if speed != user.speed:
-        r -= domain.speed.penalty
-    if verbosity != user.verbosity:
-        r -= domain.verbosity.penalty
-    return r
-
-
 class GroundMDP:
     """Choices, transitions and rewards over bitmask states of a :class:`Grounding`."""
 
@@ -60,7 +48,9 @@ class GroundMDP:
         self.grounding = grounding
         self.domain = grounding.domain
         self.user = user
-        self.penalty = float(self.domain.dead_end_penalty)
+        # a goal reward G is the same objective as a dead-end penalty raised by G (every episode ends at the
+        # goal or by giving up), so values stay relative to the goal: V(goal) = 0
+        self.penalty = float(self.domain.dead_end_penalty + self.domain.goal_reward)
         self._all: list[tuple[Choice, ...]] = []
         self._kept: list[tuple[Choice, ...]] = []
         rank = 0
@@ -80,16 +70,17 @@ class GroundMDP:
         return [(s, v) for s in self.domain.speed.levels for v in self.domain.verbosity.levels]
 
     def _reward(self, ga: GroundAction, speed: str | None, verbosity: str | None) -> float:
-        return eq1_reward(self.domain, self.user, float(ga.action.reward), ga.is_motion, speed, verbosity)
+        return step_reward(self.domain, self.user, ga.action, speed, verbosity)
 
     def _resolve(self, ga: GroundAction, speed: str | None, verbosity: str | None) -> tuple[tuple[int, float], ...]:
         levels = self.domain.speed.levels
         fixed, rest = {}, []
+        types = self.user.types()  # a belief over user types mixes their probabilities
         for k, o in enumerate(ga.outcomes):
             if o.prob.mode == "rest":
                 rest.append(k)
             else:
-                fixed[k] = float(o.prob.resolve(speed, verbosity, self.user, levels))
+                fixed[k] = sum(w * float(o.prob.resolve(speed, verbosity, t, levels)) for t, w in types)
         total = sum(fixed.values())
         if total > 1.0 + PROB_EPS or any(p < -PROB_EPS for p in fixed.values()):
             raise ValueError(f"{ga.label()} at speed={speed}, verbosity={verbosity}: outcome probabilities "

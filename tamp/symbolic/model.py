@@ -7,7 +7,7 @@ are parameter names or object names; ``Action.params`` says which are which.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Mapping, Union
 
@@ -118,6 +118,19 @@ class PrimitiveBinding:
     frames: tuple[tuple[str, str], ...] = ()  # frame role -> action parameter or object name
 
 
+# How an action's reward depends on the step and the person: rules tried in order, the first
+# whose tests all hold gives the reward (Canal's ``.pref`` rules and RDDL if-else chains).
+#   chosen level:  ("speed", ("slow",))  ("speed", ("match",))  ("speed", ("mismatch",))
+#   user's level:  ("user.speed", ("unknown",))  ("user.information", ("always", "randomly"))
+MATCH, MISMATCH = "match", "mismatch"
+
+
+@dataclass(frozen=True)
+class RewardRule:
+    value: float
+    tests: tuple[tuple[str, tuple[str, ...]], ...] = ()  # all must hold; () always holds
+
+
 @dataclass(frozen=True)
 class Action:
     name: str
@@ -128,6 +141,11 @@ class Action:
     primitive: PrimitiveBinding | None = None
     speech: str | None = None  # template such as "Could you put your {f} back, please?"
     inform: str | None = None  # what an informative robot says before this motion
+    reward_rules: tuple[RewardRule, ...] = ()  # when given, they decide the reward (``reward`` is their fallback)
+    penalties: tuple[tuple[str, float], ...] = ()  # per-action weight of a speed / verbosity mismatch
+
+    def penalty(self, axis: str, default: float) -> float:
+        return dict(self.penalties).get(axis, default)
 
     @property
     def is_motion(self) -> bool:
@@ -148,7 +166,15 @@ class SpeedPreference:
 class VerbosityPreference:
     levels: tuple[str, ...] = ("informative", "quiet")
     penalty: float = 2.0
-    informs: str = "informative"  # the level at which the robot speaks before a motion
+    informs: str | None = "informative"  # the level at which the robot speaks before a motion; None: never
+
+
+@dataclass(frozen=True)
+class PreferenceAxis:
+    """A further preference the domain declares (force, information, ...): the user's level feeds reward rules."""
+
+    name: str
+    levels: tuple[str, ...]
 
 
 @dataclass(frozen=True)
@@ -163,6 +189,33 @@ class UserModel:
     adapt: bool = True
     source: Path | None = None
     description: str = ""
+    levels: tuple[tuple[str, str], ...] = ()  # the user's level on each further axis (unknown ones left out)
+    # what the robot believes about preferences the person did not state: ((axis levels...), probability)
+    # over the joint levels of ``belief_axes``; empty: the stated levels are taken as known
+    belief_axes: tuple[str, ...] = ()
+    belief: tuple[tuple[tuple[str, ...], float], ...] = ()
+    adaptation: str = "bayes"  # bayes | heuristic (the two-evidence rule of tamp.symbolic.adapt)
+
+    def level(self, axis: str) -> str | None:
+        """The user's level on ``axis`` (speed, verbosity or a further axis); None when unknown."""
+        if axis == "speed":
+            return self.speed
+        if axis == "verbosity":
+            return self.verbosity
+        return dict(self.levels).get(axis)
+
+    def types(self) -> tuple[tuple["UserModel", float], ...]:
+        """The user types the belief mixes, each a user model with every believed axis fixed, and its weight."""
+        if not self.belief:
+            return ((self, 1.0),)
+        out = []
+        for values, weight in self.belief:
+            fixed = dict(zip(self.belief_axes, values))
+            extra = {k: v for k, v in self.levels if k not in fixed}
+            extra.update({k: v for k, v in fixed.items() if k not in ("speed", "verbosity")})
+            out.append((replace(self, speed=fixed.get("speed", self.speed), verbosity=fixed.get("verbosity", self.verbosity),
+                                levels=tuple(sorted(extra.items())), belief_axes=(), belief=()), weight))
+        return tuple(out)
 
     def response(self, action: str, outcome: str) -> Prob | None:
         for act, table in self.responses:
@@ -198,6 +251,19 @@ class SymbolicDomain:
     # the person reactions outcomes may name (the scene's vocabulary, else robots' default one):
     # reaction name -> evidence class for adaptation (too_quick, too_slow, uninformed, complying) or None
     reactions: tuple[tuple[str, str | None], ...] = ()
+    axes: tuple[PreferenceAxis, ...] = ()  # further preference axes (beyond speed and verbosity)
+    goal_reward: float = 0.0  # paid on reaching the goal
+    horizon: int | None = None  # plan at most this many steps (finite horizon, exact); None: goal-directed
+    # Ties between equally good choices always go to the first in file order: action, then speed level,
+    # then verbosity level (tamp validate warns about actions that tie everywhere for a user).
+
+    def axis_levels(self, axis: str) -> tuple[str, ...] | None:
+        """The levels of a preference axis, or None when the domain has no such axis."""
+        if axis == "speed":
+            return self.speed.levels
+        if axis == "verbosity":
+            return self.verbosity.levels
+        return next((a.levels for a in self.axes if a.name == axis), None)
 
     def action(self, name: str) -> Action:
         for act in self.actions:

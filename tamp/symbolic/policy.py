@@ -26,6 +26,19 @@ def _fill(template: str, binding: dict[str, str]) -> str:
         return template  # braces that are not placeholders: say it as written
 
 
+def step_for(mdp: GroundMDP, c: Choice) -> Step:
+    """The step a choice stands for, with what the robot says (an ask's speech, or an inform before a motion)."""
+    act = c.action.action
+    binding = c.action.binding()
+    utter = None
+    if act.speech and not act.is_motion:
+        utter = _fill(act.speech, binding)
+    elif c.verbosity is not None and c.verbosity == mdp.domain.verbosity.informs:
+        # an informative robot always says what comes next; `inform:` words it, else the action's name does
+        utter = _fill(act.inform, binding) if act.inform else f"I am going to {act.name.replace('_', ' ')} now."
+    return Step(act.name, c.action.args, c.speed, c.verbosity, utter, motion=act.is_motion)
+
+
 class SymbolicPolicy(Policy, Tabulated):
     """A solved policy from one state: decisions, modelled outcomes, values and goal probabilities.
 
@@ -91,20 +104,9 @@ class SymbolicPolicy(Policy, Tabulated):
         if m in self._steps:
             return self._steps[m]
         c, _ = (None, None) if self.mdp.is_goal(m) else self._greedy(m)
-        step = None if c is None else self._step(c)
+        step = None if c is None else step_for(self.mdp, c)
         self._steps[m] = step
         return step
-
-    def _step(self, c: Choice) -> Step:
-        act = c.action.action
-        binding = c.action.binding()
-        utter = None
-        if act.speech and not act.is_motion:
-            utter = _fill(act.speech, binding)
-        elif c.verbosity is not None and c.verbosity == self.mdp.domain.verbosity.informs:
-            # an informative robot always says what comes next; `inform:` words it, else the action's name does
-            utter = _fill(act.inform, binding) if act.inform else f"I am going to {act.name.replace('_', ' ')} now."
-        return Step(act.name, c.action.args, c.speed, c.verbosity, utter, motion=act.is_motion)
 
     def expected(self, state: frozenset[Atom], step: Step) -> list[Expected]:
         """Modelled outcomes of ``step`` in ``state`` (any applicable step, not only the policy's)."""
