@@ -51,7 +51,8 @@ def _validate_one(path: Path, broken: set[Path]) -> list[str]:
             return [f"skip {path}  (its domain {home} has errors, reported above)"]
         domain = load_domain(home)
         user = domain.load_user(path)
-        return [f"ok   {path}  (user '{domain.user_info(user).name}' for {domain.name})"]
+        info = domain.user_info(user)
+        return [f"ok   {path}  (user '{info.name}' for {domain.name})"] + [w.format() for w in info.warnings]
     domain = load_domain(path)
     if isinstance(domain, SceneChecked):
         domain.check_scene()

@@ -194,6 +194,7 @@ class UserInfo:
 
     name: str
     preferences: Mapping[str, str] = field(default_factory=dict)
+    warnings: tuple = ()  # Problems worth saying about this user with this domain (tamp validate prints them)
 
     def describe(self) -> str:
         prefs = ", ".join(f"{k} {v}" for k, v in self.preferences.items())

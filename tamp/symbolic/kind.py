@@ -98,7 +98,10 @@ class Symbolic(Domain, Learnable, SceneChecked, Personal):
                          self.model.verbosity.levels[0])
 
     def user_info(self, user: UserModel) -> UserInfo:
-        return UserInfo(user.name, {"speed": user.speed, "verbosity": user.verbosity})
+        from .ties import tie_warnings
+
+        prefs = {"speed": user.speed, "verbosity": user.verbosity, **dict(user.levels)}
+        return UserInfo(user.name, prefs, tie_warnings(self.model, user))
 
     def load_events(self, node, source: Path):
         from .events import load_events
