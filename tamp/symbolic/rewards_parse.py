@@ -16,7 +16,7 @@ RULE_EXAMPLE = ("a number such as -1, or rules (the first whose if: holds gives 
                 "          - r: -1")
 
 
-def read_reward(node: YMap, what: str, motion: bool, axes: Mapping[str, tuple[str, ...]], horizon: int | None,
+def read_action_reward(node: YMap, what: str, motion: bool, axes: Mapping[str, tuple[str, ...]], horizon: int | None,
                 c: Collector) -> tuple[float | None, tuple[RewardRule, ...]]:
     """(the constant reward or the rules' fallback, the rules); None when broken (reported)."""
     if "reward" not in node:
