@@ -10,8 +10,8 @@ Anything else stops with the file, line and column and what to do.
 
 Rewards: tamp's planner minimises cost to the goal, so every action costs its PPDDL reward
 decrease, and 1 when the PPDDL action has no reward effect (the IPPC problems are scored
-by goal probability first). The problem's :goal-reward is checked but not kept: tamp's
-domains have no goal reward yet.
+by goal probability first). The problem's :goal-reward becomes ``goal_reward:`` and
+:horizon becomes ``horizon:``.
 """
 
 from __future__ import annotations
@@ -387,8 +387,10 @@ def read_ppddl(domain_file: Path, problem_file: Path) -> dict[str, Any]:
         metric = sections[":metric"]
         if [i.text if isinstance(i, Sym) else i.head() for i in metric.items[1:]] != ["maximize", "reward"]:
             raise reader.fail(metric, "only (:metric maximize (reward)) is supported", "use it or drop the metric")
-    if ":goal-reward" in sections:  # checked; tamp's domains have no goal reward yet, so it is not kept
-        reader.number(sections[":goal-reward"].items[1])
+    if ":goal-reward" in sections:
+        data["goal_reward"] = float(reader.number(sections[":goal-reward"].items[1]))
+    if ":horizon" in sections:
+        data["horizon"] = int(reader.number(sections[":horizon"].items[1]))
     return data
 
 

@@ -2,7 +2,8 @@
 
 Plain and speech actions become PPDDL actions; a motion becomes one action per speed and
 verbosity level (``name__speed__verbosity``) with that choice's probabilities and eq. (1)
-reward for the given user, so the exported MDP is the one tamp plans. Rewards are written as
+reward for the given user (its expected reward over user types when the user is a mixture),
+so the exported MDP is the one tamp plans. Rewards are written as
 ``(decrease (reward) cost)`` under ``(:metric maximize (reward))``.
 """
 
@@ -11,7 +12,7 @@ from __future__ import annotations
 from fractions import Fraction
 from typing import Iterable
 
-from ..mdp import eq1_reward
+from ..rewards import step_reward
 from ..model import (And, Action, CondEffect, Condition, Eq, Exists, Forall, Lit, Not, Or, Outcome, SymbolicDomain,
                      UserModel)
 
@@ -117,7 +118,7 @@ def write_domain(domain: SymbolicDomain, user: UserModel) -> str:
     for action in domain.actions:
         variables = {p for p, _ in action.params}
         for name, speed, verbosity in _variants(domain, action):
-            reward = eq1_reward(domain, user, action.reward, action.is_motion, speed, verbosity)
+            reward = step_reward(domain, user, action, speed, verbosity)
             probs = _probabilities(domain, action, speed, verbosity, user)
             lines.append(f"  (:action {name}")
             lines.append(f"    :parameters ({_typed(action.params, '?')})")
@@ -137,6 +138,8 @@ def write_problem(domain: SymbolicDomain) -> str:
         f"  (:objects {_typed(objects)})",
         f"  (:init {init})",
         f"  (:goal {condition(domain.goal, set())})",
+        *([f"  (:goal-reward {_num(domain.goal_reward)})"] if domain.goal_reward else []),
+        *([f"  (:horizon {domain.horizon})"] if domain.horizon is not None else []),
         "  (:metric maximize (reward)))",
     ]) + "\n"
 
