@@ -524,3 +524,19 @@ def format_effect(effect: CondEffect) -> dict:
     if effect.delete:
         data["del"] = [str(a) for a in effect.delete]
     return data
+
+
+def condition_text(cond: Condition) -> str:
+    """A condition as one line for messages: ``not held(a) or not free(a)``."""
+    if isinstance(cond, (Lit, Eq)):
+        return format_condition(cond)
+    if isinstance(cond, (And, Or)):
+        if not cond.parts:
+            return "true" if isinstance(cond, And) else "false"
+        word = " and " if isinstance(cond, And) else " or "
+        parts = [condition_text(p) for p in cond.parts]
+        return word.join(f"({t})" if isinstance(p, (And, Or)) and len(p.parts) > 1 else t for p, t in zip(cond.parts, parts))
+    if isinstance(cond, Not):
+        return f"not ({condition_text(cond.part)})"
+    key = "forall" if isinstance(cond, Forall) else "exists"
+    return f"{key} {', '.join(f'{v}: {t}' for v, t in cond.params)}: ({condition_text(cond.part)})"

@@ -9,7 +9,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from ..errors import InputError
 from .conditions import extend, holds
-from .conditions_parse import format_condition
+from .conditions_parse import condition_text
 from .model import Action, Atom, CondEffect, Condition, Outcome, Prob, SymbolicDomain, UserModel
 
 
@@ -93,7 +93,7 @@ def check_invariants(domain: SymbolicDomain, state: frozenset[Atom], after: str)
     """Raise a clear :class:`InputError` (a modelling mistake) when ``state`` breaks an invariant."""
     broken = violated_invariants(domain, state)
     if broken:
-        shown = "; ".join(str(format_condition(inv)) for inv in broken)
+        shown = "; ".join(condition_text(inv) for inv in broken)
         raise InputError.at(domain.source, None, None,
                             f"after {after} the state breaks the invariant(s) {shown} of invariants: "
                             f"(state: {', '.join(str(a) for a in sorted(state)) or 'empty'})",

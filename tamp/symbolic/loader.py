@@ -19,7 +19,7 @@ from .conditions_parse import NAME, Scope, parse_atom, parse_atom_list, parse_co
 from .dump import dump_symbolic  # noqa: F401 (re-export)
 from .conditions import holds
 from .effects import violated_invariants
-from .conditions_parse import format_condition, spellings
+from .conditions_parse import condition_text, spellings
 from .types_parse import read_type_hierarchy
 from .model import And, PreferenceAxis, SpeedPreference, SymbolicDomain, VerbosityPreference
 from .reachability import analyse, never_applicable, unreachable_goal_atoms
@@ -108,7 +108,7 @@ def load_symbolic(node: Any, source: Path) -> tuple[SymbolicDomain, list[Problem
         goal_reward=goal_reward, horizon=horizon, **limits,
     )
     for inv in violated_invariants(domain, domain.init):
-        c.error(node.where("invariants"), f"the initial state breaks the invariant {format_condition(inv)}",
+        c.error(node.where("invariants"), f"the initial state breaks the invariant {condition_text(inv)}",
                 "fix init: (or the invariant): every state, the first included, must satisfy invariants:")
     c.raise_if_errors()
     _warn_unreachable(domain, node, c)

@@ -8,6 +8,7 @@ from pathlib import Path
 import pytest
 import yaml
 
+from tamp.cli import main
 from tamp.errors import InputError
 from tamp.symbolic.conditions import holds
 from tamp.symbolic.dump import dump_symbolic
@@ -128,6 +129,16 @@ def test_a_run_that_breaks_an_invariant_is_a_clear_error(depot):
     bad = frozenset({Atom("delivered", ("t1",)), Atom("loaded", ("t1",)), Atom("at", ("t1", "shop")), Atom("at", ("v1", "depot"))})
     with pytest.raises(InputError, match="breaks the invariant.*delivered"):
         check_invariants(depot, bad, "drive(t1, depot, shop)")
+
+
+def test_tamp_run_stops_with_exit_2_when_a_step_breaks_an_invariant(tmp_path: Path, capsys):
+    domain = tmp_path / "domain.yaml"
+    domain.write_text(MINI.replace("  on:", '  "on":').replace("REWARD", "-1").replace(
+        'add: ["on(x, y)"], del: [clear(y)]', 'add: ["on(x, y)"]') + "invariants:\n  - {if: [\"on(a, b)\"], then: [not clear(b)]}\n")
+    assert main(["run", str(domain), "--world", "symbolic"]) == 2
+    err = capsys.readouterr().err
+    assert "after stack(a, b)" in err and "breaks the invariant(s) not on(a, b) or not clear(b)" in err
+    assert "Traceback" not in err
 
 
 def test_an_initial_state_that_breaks_an_invariant_is_rejected_at_load():
