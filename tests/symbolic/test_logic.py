@@ -194,3 +194,19 @@ def test_a_quantifier_variable_must_not_shadow_an_object():
     text = DEPOT.read_text().replace("  - forall: {w: vehicle}\n    holds: [delivered(w)]",
                                      "  - forall: {t1: vehicle}\n    holds: [delivered(t1)]")
     assert any("the variable 't1'" in e and "already an object" in e for e in _errors(text))
+
+
+def test_a_boolean_object_name_is_reported_once():
+    text = MINI.replace("  on:", '  "on":').replace("REWARD", "-1").replace("objects: {block: [a, b]}", "objects: {block: [a, b, yes]}") \
+        .replace("init: [clear(a), clear(b)]", "init: [clear(a), clear(b), clear(yes)]")
+    errors = _errors(text)
+    assert len(errors) == 1 and "the boolean true" in errors[0], errors
+
+
+def test_the_json_schema_accepts_the_logic_constructs():
+    import json
+
+    import jsonschema
+
+    schema = json.loads((Path(__file__).parents[2] / "tamp" / "symbolic" / "schema.json").read_text())
+    jsonschema.Draft202012Validator(schema).validate(yaml.safe_load(DEPOT.read_text()))

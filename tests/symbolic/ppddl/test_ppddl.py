@@ -5,9 +5,12 @@ constructs outside the subset exit 2 naming file:line."""
 from __future__ import annotations
 
 import dataclasses
+import json
 from pathlib import Path
 
+import jsonschema
 import pytest
+import yaml
 
 from tamp.cli import main
 from tamp.symbolic.ppddl.command import import_files as import_ppddl
@@ -18,6 +21,7 @@ from tamp.symbolic.ppddl.writer import write_domain, write_problem
 from tamp.yamlsource import load_file
 
 IPPC = Path(__file__).parent / "ippc"
+SCHEMA = json.loads((Path(__file__).parents[3] / "tamp" / "symbolic" / "schema.json").read_text())
 PROBLEMS = sorted(p for p in IPPC.glob("*/p*.pddl")) + [Path(__file__).parent / "constructs" / "p01.pddl"]
 SLOW_TO_SOLVE = {"exploding-blocksworld-p01", "triangle-tireworld-p03", "zenotravel-p01"}  # VI takes seconds
 SLOW_TO_LOAD = {"zenotravel-p01"}  # load-time reachability warnings over ~9,000 bindings per action take seconds
@@ -37,11 +41,21 @@ def _comparable(domain):
     return dataclasses.replace(domain, source=Path("x"), name="x", objects=tuple(sorted(domain.objects)))
 
 
-def _round_trip(problem: Path, tmp_path: Path):
-    first = _import(problem.parent / "domain.pddl", problem, tmp_path / "first.yaml")
-    (tmp_path / "domain.pddl").write_text(write_domain(first, USER))
-    (tmp_path / "problem.pddl").write_text(write_problem(first))
-    return first, _import(tmp_path / "domain.pddl", tmp_path / "problem.pddl", tmp_path / "second.yaml")
+@pytest.fixture(scope="module")
+def round_trip(tmp_path_factory):
+    """problem -> (imported domain, the domain after export and import again), computed once per problem."""
+    cache: dict[Path, tuple] = {}
+
+    def get(problem: Path):
+        if problem not in cache:
+            folder = tmp_path_factory.mktemp(_id(problem))
+            first = _import(problem.parent / "domain.pddl", problem, folder / "first.yaml")
+            (folder / "domain.pddl").write_text(write_domain(first, USER))
+            (folder / "problem.pddl").write_text(write_problem(first))
+            cache[problem] = first, _import(folder / "domain.pddl", folder / "problem.pddl", folder / "second.yaml")
+        return cache[problem]
+
+    return get
 
 
 def test_the_shipped_ippc_problems_cover_four_domains():
@@ -61,15 +75,16 @@ def test_every_construct_of_the_subset_is_read(tmp_path: Path):
 
 @pytest.mark.parametrize("problem", [pytest.param(p, marks=pytest.mark.slow) if _id(p) in SLOW_TO_LOAD else p
                                      for p in PROBLEMS], ids=[_id(p) for p in PROBLEMS])
-def test_ippc_problem_imports_validates_and_round_trips_to_an_equal_domain(problem: Path, tmp_path: Path):
-    first, second = _round_trip(problem, tmp_path)
+def test_ippc_problem_imports_validates_and_round_trips_to_an_equal_domain(problem: Path, round_trip):
+    first, second = round_trip(problem)
     assert _comparable(second) == _comparable(first)
+    jsonschema.Draft202012Validator(SCHEMA).validate(yaml.safe_load(first.source.read_text()))
 
 
 @pytest.mark.parametrize("problem", [pytest.param(p, marks=pytest.mark.slow) if _id(p) in SLOW_TO_SOLVE else p
                                      for p in PROBLEMS], ids=[_id(p) for p in PROBLEMS])
-def test_ippc_problem_plans_to_the_value_of_value_iteration_before_and_after_the_round_trip(problem: Path, tmp_path: Path):
-    first, second = _round_trip(problem, tmp_path)
+def test_ippc_problem_plans_to_the_value_of_value_iteration_before_and_after_the_round_trip(problem: Path, round_trip):
+    first, second = round_trip(problem)
     exact = SymbolicPlanner(first, USER, method="vi").compute(first.init)
     for domain in (first, second):
         search = SymbolicPlanner(domain, USER, method="search").compute(domain.init)
