@@ -65,6 +65,7 @@ def _distribution(values: list[int]) -> dict:
 
 
 def run(quick: bool = False) -> dict:
+    from .adaptation import run as adaptation
     from .planner_core import run as core
 
     domain = load_domain(SHOE)
@@ -76,6 +77,7 @@ def run(quick: bool = False) -> dict:
                            "robustness": _robustness(domain, user, 10 if quick else 100)}
     result = {"shoe_fitting": shoe}
     result.update(core(quick=quick))
+    result["adaptation"] = adaptation(quick=quick)
     result["targets"] = {
         "policy_from_scratch_ms<20": all(u["timing"]["policy_from_scratch_ms"] < 20 for u in shoe.values()),
         "decide_ms<0.5": all(u["timing"]["decide_ms"] < 0.5 for u in shoe.values()),

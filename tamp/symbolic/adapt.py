@@ -1,4 +1,5 @@
-"""User-model adaptation: revise the speed and verbosity preferences from the person's reactions.
+"""The two-evidence heuristic (``adapt: heuristic``): revise stated speed and verbosity preferences
+from the person's reactions. Bayesian adaptation over unstated ones is :mod:`tamp.symbolic.belief`.
 
 The paper (seed 002, section III) leaves this out of scope. Rule used here: each
 reaction of the scene's vocabulary declares the class it is evidence for
@@ -15,7 +16,6 @@ person who *says* a preference (a scripted ``user:`` event) is believed at once.
 from __future__ import annotations
 
 from collections import Counter
-from dataclasses import replace
 from typing import Sequence
 
 from ..sdk import Expected, Step, StepResult
@@ -47,9 +47,9 @@ class PreferenceAdapter:
         self.adverse = self.scared | self.tired | frozenset(n for n, e in classes.items() if e == UNINFORMED)
 
     def update(self, state, step: Step, expected: Sequence[Expected], observed, result: StepResult):
-        said = self._stated(result)
+        said = stated_preferences(result)
         if said:
-            self.user = replace(self.user, **said)
+            self.user = self.user.stated(**said)
             self.evidence.clear()
             return self.user, "the person asked for " + ", ".join(f"{k} {v}" for k, v in said.items())
         if step.speed is None or not self._can_react(step.action):
@@ -91,7 +91,7 @@ class PreferenceAdapter:
         for key in ("slower", "quicker", "inform"):
             self.evidence[key] = 0
         old = {k: getattr(self.user, k) for k in changes}
-        self.user = replace(self.user, **changes)
+        self.user = self.user.stated(**changes)
         moves = ", ".join(f"{k} {old[k]} -> {v}" for k, v in changes.items())
         return self.user, f"user model adapted ({moves}) after {' and '.join(reasons)}"
 
@@ -114,11 +114,13 @@ class PreferenceAdapter:
             return None
         return max(candidates, key=lambda o: o.probability).outcome.person
 
-    @staticmethod
-    def _stated(result: StepResult) -> dict[str, str]:
-        said = {}
-        for note in result.events:
-            if note.startswith(PERSON_SAYS):
-                key, _, value = note[len(PERSON_SAYS):].partition("=")
+
+def stated_preferences(result: StepResult) -> dict[str, str]:
+    """The preferences the person said during a step (scripted ``user:`` events): axis -> level."""
+    said = {}
+    for note in result.events:
+        if note.startswith(PERSON_SAYS):
+            key, _, value = note[len(PERSON_SAYS):].partition("=")
+            if value:  # "person says: stop" is not a preference
                 said[key] = value
-        return said
+    return said

@@ -29,6 +29,7 @@ from .model import Atom, SymbolicDomain
 
 _KEYS = ("after", "during", "at", "stop", "nth", "at_step", "set", "user")
 PERSON_SAYS = "person says: "
+PERSON_REACTS = "person: "  # a world's note of the reaction the person acted out (tamp.symbolic.worlds.sim_person too)
 
 
 @dataclass(frozen=True)

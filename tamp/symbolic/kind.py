@@ -122,8 +122,14 @@ class Symbolic(Domain, Learnable, SceneChecked, Personal):
         return replace(user, **changes)
 
     def adapter(self, user: UserModel):
+        """Bayes over the preferences the user left unknown; the two-evidence heuristic for stated ones
+        (a stated level is known, so there is no prior to update) or when the user file asks for it."""
         if not user.adapt:
             return None
+        if user.belief and user.adaptation == "bayes":
+            from .belief import BayesAdapter
+
+            return BayesAdapter(self.model, user)
         from .adapt import PreferenceAdapter
 
         return PreferenceAdapter(self.model, user)

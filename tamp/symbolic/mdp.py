@@ -41,6 +41,12 @@ class Choice:
     order: int  # global tie-break rank: file order of actions, then speed, then verbosity
 
 
+def motion_styles(domain: SymbolicDomain) -> list[tuple[str, str | None]]:
+    """The (speed, verbosity) choices of a motion; no verbosity choice when motions never speak first."""
+    verbosities = domain.verbosity.levels if domain.verbosity.informs is not None else (None,)
+    return [(s, v) for s in domain.speed.levels for v in verbosities]
+
+
 class GroundMDP:
     """Choices, transitions and rewards over bitmask states of a :class:`Grounding`."""
 
@@ -67,9 +73,7 @@ class GroundMDP:
 
     # -- construction helpers
     def _styles(self, ga: GroundAction) -> list[tuple[str | None, str | None]]:
-        if not ga.is_motion:
-            return [(None, None)]
-        return [(s, v) for s in self.domain.speed.levels for v in self.domain.verbosity.levels]
+        return motion_styles(self.domain) if ga.is_motion else [(None, None)]
 
     def _reward(self, ga: GroundAction, speed: str | None, verbosity: str | None) -> float:
         return step_reward(self.domain, self.user, ga.action, speed, verbosity)

@@ -225,6 +225,45 @@ class UserModel:
     belief_axes: tuple[str, ...] = ()
     belief: tuple[tuple[tuple[str, ...], float], ...] = ()
     adaptation: str = "bayes"  # bayes | heuristic (the two-evidence rule of tamp.symbolic.adapt)
+    actual: tuple[tuple[str, str], ...] = ()  # how the simulated person really is, where the robot is unsure
+
+    def marginal(self, axis: str) -> dict[str, float]:
+        """The belief over ``axis``'s levels (a point mass on a stated level)."""
+        if axis not in self.belief_axes:
+            return {self.level(axis): 1.0}
+        k = self.belief_axes.index(axis)
+        out: dict[str, float] = {}
+        for values, w in self.belief:
+            out[values[k]] = out.get(values[k], 0.0) + w
+        return out
+
+    def believing(self, belief: tuple[tuple[tuple[str, ...], float], ...]) -> "UserModel":
+        """This user with a new belief over the same axes; the stated-looking levels become the most probable."""
+        user = replace(self, belief=belief)
+        best = {axis: max(m, key=m.get) for axis in self.belief_axes for m in [user.marginal(axis)]}
+        return replace(user, speed=best.get("speed", self.speed), verbosity=best.get("verbosity", self.verbosity),
+                       levels=tuple(sorted({**dict(self.levels), **{k: v for k, v in best.items()
+                                                                   if k not in ("speed", "verbosity")}}.items())))
+
+    def stated(self, **levels: str) -> "UserModel":
+        """This user with ``levels`` known (what the person said, or what an adaptation concluded)."""
+        keep = [k for k, axis in enumerate(self.belief_axes) if axis not in levels]
+        merged: dict[tuple[str, ...], float] = {}
+        for values, w in self.belief:
+            if all(values[k] == levels[axis] for k, axis in enumerate(self.belief_axes) if axis in levels):
+                key = tuple(values[k] for k in keep)
+                merged[key] = merged.get(key, 0.0) + w
+        total = sum(merged.values())
+        belief = tuple((v, w / total) for v, w in merged.items()) if keep and total > 0 else ()
+        extra = {k: v for k, v in levels.items() if k not in ("speed", "verbosity")}
+        return replace(self, speed=levels.get("speed", self.speed), verbosity=levels.get("verbosity", self.verbosity),
+                       levels=tuple(sorted({**dict(self.levels), **extra}.items())),
+                       belief_axes=tuple(self.belief_axes[k] for k in keep), belief=belief)
+
+    def simulated(self) -> "UserModel":
+        """The person as the simulated worlds act them out: the ``actual`` levels, else the most probable."""
+        return self.stated(**dict(self.actual)) if self.actual else self.stated(
+            **{axis: self.level(axis) for axis in self.belief_axes})
 
     def level(self, axis: str) -> str | None:
         """The user's level on ``axis`` (speed, verbosity or a further axis); None when unknown."""

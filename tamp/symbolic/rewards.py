@@ -19,7 +19,7 @@ def type_reward(domain: SymbolicDomain, user: UserModel, action: Action, speed: 
     if action.is_motion:
         if speed != user.speed:
             r -= action.penalty("speed", domain.speed.penalty)
-        if verbosity != user.verbosity:
+        if verbosity is not None and verbosity != user.verbosity:  # None: motions never speak first
             r -= action.penalty("verbosity", domain.verbosity.penalty)
     return r
 

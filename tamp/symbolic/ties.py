@@ -4,9 +4,8 @@ in the file) always picks the same one and reordering them changes the plan."""
 
 from __future__ import annotations
 
-from itertools import product
-
 from ..errors import Problem
+from .mdp import motion_styles
 from .model import Action, SymbolicDomain, UserModel
 from .rewards import step_reward
 
@@ -17,7 +16,7 @@ def _shape(action: Action) -> tuple:
 
 
 def _rewards(domain: SymbolicDomain, user: UserModel, action: Action) -> tuple[float, ...]:
-    styles = product(domain.speed.levels, domain.verbosity.levels) if action.is_motion else [(None, None)]
+    styles = motion_styles(domain) if action.is_motion else [(None, None)]
     return tuple(round(step_reward(domain, user, action, s, v), 9) for s, v in styles)
 
 

@@ -12,7 +12,7 @@ from .model import STYLE_MODES, Prob, SymbolicDomain, UserModel
 from .probability_parse import check_distribution, parse_prob
 from .sections import check_keys, want_map, want_name, want_number, want_text
 
-USER_KEYS = ("name", "description", "speed", "verbosity", "adapt", "responses")
+USER_KEYS = ("name", "description", "speed", "verbosity", "adapt", "responses", "actual")
 ADAPTATIONS = ("bayes", "heuristic")
 UNKNOWN = "unknown"
 
@@ -44,6 +44,7 @@ def read_user(node: Any, source: Path, domain: SymbolicDomain) -> UserModel:
         elif got is not None:
             stated[axis] = got
     adapt, adaptation = _adapt(node, c)
+    actual = _actual(node, axes, priors, c)
     belief_axes = tuple(priors)
     belief = _joint(priors)
     guess = {axis: max(prior, key=prior.get) for axis, prior in priors.items()}  # the most probable level
@@ -54,7 +55,7 @@ def read_user(node: Any, source: Path, domain: SymbolicDomain) -> UserModel:
     c.raise_if_errors()
     levels = tuple(sorted((k, v) for k, v in {**guess, **stated}.items() if k not in ("speed", "verbosity")))
     return UserModel(name, speed, verbosity, responses, adapt, Path(source), description, levels, belief_axes, belief,
-                     adaptation)
+                     adaptation, actual)
 
 
 def _level(node: YMap, key: str, levels: tuple[str, ...], required: bool, c: Collector) -> str | dict[str, float] | None:
@@ -102,6 +103,29 @@ def _prior(raw: YMap, key: str, levels: tuple[str, ...], c: Collector) -> dict[s
         c.error(table.pos, f"the prior of {key}: sums to {total:.6g}, not 1", "make the probabilities sum to 1 (levels left out get 0)")
         return None
     return {lv: prior.get(lv, 0.0) for lv in levels if prior.get(lv, 0.0) > 0.0}
+
+
+def _actual(node: YMap, axes: dict[str, tuple[str, ...]], priors: dict[str, dict[str, float]],
+            c: Collector) -> tuple[tuple[str, str], ...]:
+    """``actual: {speed: slow}``: how the simulated person really is on axes the robot is unsure of."""
+    if node.get("actual") is None:
+        return ()
+    raw = want_map(node["actual"], node.where("actual"), c, "actual:", "{speed: slow}")
+    out = []
+    for axis, level in (raw or {}).items():
+        if axis not in priors:
+            c.error(raw.where_key(axis), f"actual: gives '{axis}', which this user does not leave unknown"
+                                         f"{did_you_mean(str(axis), list(priors))}",
+                    "give actual levels only for axes written as unknown or {prior: ...}" if priors else
+                    "remove actual: (every preference is stated)")
+            continue
+        name = want_name(level, raw.where(axis), c, f"actual: {axis}:")
+        if name is not None and name not in axes[axis]:
+            c.error(raw.where(axis), f"actual: {axis}: is '{name}', which is not a {axis} level{did_you_mean(name, axes[axis])}",
+                    f"use one of: {', '.join(axes[axis])}")
+        elif name is not None:
+            out.append((str(axis), name))
+    return tuple(out)
 
 
 def _joint(priors: dict[str, dict[str, float]]) -> tuple[tuple[tuple[str, ...], float], ...]:

@@ -14,7 +14,8 @@ def _symbolic_domain_files():
     out = []
     for path in sorted(DOMAINS.glob("*/domain.yaml")):
         node = load_file(path, "domain file")
-        if isinstance(node, YMap) and node.get("kind", "symbolic") == "symbolic":
+        # finite-horizon domains (canal_shoe) have their own planner and test (test_canal_shoe.py)
+        if isinstance(node, YMap) and node.get("kind", "symbolic") == "symbolic" and node.get("horizon") is None:
             out.append(path)
     return out
 

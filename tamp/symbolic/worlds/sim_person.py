@@ -12,6 +12,8 @@ import logging
 
 import numpy as np
 
+from ..events import PERSON_REACTS
+
 log = logging.getLogger(__name__)
 
 
@@ -52,7 +54,7 @@ class PersonActs:
         if self.person is None or self.reactions is None:
             log.warning("reaction '%s' ignored: the scene has no person", name)
             return
-        events.append(f"person: {name}")
+        events.append(f"{PERSON_REACTS}{name}")
         reaction = self.reactions.get(name)
         if reaction.motion is not None:
             self.person.perform(name)

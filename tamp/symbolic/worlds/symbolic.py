@@ -13,7 +13,7 @@ from dataclasses import replace
 from ...sdk import Alert, AlertKind, Observation, Preempted, Step, StepResult, StepRun, StepStatus, SteppedWorld, Tick, WorldConfig
 from ..conditions import holds
 from ..effects import binding_of, check_invariants, outcome_distribution
-from ..events import Event
+from ..events import PERSON_REACTS, Event
 from ..model import Atom, SymbolicDomain, UserModel
 
 #: nominal simulated durations (s) per step, scaled by the speed's duration factor
@@ -25,7 +25,7 @@ TICK = 0.1  # s of simulated time per control tick
 class SymbolicWorld(SteppedWorld):
     def __init__(self, domain: SymbolicDomain, config: WorldConfig):
         self.domain = domain
-        self.person: UserModel = config.user
+        self.person: UserModel = config.user.simulated()  # the person as they are, not as the robot believes
         self.rng = config.rng
         self.events: tuple[Event, ...] = tuple(config.events)
         self.state: frozenset[Atom] = domain.init
@@ -63,6 +63,8 @@ class SymbolicWorld(SteppedWorld):
         self.state = chosen.apply(self.state)
         check_invariants(self.domain, self.state, f"{step.label()} (outcome '{chosen.outcome.name}')")
         notes.insert(0, f"outcome: {chosen.outcome.name}" + (f" ({chosen.outcome.why})" if chosen.outcome.why else ""))
+        if chosen.outcome.person:  # what the person visibly does, as the sim world reports it
+            notes.insert(1, f"{PERSON_REACTS}{chosen.outcome.person}")
         for index, event in enumerate(self.events):
             if index not in self.fired and event.fires(step.action, self.executions[step.action], self.steps):
                 self._apply(index, event, notes)
