@@ -158,3 +158,18 @@ def test_export_of_a_shipped_domain_reimports(tmp_path: Path):
     assert "__slow__" in text and "(:metric maximize (reward))" in (tmp_path / "problem.pddl").read_text()
     back = _import(tmp_path / "domain.pddl", tmp_path / "problem.pddl", tmp_path / "back.yaml")
     assert len(back.actions) > 0
+
+
+@pytest.mark.parametrize("k", [1, 2, 3])
+def test_the_planner_bench_triangle_generator_matches_the_published_problem(k: int, round_trip):
+    """tamp.bench.planner_ippc writes triangle-tireworld pk in YAML; the imported IPPC file agrees with it."""
+    from tamp.bench.planner_ippc import triangle_tireworld
+    from tamp.yamlsource import load_text
+
+    generated = load_symbolic(load_text(triangle_tireworld(k), "generated.yaml"), Path("generated.yaml"))[0]
+    imported, _ = round_trip(IPPC / "triangle-tireworld" / f"p{k:02d}.pddl")
+    assert generated.init == imported.init and dict(generated.objects) == dict(imported.objects)
+    ours = SymbolicPlanner(imported, USER, method="vi").compute(imported.init)
+    theirs = SymbolicPlanner(generated, USER, method="vi").compute(generated.init)
+    assert ours.value(imported.init) == pytest.approx(theirs.value(generated.init), abs=1e-9)
+    assert ours.goal_probability(imported.init) == pytest.approx(theirs.goal_probability(generated.init), abs=1e-9)
