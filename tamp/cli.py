@@ -52,6 +52,25 @@ def _world_help(full: bool) -> str:
     return text + "; by kind: " + "; ".join(f"{k}: {', '.join(w)}" for k, w in kind_worlds().items())
 
 
+def _budget_options(p: argparse.ArgumentParser) -> None:
+    """Overrides of the domain's solve budget (its limits:), for plan and run."""
+    p.add_argument("--method", choices=("auto", "vi", "search"),
+                   help="symbolic planner: value iteration, heuristic search (ILAO*), or auto (VI when small)")
+    p.add_argument("--time", type=_positive, help="wall-clock seconds per solve")
+    p.add_argument("--cpu-time", type=_positive, help="CPU seconds per solve (the same on a busy machine)")
+    p.add_argument("--max-states", type=_count(1), help="states a solve may enumerate or expand")
+
+
+def _positive(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"'{text}' is not a number of seconds") from None
+    if not value > 0:
+        raise argparse.ArgumentTypeError(f"{text} must be above 0")
+    return value
+
+
 def build_parser(help_requested: bool = True) -> argparse.ArgumentParser:
     parser = _Parser(prog="tamp", description="Task-and-motion planning for assistive human-robot interaction.")
     parser.add_argument("-v", "--verbose", action="store_true", help="log planner and world details")
@@ -67,7 +86,9 @@ def build_parser(help_requested: bool = True) -> argparse.ArgumentParser:
     p = sub.add_parser("plan", parents=[common], help="solve a domain from its initial state and show the policy")
     p.add_argument("path", type=Path)
     p.add_argument("--user", type=Path)
-    p.add_argument("--json", action="store_true", help="print the policy as JSON")
+    p.add_argument("--json", action="store_true", help="print the policy as JSON (each state once, by id)")
+    p.add_argument("--summary", action="store_true", help="only the statistics and counts (for large policies)")
+    _budget_options(p)
 
     p = sub.add_parser("run", parents=[common], help="plan and execute a domain in a world")
     p.add_argument("path", type=Path)
@@ -80,6 +101,9 @@ def build_parser(help_requested: bool = True) -> argparse.ArgumentParser:
     p.add_argument("--max-steps", type=_count(1))
     p.add_argument("--max-replans", type=_count(0))
     p.add_argument("--no-adapt", action="store_true", help="never change the user model during the run")
+    _budget_options(p)
+    p.add_argument("--anytime", action="store_true",
+                   help="when a solve runs out of budget, act on its best policy so far (replanning where it has no step)")
     p.add_argument("--json", action="store_true", help="print the trace lines and summary as JSON")
     p.add_argument("--person", help="who the person is: start from what earlier runs learned about them, and keep what this one learns")
     p.add_argument("--profile-dir", type=Path, help="where person profiles live (default $TAMP_PROFILE_DIR or ~/.tamp/profiles)")

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import importlib
 import os
 import sys
@@ -16,8 +17,10 @@ from .executive import TraceLine, run_episode
 from .kinds import load_domain
 from .profiles import ProfileStore, check_person, recall, remember
 from .progress import ConsoleProgress
+from .plan_json import policy_json, policy_summary
+from .plan_json import summary_lines as policy_summary_lines
 from .report import describe_domain, policy_lines, step_line, summary_lines
-from .sdk import Domain, Learnable, Personal, PlanStatus, SceneChecked, Tabulated, WorldConfig
+from .sdk import Budget, Domain, Learnable, Personal, PlanStatus, SceneChecked, Tabulated, WorldConfig
 from .worlds import check_world, open_world
 from .yamlsource import YMap, load_file
 from .sweep_command import cmd_sweep  # noqa: F401
@@ -130,25 +133,42 @@ def _domain_and_user(args):
     return domain, user
 
 
+def plan_budget(domain: Domain, args) -> Budget:
+    """The domain's solve budget with what the command line overrides (--time, --cpu-time, --max-states, --method)."""
+    base = domain.info.limits.budget()
+    return Budget(args.time if args.time is not None else base.seconds,
+                  args.max_states if args.max_states is not None else base.max_states,
+                  args.cpu_time if args.cpu_time is not None else base.cpu_seconds, args.method or base.method)
+
+
 def cmd_plan(args) -> int:
     domain, user = _domain_and_user(args)
     ensure_learned(domain, domain.worlds()[-1].name, ConsoleProgress())
-    result = domain.planner(user).solve(domain.initial_state(user), domain.info.limits.budget())
+    result = domain.planner(user).solve(domain.initial_state(user), plan_budget(domain, args))
     who = domain.user_info(user)
+    head = {"domain": domain.name, "user": who.name, "status": result.status.value}
     if result.policy is None:  # the budget ran out: a status with its reason, never a traceback
         if args.json:
-            print(dumps({"domain": domain.name, "user": who.name, "status": result.status.value, "reason": result.reason}))
+            print(dumps(head | {"reason": result.reason}))
         else:
             print(f"{domain.name}: {PLAN_ENDINGS.get(result.status, result.status.value)}: {result.reason}")
         return EXIT_FAILED
     policy = result.policy
     table = policy.table() if isinstance(policy, Tabulated) else []
     if args.json:
-        print(dumps({"domain": domain.name, "user": who.name, "status": result.status.value, "stats": vars(policy.stats),
-                     "policy": [row.to_json() for row in table]}))
+        body = {"summary": policy_summary(table)} if args.summary else policy_json(table)
+        print(dumps(head | {"reason": result.reason, "stats": vars(policy.stats)} | body))
     else:
-        for line in policy_lines(domain, who, result, table):
-            print(line)
+        if result.status in PLAN_ENDINGS:
+            print(f"{domain.name}: {PLAN_ENDINGS[result.status]}: {result.reason}")
+        shared = policy_json(table)["static"] if len(table) > 1 else []
+        if shared:  # atoms every state shares are printed once, not in every row
+            common = set(shared)
+            table = [dataclasses.replace(row, state=tuple(a for a in row.state if a not in common)) for row in table]
+        lines = policy_lines(domain, who, result, table)
+        if shared:
+            lines.insert(2, f"in every state: {' & '.join(shared)}")
+        print("\n".join(lines[:2] + policy_summary_lines(policy_summary(table)) if args.summary else lines))
         if not isinstance(policy, Tabulated):
             print(f"(the policy of kind {domain.info.kind} does not list its states; 'tamp run' shows what it does)")
     return EXIT_OK if result.status is PlanStatus.SOLVED else EXIT_FAILED
@@ -232,7 +252,8 @@ def cmd_run(args) -> int:
     started = time.perf_counter()
     try:
         episode = run_episode(domain, user, world, max_steps=args.max_steps, max_replans=args.max_replans,
-                              adapt=not args.no_adapt, on_step=show)
+                              adapt=not args.no_adapt, budget=plan_budget(domain, args), anytime=args.anytime,
+                              on_step=show)
     finally:
         world.close()
     wall = time.perf_counter() - started

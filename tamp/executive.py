@@ -137,13 +137,15 @@ def run_episode(
     max_repeats: int = 6,
     adapt: bool = True,
     budget: Budget | None = None,
+    anytime: bool = False,
     on_step: Callable[[TraceLine], None] | None = None,
 ) -> Episode:
     """Run one episode until the goal, a dead end, or a budget runs out.
 
     Limits default to the domain's (``domain.info.limits``). ``max_repeats`` stops an
     episode in which the same step from the same state has had no effect that many
-    times in a row (a person who never complies).
+    times in a row (a person who never complies). With ``anytime``, a solve that ran out of budget
+    but returned its best policy so far is acted on (the states it has no decision for are replanned).
     """
     limits = domain.info.limits
     max_steps = max_steps or limits.max_steps
@@ -160,7 +162,7 @@ def run_episode(
     episode = Episode(RunStatus.DEAD_END, "", initial_state=domain.describe_state(state), user=user)
     planned, ms = plan(state)
     episode.plan_ms.append(ms)
-    if not _usable(planned, episode):
+    if not _usable(planned, episode, anytime):
         episode.final_state = domain.describe_state(state)
         return episode
     policy = planned.policy
@@ -231,7 +233,7 @@ def run_episode(
             replanned = True
             this_ms += ms
             log.info("replanned after %s (%s)", step.label(), replan_reason)
-            if not _usable(planned, episode):
+            if not _usable(planned, episode, anytime):
                 episode.lines.append(_line(domain, episode, state, step, expected, observed, matched, result,
                                            True, replan_reason, this_ms, user_update, on_step))
                 state = observed
@@ -276,9 +278,12 @@ def _ending(step: Step, result: StepResult, alert: Alert | None) -> tuple[RunSta
     return None
 
 
-def _usable(planned: PlanResult, episode: Episode) -> bool:
+def _usable(planned: PlanResult, episode: Episode, anytime: bool = False) -> bool:
     """Whether a solve gave a policy to act on; otherwise record why the episode ends."""
     if planned.status in (PlanStatus.SOLVED, PlanStatus.UNSOLVABLE) and planned.policy is not None:
+        return True
+    if anytime and planned.policy is not None:
+        log.info("acting on the best policy so far: %s", planned.reason)
         return True
     episode.status = {PlanStatus.TIMEOUT: RunStatus.PLAN_TIMEOUT, PlanStatus.STATE_LIMIT: RunStatus.PLAN_STATE_LIMIT}.get(
         planned.status, RunStatus.DEAD_END)

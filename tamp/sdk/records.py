@@ -149,14 +149,21 @@ class PlanStats:
     goal_probability: float
     expected_steps: float
     method: str
+    # when a budget ran out before the solve converged: the best policy's value (a lower bound on the
+    # optimum) and an upper bound on it; None when the solve converged (value is then exact)
+    value_lower: float | None = None
+    value_upper: float | None = None
 
 
 @dataclass(frozen=True)
 class Budget:
-    """Limits for one solve."""
+    """Limits for one solve: wall-clock seconds, states, and optionally CPU seconds (which do not
+    depend on machine load); ``method`` names a planner's algorithm (kinds with one ignore it)."""
 
     seconds: float = 10.0
     max_states: int = 5_000_000
+    cpu_seconds: float | None = None
+    method: str | None = None
     steps_taken: int = 0  # steps of the episode so far (a finite-horizon planner plans the rest)
 
 

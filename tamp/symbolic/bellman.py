@@ -8,6 +8,7 @@ beats ``-penalty``.
 
 from __future__ import annotations
 
+import warnings
 from typing import Callable, Sequence
 
 import numpy as np
@@ -72,10 +73,11 @@ def chain_stats(start: int, step: Callable[[int], Sequence[tuple[float, int]] | 
         rhs[absorbing, 1] = 0.0
         try:
             sol = np.linalg.solve(m, rhs)
-            return order, sol[:, 0], sol[:, 1]
+            return order, np.clip(sol[:, 0], 0.0, 1.0), sol[:, 1]
         except np.linalg.LinAlgError:
             pass
-    return order, *_iterate(n, rows, cols, vals, goal, [t is None for t in trans])
+    g, steps = _iterate(n, rows, cols, vals, goal, [t is None for t in trans])
+    return order, np.clip(g, 0.0, 1.0), steps  # a solve's rounding must not report P = 1.0000000000000004
 
 
 def _iterate(n: int, rows: list[int], cols: list[int], vals: list[float], goal: np.ndarray,
@@ -108,3 +110,36 @@ def _iterate(n: int, rows: list[int], cols: list[int], vals: list[float], goal: 
             break
     g[transient], steps[transient] = gt, st
     return g, steps
+
+
+def policy_value(start: int, step: Callable[[int], tuple[float, Sequence[tuple[float, int]]] | None],
+                 is_goal: Callable[[int], bool], penalty: float) -> float:
+    """The expected total reward from ``start`` of a policy that gives up (-penalty) where ``step``
+    is None: ``step(s)`` is (reward, transitions). A lower bound on the optimal value."""
+    import scipy.sparse as sp
+    import scipy.sparse.linalg as spl
+
+    order, index, rows, cols, vals, b = [start], {start: 0}, [], [], [], []
+    k = 0
+    while k < len(order):
+        s = order[k]
+        t = None if is_goal(s) else step(s)
+        b.append(0.0 if is_goal(s) else -penalty if t is None else t[0])
+        for p, n in () if t is None else t[1]:
+            if n not in index:
+                index[n] = len(order)
+                order.append(n)
+            rows.append(k)
+            cols.append(index[n])
+            vals.append(p)
+        k += 1
+    n = len(order)
+    a = sp.identity(n, format="csc") - sp.csc_matrix((vals, (rows, cols)), shape=(n, n))
+    with warnings.catch_warnings():  # a singular system (a sure loop) is answered below, not warned about
+        warnings.simplefilter("ignore")
+        try:
+            v0 = float(np.atleast_1d(spl.spsolve(a, np.array(b)))[0])
+        except RuntimeError:
+            v0 = -np.inf
+    # a policy that may loop forever has no finite value; giving up at once is always possible
+    return max(-penalty, v0) if np.isfinite(v0) else -penalty

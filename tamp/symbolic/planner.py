@@ -23,6 +23,8 @@ from dataclasses import dataclass, field
 
 from ..sdk import Budget, Planner, PlanResult, PlanStats, PlanStatus
 from .grounding import Grounding, ground, static_predicates
+from .bellman import policy_value
+from .clock import Deadline
 from .heuristic import HMax
 from .mdp import GroundMDP
 from .model import Atom, SymbolicDomain, UserModel
@@ -38,11 +40,13 @@ METHODS = ("auto", "vi", "search")
 
 
 class PlanningBudgetExceeded(RuntimeError):
-    """A solve ran out of time or states before converging; ``status`` says which."""
+    """A solve ran out of time or states before converging; ``status`` says which, and ``policy`` is
+    the best policy found so far (heuristic search) with its bounds in ``policy.stats``, or None."""
 
-    def __init__(self, message: str, status: PlanStatus):
+    def __init__(self, message: str, status: PlanStatus, policy: SymbolicPolicy | None = None):
         super().__init__(message)
         self.status = status
+        self.policy = policy
 
 
 def auto_method(reachable_states: int | None) -> str:
@@ -97,6 +101,8 @@ class SymbolicPlanner(Planner):
         try:
             policy = self.compute(state, budget)
         except PlanningBudgetExceeded as exc:
+            if exc.policy is not None:
+                return PlanResult(exc.status, exc.policy.stats, exc.policy, str(exc))
             stats = PlanStats(time.perf_counter() - t0, 0, float("nan"), 0.0, float("nan"), self.method)
             return PlanResult(exc.status, stats, None, str(exc))
         if policy.stats.goal_probability <= 0.0:
@@ -107,12 +113,15 @@ class SymbolicPlanner(Planner):
     def compute(self, state: frozenset[Atom], budget: Budget | None = None) -> SymbolicPolicy:
         """A policy from ``state``. ``stats.states_expanded`` counts this solve's new work: states
         enumerated for VI (0 when an earlier table already covers ``state``) or states expanded by
-        search. Raises :class:`PlanningBudgetExceeded` when ``budget`` runs out."""
+        search. Raises :class:`PlanningBudgetExceeded` when ``budget`` runs out (with the best policy
+        found when the search had one). ``budget.method``, when given, overrides the planner's method."""
         t0 = time.perf_counter()
         budget = budget or Budget()
-        deadline = t0 + budget.seconds
+        deadline = Deadline(budget)
         ctx, mask = self._context_for(frozenset(state))
-        method = self.method
+        method = budget.method or self.method
+        if method not in METHODS:
+            raise ValueError(f"unknown method '{method}': use one of {', '.join(METHODS)}")
         try:
             if method == "vi" or method == "auto":
                 table = next((t for t in ctx.tables if t.covers(mask)), None)
@@ -137,11 +146,40 @@ class SymbolicPlanner(Planner):
                 method = auto_method(None)
             graph = ctx.search_graph()
             before = graph.expanded
-            graph.solve(mask, deadline=deadline, max_states=budget.max_states)
+            try:
+                graph.solve(mask, deadline=deadline, max_states=budget.max_states)
+            except (StateLimit, TimeoutError) as exc:
+                best = _best_so_far(ctx, graph, mask, t0, graph.expanded - before)
+                raise _exceeded(exc, budget, best) from exc
             # values are exact on the greedy solution graph only, so that is what the policy covers
             policy = SymbolicPolicy(ctx.grounding, ctx.mdp, mask, graph.greedy, graph.value, None, graph.reduce)
             return policy.finish(t0, graph.expanded - before, "search")
-        except StateLimit as exc:
-            raise PlanningBudgetExceeded(f"{exc} (budget: {budget.max_states} states)", PlanStatus.STATE_LIMIT) from exc
-        except TimeoutError as exc:
-            raise PlanningBudgetExceeded(f"{exc} (budget: {budget.seconds:g} s)", PlanStatus.TIMEOUT) from exc
+        except (StateLimit, TimeoutError) as exc:
+            raise _exceeded(exc, budget, None) from exc
+
+
+def _exceeded(exc: Exception, budget: Budget, best: SymbolicPolicy | None) -> PlanningBudgetExceeded:
+    status = PlanStatus.STATE_LIMIT if isinstance(exc, StateLimit) else PlanStatus.TIMEOUT
+    reason = f"{exc} (budget: {budget.max_states} states)" if status is PlanStatus.STATE_LIMIT else str(exc)
+    if best is not None:
+        st = best.stats
+        reason += (f"; best policy so far: value in [{st.value_lower:.4g}, {st.value_upper:.4g}], "
+                   f"goal probability >= {st.goal_probability:.4g}")
+    return PlanningBudgetExceeded(reason, status, best)
+
+
+def _best_so_far(ctx: _Context, graph: SearchGraph, mask: int, t0: float, expanded: int) -> SymbolicPolicy:
+    """The greedy policy of an unfinished search: it decides where the search expanded, gives up
+    (for the bounds) or asks for a replan (the executive) elsewhere. Its exact value is a lower bound
+    on the optimum; the search's value at the start (or h there) an upper bound."""
+    def step(s: int):
+        if not graph.settled(s):
+            return None
+        c, trans = graph.greedy(s)
+        return None if c is None else (c.reward, trans)
+
+    start = graph.reduce(mask)
+    lower = policy_value(start, step, ctx.mdp.is_goal, ctx.mdp.penalty)
+    upper = max(lower, graph.upper_bound(start))
+    policy = SymbolicPolicy(ctx.grounding, ctx.mdp, mask, graph.greedy, graph.value, None, graph.reduce, graph.settled)
+    return policy.finish(t0, expanded, "search (unfinished)", (lower, upper))

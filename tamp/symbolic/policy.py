@@ -52,8 +52,9 @@ class SymbolicPolicy(Policy, Tabulated):
 
     def __init__(self, grounding: Grounding, mdp: GroundMDP, start: int, greedy: Greedy,
                  value: Callable[[int], float], covers: Callable[[int], bool] | None,
-                 reduce: Callable[[int], int] | None = None):
+                 reduce: Callable[[int], int] | None = None, settled: Callable[[int], bool] | None = None):
         self._reduce = reduce or (lambda s: s)
+        self._settled = settled  # an anytime policy covers only the states it has a decision for
         self.grounding, self.mdp, self.start = grounding, mdp, self._reduce(start)
         self._greedy_fn, self._value_fn, self._covers_fn = greedy, value, covers
         self._snap: dict[int, tuple[Choice | None, list]] = {}
@@ -76,13 +77,18 @@ class SymbolicPolicy(Policy, Tabulated):
             hit = self._chains[s] = {x: (float(g), float(n)) for x, g, n in zip(order, goal, steps)}
         return hit
 
-    def finish(self, t0: float, expanded: int, method: str) -> "SymbolicPolicy":
+    def finish(self, t0: float, expanded: int, method: str,
+               bounds: tuple[float, float] | None = None) -> "SymbolicPolicy":
+        """Statistics of the solved policy; ``bounds`` (lower, upper) for a best policy so far, whose
+        value is then its lower bound (giving up where it has no decision)."""
         root = self._chain(self.start)
         self.reachable = frozenset(root)
         self._values = {x: self._value_fn(x) for x in root}
         g, n = root[self.start]
+        lower, upper = bounds or (None, None)
         self.stats = PlanStats(seconds=time.perf_counter() - t0, states_expanded=expanded,
-                               value=self._values[self.start], goal_probability=g, expected_steps=n, method=method)
+                               value=self._values[self.start] if bounds is None else lower, goal_probability=g,
+                               expected_steps=n, method=method, value_lower=lower, value_upper=upper)
         return self
 
     # -- contracts.Policy
@@ -94,6 +100,8 @@ class SymbolicPolicy(Policy, Tabulated):
         return m if isinstance(state, int) or self._covers(m) else None
 
     def _covers(self, m: int) -> bool:
+        if self._settled is not None:
+            return m in self.reachable and self._settled(m)
         return m in self.reachable or (self._covers_fn is not None and self._covers_fn(m))
 
     def covers(self, state: frozenset[Atom]) -> bool:

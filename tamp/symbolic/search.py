@@ -16,12 +16,12 @@ may ask about full states: :meth:`SearchGraph.greedy` and :meth:`SearchGraph.val
 from __future__ import annotations
 
 import logging
-import time
 from typing import Callable
 
 import numpy as np
 
 from .bellman import backup
+from .clock import Deadline
 from .mdp import Choice, GroundMDP
 from .vi import StateLimit
 
@@ -40,6 +40,8 @@ class SearchGraph:
         self.exp: dict[int, list] = {}
         self.pol: dict[int, Choice | None] = {}
         self.terminal: set[int] = set()  # goals and relaxed dead ends: exact without expansion
+        # values stay upper bounds on the optimum until an exact policy evaluation (in _converge) sets them
+        self.upper_bounds = True
 
     @property
     def expanded(self) -> int:
@@ -91,7 +93,7 @@ class SearchGraph:
                 return [n for _, n in trans]
         return []
 
-    def _pass(self, start: int, deadline: float | None, max_states: int | None = None) -> tuple[list[int], int, float]:
+    def _pass(self, start: int, deadline: Deadline | None, max_states: int | None = None) -> tuple[list[int], int, float]:
         """One ILAO* pass: (post-order of the visited greedy graph, tips expanded, max residual)."""
         post: list[int] = []
         seen = {start}
@@ -116,8 +118,8 @@ class SearchGraph:
                     self._backup(s)
                     stack.pop()
                     post.append(s)
-                    if deadline is not None and not expanded % 256 and time.perf_counter() > deadline:
-                        raise TimeoutError("heuristic search exceeded the time budget")
+                    if deadline is not None:  # cheap next to an expansion (h of every successor)
+                        deadline.check("heuristic search")
                     continue
                 it = iter(self._children(s))
                 stack[-1] = (s, it)
@@ -132,7 +134,7 @@ class SearchGraph:
                 post.append(s)
         return post, expanded, res
 
-    def solve(self, start: int, tol: float = 1e-10, deadline: float | None = None,
+    def solve(self, start: int, tol: float = 1e-10, deadline: Deadline | None = None,
               max_sweeps: int = 1_000_000, max_states: int | None = None) -> list[int]:
         """Run ILAO* from ``start``; the states of the converged greedy solution graph.
 
@@ -142,6 +144,8 @@ class SearchGraph:
         passes = idle = 0
         while True:
             passes += 1
+            if deadline is not None:
+                deadline.check("heuristic search")
             post, expanded, res = self._pass(start, deadline, max_states)
             if expanded:
                 idle = 0
@@ -160,7 +164,7 @@ class SearchGraph:
                 states = post + [s for s in self.exp if s not in seen]
             self._converge(states, tol, deadline, max_sweeps)
 
-    def _converge(self, post: list[int], tol: float, deadline: float | None, max_sweeps: int) -> None:
+    def _converge(self, post: list[int], tol: float, deadline: Deadline | None, max_sweeps: int) -> None:
         """Drive the solution graph's residual below ``tol``: policy iteration (exact evaluation of
         the greedy policy, then improvement) while it makes progress, Gauss-Seidel sweeps otherwise.
         Slow self-loops (p(stay) near 1) make sweeps alone take thousands of rounds."""
@@ -174,8 +178,8 @@ class SearchGraph:
             res = max((self._backup(s) for s in post), default=0.0)
             if res < tol:
                 return
-            if deadline is not None and time.perf_counter() > deadline:
-                raise TimeoutError("heuristic search exceeded the time budget")
+            if deadline is not None:
+                deadline.check("heuristic search")
 
     def _evaluate(self, post: list[int]) -> bool:
         """Set V to the exact value of the greedy policy on ``post`` (others held fixed); False if singular."""
@@ -207,7 +211,18 @@ class SearchGraph:
             return False
         for s, x in zip(post, v):
             self.v[s] = max(float(x), -self.mdp.penalty)
+        self.upper_bounds = False
         return True
+
+    def settled(self, s: int) -> bool:
+        """Whether the node of ``s`` has been expanded or needs no expansion (goal, relaxed dead end)."""
+        s = self.reduce(s)
+        return s in self.exp or s in self.terminal
+
+    def upper_bound(self, s: int) -> float:
+        """An upper bound on the optimal value of ``s``: its value while values are bounds, else h."""
+        s = self.reduce(s)
+        return self._value(s) if self.upper_bounds else (0.0 if self.mdp.is_goal(s) else self.h(s))
 
     def greedy(self, s: int) -> tuple[Choice | None, list]:
         """The greedy choice at (the node of) any state and its transitions to successor nodes."""

@@ -9,12 +9,12 @@ also correct when some rewards are zero (cycles that never reach the goal stay a
 from __future__ import annotations
 
 import logging
-import time
 from dataclasses import dataclass
 
 import numpy as np
 
 from .bellman import backup
+from .clock import Deadline
 from .mdp import Choice, GroundMDP
 
 log = logging.getLogger(__name__)
@@ -42,7 +42,7 @@ class Space:
 
 
 def enumerate_space(mdp: GroundMDP, start: int, max_states: int = 5_000_000,
-                    deadline: float | None = None) -> Space:
+                    deadline: Deadline | None = None) -> Space:
     """Breadth-first enumeration of every state reachable from ``start`` (goal states absorb)."""
     states, index = [start], {start: 0}
     goal, row_state, row_reward, row_choice = [], [], [], []
@@ -71,8 +71,8 @@ def enumerate_space(mdp: GroundMDP, start: int, max_states: int = 5_000_000,
                 nz_col.append(j)
                 nz_p.append(p)
         k += 1
-        if deadline is not None and not k % 1024 and time.perf_counter() > deadline:
-            raise TimeoutError("state enumeration exceeded the time budget")
+        if deadline is not None and not k % 1024:
+            deadline.check("state enumeration")
     rs = np.array(row_state, dtype=np.int64)
     starts = np.flatnonzero(np.r_[True, rs[1:] != rs[:-1]]) if len(rs) else np.zeros(0, dtype=np.int64)
     return Space(states, index, np.array(goal, dtype=bool), rs, np.array(row_reward, dtype=float), row_choice,
@@ -81,7 +81,7 @@ def enumerate_space(mdp: GroundMDP, start: int, max_states: int = 5_000_000,
 
 
 def value_iteration(space: Space, penalty: float, tol: float = 1e-10, max_iter: int = 1_000_000,
-                    deadline: float | None = None) -> tuple[np.ndarray, int]:
+                    deadline: Deadline | None = None) -> tuple[np.ndarray, int]:
     """Jacobi value iteration until the Bellman residual is below ``tol``; (values, sweeps)."""
     n = len(space.states)
     v = np.full(n, -penalty)
@@ -97,8 +97,8 @@ def value_iteration(space: Space, penalty: float, tol: float = 1e-10, max_iter: 
         v = new
         if res < tol:
             return v, it
-        if deadline is not None and not it % 64 and time.perf_counter() > deadline:
-            raise TimeoutError("value iteration exceeded the time budget")
+        if deadline is not None and not it % 64:
+            deadline.check("value iteration")
     log.warning("value iteration stopped after %d sweeps with residual %.3g", max_iter, res)
     return v, max_iter
 

@@ -1,0 +1,112 @@
+"""The planner at IPPC scale: relevance-reduced search on triangle-tireworld, budgets, plan output."""
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from tamp.bench.planner_ippc import triangle_layout, triangle_tireworld
+from tamp.cli import main
+from tamp.sdk import Budget, PlanStatus
+from tamp.symbolic.loader import load_symbolic
+from tamp.symbolic.model import UserModel
+from tamp.symbolic.planner import SymbolicPlanner
+from tamp.symbolic.relevance import Relevance
+from tamp.symbolic.synthetic import random_domain
+from tamp.yamlsource import load_text
+
+IPPC = Path(__file__).parent / "ippc"
+USER = UserModel("default", "medium", "informative")
+# goal probability 1 everywhere; values from value iteration over the enumerated MDP (p04: 843,098 states)
+VI_VALUES = {1: -6.25, 2: -11.859375, 3: -19.2177734375, 4: -27.05462646484375}
+
+
+def _problem(k, tmp_path=None):
+    path = IPPC / f"triangle_tireworld_p{k:02d}.yaml"
+    if not path.exists():
+        path = tmp_path / path.name
+        path.write_text(triangle_tireworld(k))
+    domain, problems = load_symbolic(load_text(path.read_text(), path), path)
+    assert not problems
+    return path, domain
+
+
+def test_generator_writes_the_competition_layout_of_p04():
+    n, roads, spares = triangle_layout(4)
+    assert n == 9 and len(roads) == 80 and len(set(spares)) == 27
+    assert ("l-1-8", "l-1-9") in roads and ("l-9-1", "l-8-2") in roads and "l-1-5" not in spares
+
+
+@pytest.mark.parametrize("k", [1, 2, 3])
+def test_shipped_problems_are_what_the_generator_writes(k):
+    assert (IPPC / f"triangle_tireworld_p{k:02d}.yaml").read_text() == triangle_tireworld(k)
+
+
+@pytest.mark.parametrize("k", [1, 2, 3])
+def test_search_equals_value_iteration_on_triangle_tireworld(k):
+    _, d = _problem(k)
+    vi = SymbolicPlanner(d, USER, "vi").compute(d.init)
+    search = SymbolicPlanner(d, USER, "search").compute(d.init)
+    assert vi.stats.value == pytest.approx(VI_VALUES[k], abs=1e-9)
+    assert search.stats.value == pytest.approx(vi.stats.value, abs=1e-9)
+    assert search.stats.goal_probability == vi.stats.goal_probability == 1.0
+
+
+def test_p04_is_solved_optimally_with_few_expansions(tmp_path):
+    _, d = _problem(4, tmp_path)
+    policy = SymbolicPlanner(d, USER, "search").compute(d.init, Budget(seconds=120))
+    assert policy.stats.value == pytest.approx(VI_VALUES[4], abs=1e-9)
+    assert policy.stats.states_expanded < 1000  # h_max over unreduced states: 66,257
+
+
+def test_relevance_reduction_is_canonical_on_random_domains():
+    for seed in range(40):
+        d, user = random_domain(np.random.default_rng(seed))
+        planner = SymbolicPlanner(d, user, "vi")
+        ctx = planner._contexts[0]
+        rel = Relevance(ctx.grounding)
+        rng = np.random.default_rng(seed)
+        for _ in range(50):
+            s = int(rng.integers(0, 1 << len(ctx.grounding.atoms)))
+            k = rel.reduce(s)
+            assert k & ~s == 0 and rel.reduce(k) == k
+            assert rel.relevant(k) == rel.relevant(s)
+
+
+def test_exhausted_budgets_return_the_best_policy_with_bounds(tmp_path):
+    _, d = _problem(4, tmp_path)
+    for budget, status in ((Budget(60, max_states=30), PlanStatus.STATE_LIMIT),
+                           (Budget(60, cpu_seconds=0.001), PlanStatus.TIMEOUT)):
+        result = SymbolicPlanner(d, USER, "search").solve(d.init, budget)
+        assert result.status is status and result.policy is not None
+        st = result.stats
+        assert -1000 <= st.value_lower <= VI_VALUES[4] + 1e-9 <= st.value_upper + 2e-9
+        assert "best policy so far: value in [" in result.reason
+    solved = SymbolicPlanner(d, USER, "search").solve(d.init, Budget(120))
+    assert solved.status is PlanStatus.SOLVED and solved.stats.value_lower is None
+
+
+def test_plan_json_writes_each_state_once_with_static_atoms_apart(capsys):
+    assert main(["plan", str(IPPC / "triangle_tireworld_p03.yaml"), "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    states = [tuple(s) for s in out["states"]]
+    assert len(states) == len(set(states)) >= len(out["policy"])
+    assert "road(l-1-1, l-1-2)" in out["static"] and not any("road(" in a for s in states for a in s)
+    assert any("not-flattire" in s for s in states) and not any("()" in a for s in states for a in s)
+    ids = {row["state"] for row in out["policy"]} | {o["next"] for row in out["policy"] for o in row["outcomes"]}
+    assert ids == set(range(len(states)))
+    assert all(0.0 <= row["goal_probability"] <= 1.0 for row in out["policy"])
+
+
+def test_plan_summary_and_state_budget_on_the_command_line(tmp_path, capsys):
+    path, _ = _problem(3)
+    assert main(["plan", str(path), "--summary", "--method", "search"]) == 0
+    out = capsys.readouterr().out
+    assert "states in the policy" in out and "steps by action: move-car" in out
+    assert main(["plan", str(path), "--max-states", "5", "--json"]) == 1
+    out = json.loads(capsys.readouterr().out)
+    assert out["status"] == "state limit" and "value in [" in out["reason"]
+    assert out["stats"]["value_lower"] <= out["stats"]["value_upper"]
+    assert main(["run", str(path), "--world", "symbolic", "--max-states", "5"]) == 1
+    assert "best policy so far" in capsys.readouterr().out
