@@ -234,7 +234,12 @@ def test_running_out_of_budget_raises():
 def test_a_budget_overrun_is_a_plan_status_for_every_method(method):
     d, user = fetch_grid(6, 3)
     states = SymbolicPlanner(d, user, method).solve(d.init, Budget(seconds=10.0, max_states=50))
-    assert states.status is PlanStatus.STATE_LIMIT and states.policy is None and "50 states" in states.reason
+    assert states.status is PlanStatus.STATE_LIMIT and "50 states" in states.reason
+    # heuristic search (auto's choice here) returns its best policy so far with bounds; VI has none
+    if method == "vi":
+        assert states.policy is None
+    else:
+        assert states.policy is not None and states.stats.value_lower <= states.stats.value_upper
     timeout = SymbolicPlanner(d, user, method).solve(d.init, Budget(seconds=0.0, max_states=10**9))
     assert timeout.status is PlanStatus.TIMEOUT and "time budget" in timeout.reason
 
