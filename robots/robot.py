@@ -83,7 +83,8 @@ class Robot:
                track: Tracked | None = None, on_tick: OnTick | None = None, ik_stride: int = IK_STRIDE) -> Motion:
         """Plan ``trajectory`` and return its :class:`Motion`, not yet executed (FAILED if it cannot be planned).
 
-        A :class:`CartesianTrajectory` starts at the robot's current configuration: IK every
+        A :class:`CartesianTrajectory` with ``own_timing`` is executed on its own time stamps
+        (:func:`robots.cartesian.learned_motion`). Any other starts at the robot's current configuration: IK every
         ``ik_stride`` samples (each seeded by and pulled toward the previous solution), colliding
         stretches bridged by OMPL, the joint path densified; a :class:`JointTrajectory` is taken
         as given. Both are timed by toppra within ``limits`` (a :class:`SpeedLimits` or a bare
@@ -93,6 +94,8 @@ class Robot:
         """
         if not isinstance(limits, SpeedLimits):
             limits = SpeedLimits(float(limits))
+        if isinstance(trajectory, CartesianTrajectory) and trajectory.own_timing:
+            return self._follow_learned(trajectory, limits, track, on_tick, ik_stride)
         goal, planner = None, ""
         if isinstance(trajectory, JointTrajectory):
             path = np.asarray(trajectory.q, float)
@@ -118,8 +121,23 @@ class Robot:
             timed = time_path(path, vmax, amax, self.session.dt)
         except RuntimeError as exc:
             return Motion(self, None, limits, planner=planner, reason=str(exc))
+        reference = trajectory.positions if isinstance(trajectory, CartesianTrajectory) else None
         return Motion(self, timed, limits, track=track, goal=goal, on_tick=on_tick, planner=planner,
-                      timing={"toppra_s": timed.solve_time})
+                      timing={"toppra_s": timed.solve_time}, reference=reference)
+
+    def _follow_learned(self, trajectory: CartesianTrajectory, limits: SpeedLimits, track: Tracked | None,
+                        on_tick: OnTick | None, ik_stride: int) -> Motion:
+        """A trajectory with its own timing: executed on it, toppra only slows down what breaks the limits."""
+        from .cartesian import learned_motion
+
+        s = self.session
+        checked, planner, why = learned_motion(self, trajectory, s.robot.q(), ik_stride)
+        s.sync()
+        if checked is None:
+            return Motion(self, None, limits, reason=why)
+        return Motion(self, checked.timed, limits, track=track, goal=trajectory.pose(len(trajectory) - 1),
+                      on_tick=on_tick, planner=planner, timing={"toppra_s": checked.timed.solve_time},
+                      reference=trajectory.positions, retimed_seconds=checked.retimed_seconds, ik_stride=ik_stride)
 
     def run(self, motion: Motion, on_tick: Callable[[Motion], None] | None = None) -> MotionResult:
         """Execute ``motion`` to its end; ``on_tick(motion)`` after every control tick (it may call ``motion.stop``)."""

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import logging
 import math
+from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -159,6 +160,7 @@ class SimSession:
         p.setTimeStep(dt, physicsClientId=self.client)
         p.setGravity(0, 0, -9.81, physicsClientId=self.client)
         self.time = 0.0
+        self.dynamics = False
         self.robot = load_robot_into(self.client, scene.robot, scene.robot_base.xyz, scene.robot_base.yaw)
         self.objects: dict[str, int] = {o.name: _load_object(self.client, o) for o in scene.objects}
         self.person: PersonBody | None = None
@@ -221,6 +223,21 @@ class SimSession:
         if self.carried_by_person and self.person is not None:
             for name, (frame, rel) in self.carried_by_person.items():
                 self.set_object_pose(name, self.person.frames[frame] @ rel)
+
+    def command(self, q, dq=None) -> None:
+        """The arm's commanded joint state for the coming tick: set at once (kinematic mode)."""
+        self.robot.set_q(q)
+        self.sync()
+
+    @contextmanager
+    def kept_state(self):
+        """Plan with the robot model (IK, collision checks move it) and leave the arm as it was."""
+        q = self.robot.q()
+        try:
+            yield
+        finally:
+            self.robot.set_q(q)
+            self.sync()
 
     def advance(self, dt: float | None = None) -> None:
         step = self.dt if dt is None else dt

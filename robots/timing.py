@@ -108,3 +108,138 @@ def time_path(path: np.ndarray, vmax: np.ndarray, amax: np.ndarray, dt: float = 
     n = max(2, int(np.ceil(duration / dt)) + 1)
     t = np.linspace(0.0, duration, n)
     return TimedPath(t, traj(t), traj(t, 1), traj(t, 2), solve, n_grid)
+
+
+def timed_in_time(times: np.ndarray, q: np.ndarray, dt: float) -> TimedPath:
+    """A joint path with its own time stamps, sampled every ``dt`` by a cubic spline, at rest at both ends.
+
+    The spline interpolates the given joint positions at the given times (a learned primitive's
+    IK solutions at its own samples), so the motion keeps the primitive's timing.
+    """
+    from scipy.interpolate import CubicSpline
+
+    times, q = np.asarray(times, float), np.asarray(q, float)
+    if len(times) < 2 or times[-1] <= times[0]:
+        z = np.zeros_like(q[:1])
+        return TimedPath(np.zeros(1), q[:1], z, z, 0.0, 0)
+    spline = CubicSpline(times - times[0], q, bc_type="clamped")
+    n = max(2, int(round((times[-1] - times[0]) / dt)) + 1)
+    t = np.arange(n) * dt
+    return TimedPath(t, spline(t), spline(t, 1), spline(t, 2), 0.0, 0)
+
+
+def offending(timed: TimedPath, vmax: np.ndarray, amax: np.ndarray) -> np.ndarray:
+    """Per sample: does any joint's velocity or acceleration exceed the limits?"""
+    return np.any(np.abs(timed.dq) > vmax, axis=1) | np.any(np.abs(timed.ddq) > amax, axis=1)
+
+
+def stretches(bad: np.ndarray, margin: int) -> list[tuple[int, int]]:
+    """Index ranges [a, b] around the runs of ``bad`` samples, grown by ``margin`` and merged."""
+    out: list[tuple[int, int]] = []
+    n = len(bad)
+    for k in np.flatnonzero(bad):
+        a, b = max(0, k - margin), min(n - 1, k + margin)
+        if out and a <= out[-1][1] + 1:
+            out[-1] = (out[-1][0], max(out[-1][1], b))
+        else:
+            out.append((a, b))
+    return out
+
+
+RETIME_MARGIN = 0.95  # of the robot's limits for re-timed stretches: toppra's output overshoots its grid slightly
+STILL_SPEED = 0.05  # rad/s: the learned clock's weight in the path parameter, so it grows where the arm is still
+
+
+def _retime_stretch(timed: TimedPath, a: int, b: int, vmax: np.ndarray, amax: np.ndarray, dt: float) -> TimedPath:
+    """toppra over samples a..b of ``timed``, entering and leaving at the learned speed, never faster than it.
+
+    The learned time is carried along the path as one more coordinate whose velocity is
+    limited to 1 (the learned clock's rate): toppra then keeps the learned timing wherever the
+    robot's limits allow it and slows down only where they do not.
+    """
+    import time
+
+    import toppra as ta
+    import toppra.algorithm as algo
+    logging.getLogger("toppra").setLevel(logging.WARNING)
+    q, dq, t = timed.q[a:b + 1], timed.dq[a:b + 1], timed.t[a:b + 1]
+    step = max(1, (b - a) // 200)  # at most ~200 spline knots
+    idx = np.unique(np.r_[np.arange(0, b - a + 1, step), b - a])
+    path = np.column_stack([q[idx], t[idx] - t[0]])
+    rate = np.sqrt(np.sum(dq[idx] ** 2, axis=1) + STILL_SPEED ** 2)  # d(path length)/d(learned time)
+    seg = np.diff(t[idx]) * 0.5 * (rate[1:] + rate[:-1])
+    s = np.concatenate([[0.0], np.cumsum(seg)])
+    total = s[-1]
+    spline = ta.SplineInterpolator(s / total, path)
+    # a fine grid: the learned path bends quickly where it is fast, and between coarse grid
+    # points toppra's constant path acceleration overshoots the joint limits there
+    n_grid = int(np.clip(8 * (b - a), 200, 1500))
+    # enter and leave at the learned speed (ds/dt), at rest where the stretch is the motion's start or end
+    sd0 = 0.0 if a == 0 else rate[0] / total * 0.999
+    sd1 = 0.0 if b == len(timed.t) - 1 else rate[-1] / total * 0.999
+    dof, margin, solve = q.shape[1], RETIME_MARGIN, 0.0
+    for _ in range(4):  # the sampled result is checked; an overshoot tightens the limits by as much
+        v, acc = np.r_[vmax * margin, 1.0], np.r_[amax * margin, 1e6]
+        pc_v, pc_a = _constraints(tuple(map(float, v)), tuple(map(float, acc)))
+        instance = algo.TOPPRA([pc_v, pc_a], spline, gridpoints=np.linspace(0.0, 1.0, n_grid + 1),
+                               parametrizer="ParametrizeConstAccel")
+        t0 = time.perf_counter()
+        traj = instance.compute_trajectory(sd0, sd1)
+        solve += time.perf_counter() - t0
+        if traj is None:
+            raise RuntimeError("toppra found no timing within the robot's limits for the learned stretch")
+        n = max(2, int(round(traj.duration / dt)) + 1)
+        tt = np.linspace(0.0, traj.duration, n)
+        out = TimedPath(tt, traj(tt)[:, :dof], traj(tt, 1)[:, :dof], traj(tt, 2)[:, :dof], solve, len(idx))
+        fd = np.abs(np.diff(out.q, 2, axis=0)) / dt**2
+        over = max(float(np.max(fd / amax, initial=0.0)), float(np.max(np.abs(out.dq) / vmax)))
+        if over <= 1.0:
+            return out
+        margin /= over * 1.02
+    raise RuntimeError("toppra's timing of the learned stretch keeps overshooting the robot's limits")
+
+
+@dataclass(frozen=True)
+class CheckedTiming:
+    """A learned timing after the limit check: the path to execute and how much of it toppra re-timed."""
+
+    timed: TimedPath
+    retimed_seconds: float  # executed seconds in stretches handed to toppra
+
+    @property
+    def retimed_fraction(self) -> float:
+        return self.retimed_seconds / self.timed.duration if self.timed.duration > 0 else 0.0
+
+
+def check_timing(timed: TimedPath, vmax: np.ndarray, amax: np.ndarray, margin: float = 0.1) -> CheckedTiming:
+    """Keep the learned timing where it is within ``vmax`` / ``amax``; slow down only the offending stretches.
+
+    Each run of samples beyond a limit, grown by ``margin`` seconds on either side, is re-timed by
+    toppra (entering and leaving at the learned speed); everything else is executed as learned.
+    """
+    import time
+
+    bad = offending(timed, vmax, amax)
+    if not bad.any():
+        return CheckedTiming(timed, 0.0)
+    dt = float(timed.t[1] - timed.t[0])
+    t0 = time.perf_counter()
+    # a stretch whose ends are too fast to enter or leave within the limits grows; at worst it is the whole motion
+    for grow in (1, 3, len(bad)):
+        try:
+            parts, k, retimed, solve = [], 0, 0.0, 0.0
+            for a, b in stretches(bad, max(1, int(round(grow * margin / dt)))):
+                parts.append((timed.q[k:a], timed.dq[k:a], timed.ddq[k:a]))
+                fixed = _retime_stretch(timed, a, b, vmax, amax, dt)
+                parts.append((fixed.q, fixed.dq, fixed.ddq))
+                retimed += fixed.duration
+                solve += fixed.solve_time
+                k = b + 1
+            break
+        except RuntimeError:
+            if grow == len(bad):
+                raise
+    parts.append((timed.q[k:], timed.dq[k:], timed.ddq[k:]))
+    q, dq, ddq = (np.concatenate([p[i] for p in parts]) for i in range(3))
+    log.debug("learned timing re-timed over %.2f s (%.1f ms)", retimed, (time.perf_counter() - t0) * 1e3)
+    return CheckedTiming(TimedPath(np.arange(len(q)) * dt, q, dq, ddq, solve, 0), retimed)

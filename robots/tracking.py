@@ -43,8 +43,13 @@ class OnlineTracker:
         self._inp.current_velocity = z if dq is None else list(map(float, dq))
         self._inp.current_acceleration = z if ddq is None else list(map(float, ddq))
 
-    def retarget(self, q_target: np.ndarray, dq_target: np.ndarray | None = None, ddq_target: np.ndarray | None = None) -> None:
+    def retarget(self, q_target: np.ndarray, dq_target: np.ndarray | None = None, ddq_target: np.ndarray | None = None,
+                 min_duration: float | None = None) -> None:
+        """Move to ``q_target`` arriving with ``dq_target`` / ``ddq_target`` (rest by default), taking at least
+        ``min_duration`` seconds when given (a bridge onto a moving reference spreads its jerk over that time)."""
         z = [0.0] * self.dof
+        if min_duration is not None:
+            self._inp.minimum_duration = float(min_duration)
         self._inp.target_position = list(map(float, q_target))
         self._inp.target_velocity = z if dq_target is None else list(map(float, dq_target))
         self._inp.target_acceleration = z if ddq_target is None else list(map(float, ddq_target))

@@ -19,6 +19,8 @@ from pathlib import Path
 
 import numpy as np
 
+from . import moving_foot
+
 SHOE = Path(__file__).resolve().parents[2] / "domains" / "shoe_fitting" / "domain.yaml"
 
 
@@ -55,28 +57,36 @@ def _speed_sweep(domain, user) -> dict:
                 ("insert_shoe", ("shoe", "right_foot")), ("release_shoe", ("shoe", "right_foot"))]
     levels = domain.model.speed.levels
     durations: dict[str, dict[str, float]] = defaultdict(dict)
+    retimed: dict[str, dict[str, float]] = defaultdict(dict)
+    path_rmse: dict[str, dict[str, float]] = defaultdict(dict)
     for level in levels:
         # a person who never reacts, so every level sees the same geometry
-        calm = type(user)(name="calm", speed=level, verbosity=user.verbosity, responses=tuple(
-            (a.name, tuple((o.name, _zero()) for o in a.outcomes if o.person)) for a in domain.model.actions))
-        world = SimWorld(domain.model, WorldConfig("sim", calm, np.random.default_rng(0)))
+        world = SimWorld(domain.model, WorldConfig("sim", calm_user(domain, user, level), np.random.default_rng(0)))
         try:
             for action, args in sequence:
                 res = world.execute(Step(action, args, level, None))
                 durations[action][level] = round(float(res.motion.get("duration", float("nan"))), 3)
+                retimed[action][level] = res.motion.get("retimed_fraction")
+                path_rmse[action][level] = res.motion.get("path_rmse_m")
         finally:
             world.close()
     factors = dict(domain.model.speed.duration_factors)
     ratios = {a: {lv: round(d[lv] / d["medium"], 3) for lv in levels if "medium" in d and d["medium"] > 0}
               for a, d in durations.items()}
+    worst = {lv: round(max(abs(r[lv] / factors[lv] - 1.0) for r in ratios.values()), 4) for lv in levels}
     return {"durations_s": dict(durations), "ratio_to_medium": ratios,
-            "duration_factors": {lv: factors.get(lv) for lv in levels}}
+            "duration_factors": {lv: factors.get(lv) for lv in levels},
+            "worst_ratio_error_vs_factor": worst,
+            "retimed_fraction": dict(retimed), "path_rmse_m": dict(path_rmse),
+            "max_path_rmse_m": max(v for d in path_rmse.values() for v in d.values() if v is not None)}
 
 
-def _zero():
+def calm_user(domain, user, level: str):
+    """``user`` preferring ``level`` who never reacts, so every run sees the same geometry."""
     from ..symbolic.model import Prob
 
-    return Prob("const", 0.0)
+    return type(user)(name="calm", speed=level, verbosity=user.verbosity, responses=tuple(
+        (a.name, tuple((o.name, Prob("const", 0.0)) for o in a.outcomes if o.person)) for a in domain.model.actions))
 
 
 def run(quick: bool = False, domain_path: Path | None = None, seeds: int | None = None) -> dict:
@@ -115,6 +125,7 @@ def run(quick: bool = False, domain_path: Path | None = None, seeds: int | None 
     return {
         "domain": str(domain.source), "seeds_per_user": n, "users": per_user,
         "speed_sweep": _speed_sweep(domain, default),
+        "moving_foot": moving_foot.run(domain, default),
         "iiwa": {"episodes": len(iiwa_runs), "goal_rate": round(sum(r["goal"] for r in iiwa_runs) / len(iiwa_runs), 4),
                  "safety_violations": sum(r["violations"] for r in iiwa_runs),
                  "failures": [f"seed {i}: {r['status']} ({r['reason']})" for i, r in enumerate(iiwa_runs) if not r["goal"]][:5]},

@@ -100,9 +100,12 @@ def test_without_a_stop_the_world_brakes_by_itself_when_the_target_leaves(shoe_d
         w.close()
 
 
-def test_a_step_the_world_cannot_carry_out_fails_with_its_reason(shoe_domain):
+def test_a_step_the_world_cannot_carry_out_fails_with_its_reason(shoe_domain, monkeypatch):
+    import robots.cartesian
+
     w = world(shoe_domain)
     try:
+        monkeypatch.setattr(robots.cartesian, "tracking_ik", lambda kin, poses, q0: None)  # IK along the path fails
         w.robot.ik_path = lambda poses, q0: (None, "no IK solution for waypoint 0 (test)")
         before = w.observe().state
         res = w.execute(GRASP)

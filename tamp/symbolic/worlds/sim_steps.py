@@ -193,7 +193,7 @@ class SteppedSim:
         """Generate the primitive toward its target and follow it tick by tick: yields Ticks, returns
         ``(status, reason, motion figures)``."""
         from primitives import yaw_frame
-        from robots.cartesian import heading_of, nearest_heading
+        from robots.cartesian import heading_of
         from robots.follow import CartesianTrajectory, MotionStatus, SpeedLimits, Tracked
 
         s = self.session
@@ -237,13 +237,23 @@ class SteppedSim:
         # the primitive moves the tool in the current frames; carrying something, the target is where the tool must be
         tool0, frame = s.robot.tool_pose(), self._frame_of(target)
         start, target_pos = tool0[:3, 3], frame[:3, 3] + offset
-        traj = self._primitive(action.primitive.name).generate(
-            [yaw_frame(start, 0.0, 6), yaw_frame(target_pos, heading_of(frame), 6)],
-            np.concatenate([start, np.zeros(3)]), duration_scale=factor, dt=s.dt)
-        h0 = heading_of(tool0)
-        h1 = nearest_heading(h0, heading_of(frame))
+        model = self._primitive(action.primitive.name)
+
+        def frames_for(target_frame: np.ndarray) -> list:
+            return [yaw_frame(start, 0.0, 6), yaw_frame(target_frame[:3, 3] + offset, heading_of(target_frame), 6)]
+
+        traj = model.generate(frames_for(frame), np.concatenate([start, np.zeros(3)]), duration_scale=factor, dt=s.dt)
         n = len(traj.x)
-        headings = h0 + (h1 - h0) * np.minimum(1.0, np.arange(n) / max(1, n - 1) * 1.5)
+        headings = _turning(heading_of(tool0), heading_of(frame), n, n)
+
+        def regenerate(moved: np.ndarray, elapsed: float, tool: np.ndarray, velocity: np.ndarray):
+            """The rest of the primitive for the moved target frame, from the tool's current state."""
+            rest = model.generate_online(frames_for(moved), np.concatenate([tool, velocity]), elapsed,
+                                         duration_scale=factor, dt=s.dt)
+            if len(rest.t) < 2:
+                return None
+            turn = _turning(heading_of(s.robot.tool_pose()), heading_of(moved), len(rest.t), n)
+            return CartesianTrajectory(rest.t - rest.t[0], rest.x, turn, own_timing=True)
 
         def in_reach() -> bool:
             if target not in person_points:
@@ -254,7 +264,8 @@ class SteppedSim:
         # only a motion that ends at its target follows it (or brakes when it leaves the workspace);
         # one that moves away from it (a retreat) just completes
         toward = float(np.linalg.norm(traj.x[-1] - target_pos)) < TOWARD
-        track = Tracked(lambda: self._frame_of(target), in_reach, retarget=self.track) if toward else None
+        track = (Tracked(lambda: self._frame_of(target), in_reach, retarget=self.track, regenerate=regenerate)
+                 if toward else None)
         fired = {"done": reaction is None}
         running: list = []
 
@@ -265,7 +276,8 @@ class SteppedSim:
                     self.act_out(reaction.name, events)
             self._tick(t)
 
-        motion = self.robot.follow(CartesianTrajectory(traj.t, traj.x, headings), SpeedLimits(factor), track, on_tick)
+        motion = self.robot.follow(CartesianTrajectory(traj.t, traj.x, headings, own_timing=True), SpeedLimits(factor),
+                                   track, on_tick)
         running.append(motion)
         preempted = None
         self._moving = True
@@ -310,7 +322,11 @@ class SteppedSim:
         if motion.timed is not None:
             stats = res.stats.to_json()
             stats.update({"retargets": res.retargets, "primitive_steps": n, "planner": res.planner,
-                          **{k: round(v, 6) for k, v in res.timing.items()}})
+                          "regenerations": res.regenerations, "jerk_violations": res.jerk_violations,
+                          **{k: round(v, 6) for k, v in res.timing.items()},
+                          **{k: round(v, 5) for k, v in (("retimed_fraction", res.retimed_fraction),
+                                                         ("path_rmse_m", res.path_rmse),
+                                                         ("tracking_rmse_m", res.tracking_rmse)) if v is not None}})
         if preempted is not None:
             return StepStatus.PREEMPTED, reason, stats
         status = {MotionStatus.SUCCEEDED: StepStatus.SUCCEEDED, MotionStatus.TARGET_LOST: StepStatus.SUCCEEDED,
@@ -329,3 +345,12 @@ class SteppedSim:
             if not adds and deleted and not added and all(any(d.predicate == pred for d in o.delete) for o in action.outcomes):
                 out += [a.terms[0] for a in deleted]
         return list(dict.fromkeys(out))
+
+
+def _turning(h0: float, wanted: float, n: int, n_full: int) -> np.ndarray:
+    """Headings over ``n`` samples from ``h0`` to ``wanted`` (or ``wanted`` + pi, whichever is nearer),
+    turning at the pace of a full motion of ``n_full`` samples that turns over its first two thirds."""
+    from robots.cartesian import nearest_heading
+
+    h1 = nearest_heading(h0, wanted)
+    return h0 + (h1 - h0) * np.minimum(1.0, np.arange(n) / max(1, min(n, n_full) - 1) * 1.5)

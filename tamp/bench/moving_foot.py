@@ -1,0 +1,89 @@
+"""`tamp bench shoe-sim`, online frames: the foot moves 5 cm and turns 20 degrees half-way through a motion.
+
+The motion is regenerated from the current tool state for the moved foot (``generate_online``)
+and ruckig bridges onto the new reference. Measured against the same primitive generated from
+scratch (from the motion's start) for the moved foot: the final position error, the final
+heading error (a parallel gripper: modulo 180 degrees), the executed path's RMSE to that
+primitive's path (over the whole motion and after the move), jerk-limit violations.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+MOVE = np.array([0.03, 0.04, 0.0])  # m: 5 cm, in the foot's workspace
+TURN = math.radians(20.0)
+MOVE_SECONDS = 0.3  # the person moves the leg over this long, starting half-way through the motion
+BEFORE = {"approach_foot": [("grasp_shoe", ("shoe",))],
+          "insert_shoe": [("grasp_shoe", ("shoe",)), ("approach_foot", ("shoe", "right_foot"))]}
+
+
+def _move_person(world, foot0: np.ndarray, base0, yaw0: float, s: float) -> None:
+    """The whole seated person turned by ``s * TURN`` about the vertical through the foot and shifted by ``s * MOVE``."""
+    body = world.session.person
+    c, si = math.cos(s * TURN), math.sin(s * TURN)
+    rot = np.array([[c, -si, 0.0], [si, c, 0.0], [0.0, 0.0, 1.0]])
+    base = foot0 + rot @ (np.asarray(base0) - foot0) + s * MOVE
+    body.base_xyz, body.base_yaw = tuple(base), yaw0 + s * TURN
+    body.set_posture(body.posture)
+    world.session.sync()
+
+
+def _nearest_rmse(path: np.ndarray, ref: np.ndarray) -> float:
+    d2 = np.min(np.sum((path[:, None, :] - ref[None, :, :]) ** 2, axis=2), axis=1)
+    return float(np.sqrt(np.mean(d2)))
+
+
+def moved_foot(domain, user, action: str, level: str = "medium") -> dict:
+    from primitives import yaw_frame
+    from robots.cartesian import heading_of
+
+    from ..sdk import Step, WorldConfig
+    from ..symbolic.worlds.sim import SimWorld
+    from .shoe_sim import calm_user
+
+    world = SimWorld(domain.model, WorldConfig("sim", calm_user(domain, user, level), np.random.default_rng(0)))
+    try:
+        for name, args in BEFORE[action]:
+            world.execute(Step(name, args, level, None))
+        s = world.session
+        tool0 = s.robot.tool_pose()
+        offset = tool0[:3, 3] - s.object_pose("shoe")[:3, 3]
+        body = s.person
+        foot0, base0, yaw0 = body.frames["right_foot"][:3, 3].copy(), body.base_xyz, body.base_yaw
+        world.start(Step(action, ("shoe", "right_foot"), level, None))
+        path, moved_at, move_ticks = [], None, int(round(MOVE_SECONDS / s.dt))
+        while True:
+            tick = world.update()
+            if tick.status.ended:
+                break
+            path.append(s.robot.tool_pose()[:3, 3].copy())
+            if moved_at is None and tick.progress >= 0.5:
+                moved_at = len(path)
+            if moved_at is not None and len(path) - moved_at <= move_ticks:
+                _move_person(world, foot0, base0, yaw0, (len(path) - moved_at) / move_ticks)
+        res = world.result()
+        foot = body.frames["right_foot"]
+        factor = dict(domain.model.speed.duration_factors)[level]
+        scratch = world._primitive(action).generate(
+            [yaw_frame(tool0[:3, 3], 0.0, 6), yaw_frame(foot[:3, 3] + offset, heading_of(foot), 6)],
+            np.concatenate([tool0[:3, 3], np.zeros(3)]), duration_scale=factor, dt=s.dt).x
+        path = np.array(path)
+        final = s.robot.tool_pose()
+        heading_err = math.degrees(abs(math.remainder(heading_of(final) - heading_of(foot), math.pi)))
+        m = res.motion
+        return {"status": res.status.value, "foot_moved_m": round(float(np.linalg.norm(foot[:3, 3] - foot0)), 4),
+                "regenerations": m.get("regenerations"), "final_position_error_m": round(float(np.linalg.norm(final[:3, 3] - scratch[-1])), 4),
+                "final_heading_error_deg": round(heading_err, 2),
+                "path_rmse_to_scratch_m": round(_nearest_rmse(path, scratch), 4),
+                "path_rmse_to_scratch_after_move_m": round(_nearest_rmse(path[moved_at:], scratch), 4),
+                "jerk_violations": m.get("jerk_violations"), "safety_violations": len(m.get("violations", []) or []),
+                "duration_s": m.get("duration")}
+    finally:
+        world.close()
+
+
+def run(domain, user) -> dict:
+    return {action: moved_foot(domain, user, action) for action in BEFORE}
