@@ -97,8 +97,11 @@ def learned_motion(robot: "Robot", trajectory, q0: np.ndarray, ik_stride: int):
         if qs is None:
             return None, "", why
     qs[0] = q0  # the primitive starts where the tool is: start exactly where the arm is
+    from .dynamics import COMMAND_FRACTION
+
     lim = robot.session.scene.robot.limits
-    vmax, amax = np.asarray(lim.velocity, float), np.asarray(lim.acceleration, float)
+    share = COMMAND_FRACTION if robot.session.dynamics else 1.0  # motors overshoot their command a little
+    vmax, amax = np.asarray(lim.velocity, float) * share, np.asarray(lim.acceleration, float) * share
     path, planner, why = collision_free(robot, qs)
     robot.session.robot.set_q(q0)
     if path is None:

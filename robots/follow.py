@@ -165,7 +165,7 @@ class Tracked:
     frame, from the current tool state (e.g. ``TPHSMM.generate_online``), or None to keep
     the current one; without it the last pose is re-solved and driven to. The frame is
     polled every tick; nothing is done until it moved ``min_move`` metres or turned
-    ``min_turn`` radians since the last reaction.
+    ``min_turn`` radians since the last reaction (and once more when it comes to rest).
     """
 
     frame: Callable[[], np.ndarray]
@@ -345,29 +345,32 @@ class Motion:
         far = moved >= track.min_move or turn >= track.min_turn
         if not far and not (settled and (moved > SETTLED_MOVE or turn > SETTLED_TURN)):
             return
-        self._last_frame = now.copy()
         if not track.in_reach():
+            self._last_frame = now.copy()
             self._lost = True
             self._next = None
             self._retarget(q)  # brake to a stop where we are
             return
+        self._last_frame = now.copy()
         if not track.retarget:
             return
         if track.regenerate is not None:
             self._regenerate(now, q)
             return
+        if self._goal_local is None:
+            return
         goal = self._goal.copy()
         goal[:3, 3] = (now @ self._goal_local)[:3, 3]  # the goal's position follows, its orientation is kept
         s = self.robot.session
-        res = self.robot.kin.ik(goal, rest=q, seed=q, restarts=0)
-        s.robot.set_q(q)
-        s.sync()
+        with s.kept_state():
+            res = self.robot.kin.ik(goal, rest=q, seed=q, restarts=0)
         if res.success:
             self._retarget(res.q)
             self._result.retargets += 1
 
     def _regenerate(self, frame: np.ndarray, q: np.ndarray) -> None:
-        """The rest of the motion for the moved frame, planned from here; ruckig bridges onto it."""
+        """The rest of the motion for the moved frame, planned from here; ruckig bridges onto it (nothing
+        changes when the caller's ``regenerate`` declines or its motion cannot be executed)."""
         from .cartesian import learned_motion
         from .tracking import OnlineTracker
 
@@ -380,7 +383,7 @@ class Motion:
         with s.kept_state():
             checked, _, why = learned_motion(self.robot, traj, q, self._ik_stride)
         if checked is None:
-            log.debug("regenerated motion not executable (%s): the old one goes on", why)
+            log.debug("regenerated motion not executable (%s)", why)
             return
         new = checked.timed
         m = min(len(new.t) - 1, int(round(BRIDGE_SECONDS / s.dt)))

@@ -1,8 +1,10 @@
 """A pybullet session holding one scene: robot, person, objects; kinematic stepping and snapshots.
 
-Motion is kinematic (joint states are set each control tick, no dynamics), which
-makes an episode deterministic and much faster than real time; collision queries
-use pybullet's exact narrow phase. Held objects follow the tool point rigidly.
+Motion is kinematic by default (joint states are set each control tick, no dynamics),
+which makes an episode deterministic and much faster than real time; collision queries
+use pybullet's exact narrow phase. Held objects follow the tool point rigidly. With
+``dynamics=True`` the arm is driven by pybullet's joint motors and the physics is
+stepped every tick, held objects hang on constraints (:mod:`robots.dynamics`).
 """
 
 from __future__ import annotations
@@ -16,6 +18,7 @@ from pathlib import Path
 import numpy as np
 
 from .description import RobotDescription
+from .dynamics import HELD_MASS
 from .person import PersonBody
 from .png import write_png
 from .scene import ObjectSpec, SceneSpec
@@ -128,7 +131,7 @@ def load_robot_into(client: int, desc: RobotDescription, base_xyz, base_yaw: flo
     return robot
 
 
-def _load_object(client: int, spec: ObjectSpec) -> int:
+def _load_object(client: int, spec: ObjectSpec, mass: float = 0.0) -> int:
     from .bullet import p
 
     pos, quat = list(spec.pose.xyz), quat_yaw(spec.pose.yaw)
@@ -144,13 +147,13 @@ def _load_object(client: int, spec: ObjectSpec) -> int:
     else:
         col = p.createCollisionShape(p.GEOM_SPHERE, radius=spec.size[0], physicsClientId=client)
         vis = p.createVisualShape(p.GEOM_SPHERE, radius=spec.size[0], rgbaColor=spec.color, physicsClientId=client)
-    return p.createMultiBody(0, col, vis, pos, quat, physicsClientId=client)
+    return p.createMultiBody(mass, col, vis, pos, quat, physicsClientId=client)
 
 
 class SimSession:
     """One pybullet client with a loaded scene. Use as a context manager or call :meth:`close`."""
 
-    def __init__(self, scene: SceneSpec, gui: bool = False, dt: float = 0.01):
+    def __init__(self, scene: SceneSpec, gui: bool = False, dt: float = 0.01, dynamics: bool = False):
         from .bullet import p
 
         self.scene = scene
@@ -162,13 +165,21 @@ class SimSession:
         self.time = 0.0
         self.dynamics = False
         self.robot = load_robot_into(self.client, scene.robot, scene.robot_base.xyz, scene.robot_base.yaw)
-        self.objects: dict[str, int] = {o.name: _load_object(self.client, o) for o in scene.objects}
+        # in dynamics mode what can be carried has mass (robots.dynamics); everything else is static
+        self.objects: dict[str, int] = {o.name: _load_object(self.client, o, HELD_MASS if dynamics and o.movable else 0.0)
+                                        for o in scene.objects}
         self.person: PersonBody | None = None
         if scene.person is not None:
             ps = scene.person
             self.person = PersonBody(self.client, ps.pose.xyz, ps.pose.yaw, ps.posture, ps.seat_height, ps.points)
         self.held: dict[str, np.ndarray] = {}  # object -> pose in the tool frame
         self.carried_by_person: dict[str, tuple[str, np.ndarray]] = {}  # object -> (person frame, relative pose)
+        self.dynamics = dynamics
+        self.motors = None
+        if dynamics:
+            from .dynamics import MotorArm
+
+            self.motors = MotorArm(self)
 
     # ------------------------------------------------------------------ objects
     def object_pose(self, name: str) -> np.ndarray:
@@ -187,13 +198,17 @@ class SimSession:
         self.carried_by_person.pop(name, None)
         self.held[name] = np.linalg.inv(self.robot.tool_pose()) @ self.object_pose(name)
         if self.scene.robot.gripper.kind == "fingers":
-            self.robot.set_gripper(self.scene.robot.gripper.closed + 0.015)
+            self._gripper(self.scene.robot.gripper.closed + 0.015)
+        if self.motors is not None:
+            self.motors.grasp(name, self.held[name])
 
     def detach(self, name: str, onto_person_frame: str | None = None) -> None:
         """Let go of ``name``; with ``onto_person_frame`` it then moves with that body point (a fitted shoe)."""
         self.held.pop(name, None)
+        if self.motors is not None:
+            self.motors.release(name)
         if self.scene.robot.gripper.kind == "fingers":
-            self.robot.set_gripper(self.scene.robot.gripper.open)
+            self._gripper(self.scene.robot.gripper.open)
         if onto_person_frame and self.person is not None:
             # the object settles on the body point where it sits (the foot slides into the shoe)
             frame = self.person.frames[onto_person_frame]
@@ -214,33 +229,57 @@ class SimSession:
         pose[2, 3] -= lo[2] - floor
         self.set_object_pose(name, pose)
 
+    def _gripper(self, opening: float) -> None:
+        self.robot.set_gripper(opening)
+        if self.motors is not None:
+            self.motors.hold_fingers(opening)
+
     def sync(self) -> None:
-        """Move held and person-carried objects with the tool and the body points."""
+        """Move held objects with the tool (in dynamics mode their constraints do, where they have mass)
+        and person-carried objects with the body points."""
         if self.held:
             tool = self.robot.tool_pose()
             for name, rel in self.held.items():
-                self.set_object_pose(name, tool @ rel)
+                if self.motors is None or not self.motors.holds(name):
+                    self.set_object_pose(name, tool @ rel)
         if self.carried_by_person and self.person is not None:
             for name, (frame, rel) in self.carried_by_person.items():
                 self.set_object_pose(name, self.person.frames[frame] @ rel)
+                if self.motors is not None:  # it rides on the body point: no fall between ticks
+                    from .bullet import p
+
+                    p.resetBaseVelocity(self.objects[name], [0, 0, 0], [0, 0, 0], physicsClientId=self.client)
 
     def command(self, q, dq=None) -> None:
-        """The arm's commanded joint state for the coming tick: set at once (kinematic mode)."""
+        """The arm's commanded joint state for the coming tick: set at once (kinematic mode), or the
+        motors' targets, reached as the physics is stepped by :meth:`advance` (dynamics mode)."""
+        if self.motors is not None:
+            self.motors.command(q, np.zeros(len(q)) if dq is None else dq)
+            return
         self.robot.set_q(q)
         self.sync()
 
     @contextmanager
     def kept_state(self):
-        """Plan with the robot model (IK, collision checks move it) and leave the arm as it was."""
-        q = self.robot.q()
+        """Plan with the robot model (IK, collision checks move it) and leave the arm as it was (moving as it was)."""
+        if self.motors is not None:
+            q, dq = self.motors.joint_state()
+        else:
+            q = self.robot.q()
         try:
             yield
         finally:
-            self.robot.set_q(q)
+            if self.motors is not None:
+                self.motors.restore(q, dq)
+            else:
+                self.robot.set_q(q)
             self.sync()
 
     def advance(self, dt: float | None = None) -> None:
         step = self.dt if dt is None else dt
+        if self.motors is not None:  # the arm holds its last command while time passes
+            for _ in range(max(1, int(round(step / self.dt)))):
+                self.motors.step()
         self.time += step
         if self.gui:  # let a person watching follow the motion in real time
             import time

@@ -75,6 +75,8 @@ def build_parser(help_requested: bool = True) -> argparse.ArgumentParser:
     p.add_argument("--world", help=_world_help(help_requested))
     p.add_argument("--seed", type=_count(0), default=0)
     p.add_argument("--gui", action="store_true", help="open the pybullet window (sim world)")
+    p.add_argument("--dynamics", action="store_true",
+                   help="drive the arm by pybullet motor control with force limits instead of setting joint states (sim world)")
     p.add_argument("--trace", type=Path, help="write one JSON line per step to this file")
     p.add_argument("--snapshots", type=Path, help="write PNG scene snapshots here (sim world)")
     p.add_argument("--max-steps", type=_count(1))

@@ -197,14 +197,16 @@ def cmd_run(args) -> int:
             continuing = f", continuing from {args.person}'s profile" if user is not before else f", first visit of {args.person}"
     world_name = args.world or domain.worlds()[0].name
     check_world(domain, world_name)
-    if not domain.world(world_name).motion and (args.gui or args.snapshots):
+    if not domain.world(world_name).motion and (args.gui or args.snapshots or args.dynamics):
         motion_worlds = [w.name for w in domain.worlds() if w.motion]
-        raise InputError.at("<command line>", None, None, f"--gui and --snapshots need a simulated world, not '{world_name}'",
-                            f"add --world {motion_worlds[0]}" if motion_worlds else "drop --gui / --snapshots")
+        raise InputError.at("<command line>", None, None,
+                            f"--gui, --snapshots and --dynamics need a simulated world, not '{world_name}'",
+                            f"add --world {motion_worlds[0]}" if motion_worlds else "drop --gui / --snapshots / --dynamics")
     if args.gui and not os.environ.get("DISPLAY"):
         raise InputError.at("<command line>", None, None, "--gui needs a display, and DISPLAY is not set",
                             "run without --gui (pybullet DIRECT), or start an X server / set DISPLAY")
-    config = WorldConfig(world_name, user, np.random.default_rng(args.seed), gui=args.gui, snapshot_dir=args.snapshots)
+    config = WorldConfig(world_name, user, np.random.default_rng(args.seed), gui=args.gui, snapshot_dir=args.snapshots,
+                         dynamics=args.dynamics)
     if args.trace and args.trace.is_dir():
         raise InputError.at(args.trace, None, None, "is a directory, not a file", "give a file name such as run.jsonl")
     for flag, folder in (("--trace", args.trace.parent if args.trace else None), ("--snapshots", args.snapshots),

@@ -24,12 +24,12 @@ from . import moving_foot
 SHOE = Path(__file__).resolve().parents[2] / "domains" / "shoe_fitting" / "domain.yaml"
 
 
-def _episode(domain, user, seed: int, robot: str | None = None) -> dict:
+def _episode(domain, user, seed: int, robot: str | None = None, dynamics: bool = False) -> dict:
     from ..sdk import StepStatus, WorldConfig
     from ..executive import run_episode
     from ..symbolic.worlds.sim import SimWorld
 
-    world = SimWorld(domain.model, WorldConfig("sim", user, np.random.default_rng(seed)), robot=robot)
+    world = SimWorld(domain.model, WorldConfig("sim", user, np.random.default_rng(seed), dynamics=dynamics), robot=robot)
     try:
         cpu0 = time.process_time()
         ep = run_episode(domain, user, world)
@@ -40,9 +40,12 @@ def _episode(domain, user, seed: int, robot: str | None = None) -> dict:
                    if l.step.speed is not None and l.result.motion.get("duration") is not None]
         min_dist = [l.result.motion["min_person_distance"] for l in ep.lines
                     if l.result.motion.get("min_person_distance") is not None]
+        tracking = [l.result.motion["tracking_rmse_m"] for l in ep.lines if "tracking_rmse_m" in l.result.motion]
+        contact = [l.result.motion["peak_person_contact_n"] for l in ep.lines if "peak_person_contact_n" in l.result.motion]
         return {"goal": ep.succeeded, "status": ep.status.value, "steps": ep.steps, "replans": ep.replans,
                 "violations": violations + stopped, "sim_s": world.sim_time, "wall_s": world.wall_time,
                 "cpu_s": cpu, "motions": motions, "min_person_distance": min(min_dist) if min_dist else None,
+                "tracking": tracking, "contact": contact,
                 "reason": ep.reason}
     finally:
         world.close()
@@ -120,11 +123,27 @@ def run(quick: bool = False, domain_path: Path | None = None, seeds: int | None 
             "min_person_distance_m": round(min(dists), 4) if dists else None,
             "failures": [f"seed {i}: {r['status']} ({r['reason']})" for i, r in enumerate(runs) if not r["goal"]][:5],
         }
+    dynamics = {}
+    for path in sorted(users_dir.glob("*.yaml")):
+        user = domain.load_user(path)
+        runs = [_episode(domain, user, seed, dynamics=True) for seed in range(n)]
+        tracking = [t for r in runs for t in r["tracking"]]
+        sim, wall, cpu = (sum(r[k] for r in runs) for k in ("sim_s", "wall_s", "cpu_s"))
+        dynamics[user.name] = {
+            "episodes": n, "goal_rate": round(sum(r["goal"] for r in runs) / n, 4),
+            "safety_violations": sum(r["violations"] for r in runs),
+            "tracking_rmse_m_median": round(statistics.median(tracking), 5) if tracking else None,
+            "tracking_rmse_m_max": round(max(tracking), 5) if tracking else None,
+            "peak_person_contact_n": round(max((c for r in runs for c in r["contact"]), default=0.0), 3),
+            "real_time_factor": round(sim / wall, 2) if wall else None,
+            "real_time_factor_cpu": round(sim / cpu, 2) if cpu else None,
+            "failures": [f"seed {i}: {r['status']} ({r['reason']})" for i, r in enumerate(runs) if not r["goal"]][:5]}
     default = domain.default_user()
     iiwa_runs = [_episode(domain, default, seed, robot="iiwa") for seed in range(2 if quick else 5)]
     return {
         "domain": str(domain.source), "seeds_per_user": n, "users": per_user,
         "speed_sweep": _speed_sweep(domain, default),
+        "dynamics": dynamics,
         "moving_foot": moving_foot.run(domain, default),
         "iiwa": {"episodes": len(iiwa_runs), "goal_rate": round(sum(r["goal"] for r in iiwa_runs) / len(iiwa_runs), 4),
                  "safety_violations": sum(r["violations"] for r in iiwa_runs),

@@ -239,3 +239,4 @@ class WorldConfig:
     gui: bool = False
     snapshot_dir: Path | None = None
     robot: str | None = None  # overrides the scene's robot: line (sim worlds)
+    dynamics: bool = False  # drive the arm by motor control and physics (sim worlds that support it)

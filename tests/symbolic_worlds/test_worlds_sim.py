@@ -127,7 +127,9 @@ def test_experiment_2_moving_foot_is_tracked_without_jumps(shoe_domain):
             w.execute(step)
         res = w.execute(Step("insert_shoe", (SHOE, FOOT), "medium"))
         assert "person: shift_foot" in res.events
-        assert res.motion["retargets"] >= 1 and res.motion["violations"] == []  # jerk/acc limits held
+        # the rest of the insertion was regenerated for the moved foot; jerk/acc limits held
+        assert res.motion["regenerations"] >= 1 and res.motion["violations"] == []
+        assert res.motion["jerk_violations"] == 0
         assert Atom("fitted", (SHOE, FOOT)) in w.observe().state
     finally:
         w.close()
@@ -135,18 +137,22 @@ def test_experiment_2_moving_foot_is_tracked_without_jumps(shoe_domain):
 
 @pytest.mark.slow
 def test_experiment_3_motion_durations_scale_with_the_speed_level(shoe_domain):
-    durations = {}
+    durations, retimed = {}, {}
     for level in ("slow", "medium", "quick"):
         w = world(shoe_domain, calm(level))
         try:
             w.execute(Step("grasp_shoe", (SHOE,), level))
-            durations[level] = w.execute(Step("approach_foot", (SHOE, FOOT), level)).motion["duration"]
+            w.execute(Step("approach_foot", (SHOE, FOOT), level))
+            # the insertion is within the arm's limits at every level (quick approaches are not: see the bench)
+            motion = w.execute(Step("insert_shoe", (SHOE, FOOT), level)).motion
+            durations[level], retimed[level] = motion["duration"], motion["retimed_fraction"]
         finally:
             w.close()
     factors = dict(shoe_domain.model.speed.duration_factors)
-    assert durations["slow"] > durations["medium"] > durations["quick"]
-    assert durations["slow"] / durations["medium"] == pytest.approx(factors["slow"], rel=0.12)
-    assert durations["quick"] / durations["medium"] == pytest.approx(factors["quick"], rel=0.12)
+    # the executed motion keeps the HSMM's scaled durations: nothing re-timed, ratios as declared
+    assert retimed == {"slow": 0.0, "medium": 0.0, "quick": 0.0}
+    assert durations["slow"] / durations["medium"] == pytest.approx(factors["slow"], rel=0.05)
+    assert durations["quick"] / durations["medium"] == pytest.approx(factors["quick"], rel=0.05)
 
 
 @pytest.mark.slow

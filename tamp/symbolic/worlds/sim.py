@@ -65,7 +65,7 @@ class SimWorld(SteppedSim, PersonActs, SteppedWorld):
         self.track = track
         scene = load_scene_for(domain, robot)
         self.tests = parse_sensing(domain)
-        self.session = SimSession(scene, gui=config.gui)
+        self.session = SimSession(scene, gui=config.gui, dynamics=config.dynamics)
         try:
             known = set(self.session.frames()) | {w.name for w in scene.workspaces}
             check_names(self.tests, domain, known)

@@ -218,6 +218,8 @@ class SteppedSim:
             contacts |= {n for n in s.person.bodies if checker.person_segment_distance(n) < checker.person_margin}
         checker.contacts = contacts
         checker.held_contacts = set(contacts)
+        if s.motors is not None:
+            s.motors.declare_contacts(contacts)
         checker.ignore = ({target} & set(s.objects)) | set(releases) | {o for o in s.carried_by_person}
         for obj in releases:
             if obj in s.held:
@@ -248,6 +250,10 @@ class SteppedSim:
 
         def regenerate(moved: np.ndarray, elapsed: float, tool: np.ndarray, velocity: np.ndarray):
             """The rest of the primitive for the moved target frame, from the tool's current state."""
+            # the HSMM resumes from the state it is in (its residual durations); a foot still moving once
+            # the learned duration is over is not chased (the motion ends, sensing tells what happened)
+            if elapsed >= n * s.dt:
+                return None
             rest = model.generate_online(frames_for(moved), np.concatenate([tool, velocity]), elapsed,
                                          duration_scale=factor, dt=s.dt)
             if len(rest.t) < 2:
@@ -278,6 +284,8 @@ class SteppedSim:
 
         motion = self.robot.follow(CartesianTrajectory(traj.t, traj.x, headings, own_timing=True), SpeedLimits(factor),
                                    track, on_tick)
+        if s.motors is not None:
+            s.motors.reset_contacts()
         running.append(motion)
         preempted = None
         self._moving = True
@@ -327,6 +335,8 @@ class SteppedSim:
                           **{k: round(v, 5) for k, v in (("retimed_fraction", res.retimed_fraction),
                                                          ("path_rmse_m", res.path_rmse),
                                                          ("tracking_rmse_m", res.tracking_rmse)) if v is not None}})
+            if s.motors is not None:
+                stats["peak_person_contact_n"] = round(s.motors.peak_contact_force, 3)
         if preempted is not None:
             return StepStatus.PREEMPTED, reason, stats
         status = {MotionStatus.SUCCEEDED: StepStatus.SUCCEEDED, MotionStatus.TARGET_LOST: StepStatus.SUCCEEDED,
