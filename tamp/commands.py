@@ -21,6 +21,7 @@ from .sdk import Domain, Learnable, Personal, PlanStatus, SceneChecked, Tabulate
 from .worlds import check_world, open_world
 from .yamlsource import YMap, load_file
 from .sweep_command import cmd_sweep  # noqa: F401
+from .interop_command import cmd_export, cmd_import  # noqa: F401
 
 
 def _err(text: str) -> None:
@@ -51,7 +52,8 @@ def _validate_one(path: Path, broken: set[Path]) -> list[str]:
             return [f"skip {path}  (its domain {home} has errors, reported above)"]
         domain = load_domain(home)
         user = domain.load_user(path)
-        return [f"ok   {path}  (user '{domain.user_info(user).name}' for {domain.name})"]
+        info = domain.user_info(user)
+        return [f"ok   {path}  (user '{info.name}' for {domain.name})"] + [w.format() for w in info.warnings]
     domain = load_domain(path)
     if isinstance(domain, SceneChecked):
         domain.check_scene()

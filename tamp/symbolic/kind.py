@@ -11,6 +11,7 @@ from ..sdk import (Domain, DomainInfo, DomainKind, Learnable, Limits, Personal, 
                    WorldConfig, WorldSpec)
 from .conditions import holds
 from .model import Atom, SymbolicDomain, UserModel
+from .horizon import HorizonPlanner
 from .planner import SymbolicPlanner
 
 
@@ -66,17 +67,18 @@ class Symbolic(Domain, Learnable, SceneChecked, Personal):
         return self._info
 
     # planning
-    def planner(self, user: UserModel) -> SymbolicPlanner:
+    def planner(self, user: UserModel) -> SymbolicPlanner | HorizonPlanner:
         # one planner per user model, so grounding is done once and replans are cheap
         if user not in self._planners:
-            self._planners[user] = SymbolicPlanner(self.model, user)
+            planner = HorizonPlanner if self.model.horizon is not None else SymbolicPlanner
+            self._planners[user] = planner(self.model, user)
         return self._planners[user]
 
     def initial_state(self, user: UserModel) -> frozenset[Atom]:
         return self.model.init
 
     def is_goal(self, state: frozenset[Atom]) -> bool:
-        return holds(self.model.goal, state)
+        return holds(self.model.goal, state, objects_of=self.model.objects_of)
 
     def describe_state(self, state: frozenset[Atom]) -> list[str]:
         return sorted(str(a) for a in state)
@@ -96,7 +98,10 @@ class Symbolic(Domain, Learnable, SceneChecked, Personal):
                          self.model.verbosity.levels[0])
 
     def user_info(self, user: UserModel) -> UserInfo:
-        return UserInfo(user.name, {"speed": user.speed, "verbosity": user.verbosity})
+        from .ties import tie_warnings
+
+        prefs = {"speed": user.speed, "verbosity": user.verbosity, **dict(user.levels)}
+        return UserInfo(user.name, prefs, tie_warnings(self.model, user))
 
     def load_events(self, node, source: Path):
         from .events import load_events
