@@ -4,7 +4,11 @@ One interaction: a scene of scattered objects; when the robot already has a prof
 proposes its own goal and the user labels it (the corrective feedback of Sec. 1.1); then, as in the
 paper's training, the user instructs the robot step by step in words (parsed by ``commands``) from
 the scattered scene until it is tidy to them.
-Every state reached is recorded as bad unless the user says "this is tidy". After each interaction
+Every state reached is recorded as bad unless the user says "this is tidy". The teacher's noise
+(``users.Noise``) flips the labels they give, nudges the robot's placements and garbles words.
+Each instruction is scored as in the paper's Table 1: a success when the robot did what the person
+meant, else a language failure (the words heard parse differently from the words meant, or not
+at all) or a robot failure. After each interaction
 the profile is refitted and, for the curve, used to self-select goals on held-out test scenes that
 the user judges.
 """
@@ -42,6 +46,8 @@ class Interaction:
     instructions: tuple[str, ...]
     robot_goal_accepted: bool | None
     scene: Scene = field(compare=False)
+    outcomes: tuple[str, ...] = ()  # per instruction: success | robot failure | language failure
+    tidy_at_end: bool = False  # the scene was tidy to the person when the interaction ended
 
 
 def select_goal(profile: Profile, scene: Scene, state: TidyState, rng: np.random.Generator,
@@ -80,29 +86,65 @@ def interact(user: SimUser, scene: Scene, state: TidyState, profile: Profile | N
     accepted = None
     if profile is not None and profile.alpha.any():
         goal, _ = select_goal(profile, scene, state, rng, anneal_config)
-        accepted = user.judge(scene, goal.cells)
+        accepted = user.label(scene, goal.cells, rng)
         records.append((goal.cells, int(accepted)))
-    records.append((state.cells, int(user.judge(scene, state.cells))))
-    history, said, spoken = History(), [], []
+    records.append((state.cells, int(user.label(scene, state.cells, rng))))
+    history, said, spoken, outcomes = History(), [], [], []
     for _ in range(max_instructions):
-        text = user.instruction(scene, state, said, rng)
-        if text is None:
+        utt = user.instruction(scene, state, said, rng)
+        if utt is None:
             break
-        spoken.append(text)
-        res = resolve(parse(text, scene.classes), scene, state, history)
+        spoken.append(utt.text)
+        heard = parse(utt.text, scene.classes)
+        res = resolve(heard, scene, state, history)
         history = res.history
+        before = state
         for step in res.steps:
             nxt, why = apply(scene, state, step)
             if nxt is None:
-                log.debug("command %r gave an inapplicable step %s: %s", text, step.label(), why)
+                log.debug("command %r gave an inapplicable step %s: %s", utt.text, step.label(), why)
                 break
-            state = nxt
+            state = _misplace(scene, nxt, step, rng, user.noise.misplace)
+        if _did_as_meant(scene, before, state, utt):
+            outcomes.append("success")
+        elif not heard.ok or heard.clauses != parse(utt.clean, scene.classes).clauses:
+            outcomes.append("language failure")
+        else:
+            outcomes.append("robot failure")
         if not state.held:
             records.append((state.cells, 0))
-    if user.judge(scene, state.cells):
+    tidy = user.judge(scene, state.cells)
+    if tidy != (rng.random() < user.noise.mislabel):  # "this is tidy", said (or held back) by mistake
         spoken.append("this is tidy")
         records[-1] = (state.cells, 1)
-    return Interaction(tuple(records), tuple(spoken), accepted, scene)
+    return Interaction(tuple(records), tuple(spoken), accepted, scene, tuple(outcomes), tidy)
+
+
+def _misplace(scene: Scene, state: TidyState, step, rng: np.random.Generator, rate: float) -> TidyState:
+    """After a place, at ``rate`` the object comes to rest on a free neighbouring cell instead."""
+    if step.action != "place" or rate <= 0 or rng.random() >= rate:
+        return state
+    grid = scene.grid
+    i = scene.index(step.args[0])
+    x, y = grid.xy(state.cells[i])
+    occupied = state.occupied()
+    spots = [grid.cell(x + dx, y + dy) for dx in (-1, 0, 1) for dy in (-1, 0, 1)
+             if (dx or dy) and 0 <= x + dx < grid.width and 0 <= y + dy < grid.height]
+    spots = [c for c in spots if c not in occupied and c not in grid.obstacles]
+    return state.with_object(i, int(rng.choice(spots))) if spots else state
+
+
+def _did_as_meant(scene: Scene, before: TidyState, after: TidyState, utt) -> bool:
+    """Whether the robot did what the person meant: took the object they meant, and put it where
+    they meant (near the cell they meant, when they meant one)."""
+    obj = utt.obj if utt.obj is not None else (before.held[-1] if before.held else None)
+    if obj is None or after.cells[obj] == before.cells[obj] and obj not in before.held:
+        return False
+    if utt.near is None:  # "get the ..." (now in the hand) or "put it down" (anywhere)
+        return after.cells[obj] == HELD if utt.obj is not None else after.cells[obj] != HELD
+    if after.cells[obj] == HELD:
+        return False
+    return scene.grid.chebyshev(after.cells[obj], utt.near) <= (utt.within or 0)
 
 
 def held_out_scenes(base: Scene, count: int, rng: np.random.Generator,
@@ -149,6 +191,7 @@ class Acquired:
     instructions: list[int]
     interactions: int
     profiles: list[Profile] = field(default_factory=list)  # after each interaction
+    outcomes: list[tuple[str, ...]] = field(default_factory=list)  # per interaction, per instruction
 
 
 def acquire(user: SimUser, base: Scene, rng: np.random.Generator, profile_config: ProfileConfig = ProfileConfig(),
@@ -162,6 +205,7 @@ def acquire(user: SimUser, base: Scene, rng: np.random.Generator, profile_config
     curve: list[float] = []
     spoken: list[int] = []
     history: list[Profile] = []
+    outcomes: list[tuple[str, ...]] = []
     limit = max_interactions or user.interactions
     k = 0
     for k in range(1, limit + 1):
@@ -173,10 +217,11 @@ def acquire(user: SimUser, base: Scene, rng: np.random.Generator, profile_config
         profile = fit_profile(data, names, profile_config)
         history.append(profile)
         spoken.append(len(inter.instructions))
+        outcomes.append(inter.outcomes)
         if tests is not None:
             curve.append(success_rate(user, profile, tests, rng, anneal_config))
             log.info("%s: interaction %d, %d instructions, success %.2f", user.name, k, len(inter.instructions),
                      curve[-1])
             if until_good and curve[-1] >= user.target_fraction:
                 break
-    return Acquired(profile, data, curve, spoken, k, history)
+    return Acquired(profile, data, curve, spoken, k, history, outcomes)

@@ -25,7 +25,7 @@ from .model import HELD, Scene, TidyState
 from .plan import StepPolicy, assign, expand, relocations, rollout
 from .profile import Dataset, Profile, fit_profile
 from .restricted import RestrictedConfig, restricted_plan
-from .users import Rule, SimUser
+from .users import Noise, Rule, SimUser
 from .world import MoveEvent, SymbolicTidyWorld
 
 log = logging.getLogger(__name__)
@@ -359,8 +359,9 @@ def save_dataset(path: Path, data: Dataset, names: tuple[str, ...], meta: dict) 
                                               "labels": data.labels.astype(int).tolist()}) + "\n")
 
 
-USER_KEYS = ("user", "description", "hidden_profile", "interactions", "target_fraction", "seed", "dataset")
-RULE_KEYS = ("objects", "near", "clustered", "within")
+USER_KEYS = ("user", "description", "hidden_profile", "interactions", "target_fraction", "seed", "dataset", "noise")
+RULE_KEYS = ("objects", "near", "clustered", "within", "beside")
+NOISE_KEYS = ("mislabel", "misplace", "inconsistent", "slips")
 
 
 def load_user(path: Path, scene: Scene, require_dataset: bool = True) -> SimUser:
@@ -389,13 +390,19 @@ def load_user(path: Path, scene: Scene, require_dataset: bool = True) -> SimUser
         if near is not None and near not in lms:
             c.error(r.where("near"), f"unknown landmark {near!r}{did_you_mean(near, lms)}", f"use one of: {', '.join(lms)}")
         clustered = bool(r.get("clustered", False))
-        if near is None and not clustered:
-            c.error(r.where(), "a rule needs near: <landmark> or clustered: true", "add near: top_right")
+        beside = r.get("beside")
+        if beside is not None and beside not in scene.classes:
+            c.error(r.where("beside"), f"beside: {beside!r} is not a class{did_you_mean(beside, scene.classes)}",
+                    f"use one of: {', '.join(scene.classes)}")
+        if near is None and not clustered and beside is None:
+            c.error(r.where(), "a rule needs near: <landmark>, clustered: true or beside: <class>",
+                    "add near: top_right")
         within = r.get("within", 2)
         if isinstance(within, bool) or not isinstance(within, int) or within < 0:
             c.error(r.where("within"), "within must be an integer >= 0 (cells)", "write within: 2")
             within = 2
-        rules.append(Rule(str(objs), None if near is None else str(near), clustered, within))
+        rules.append(Rule(str(objs), None if near is None else str(near), clustered, within,
+                          None if beside is None else str(beside)))
     dataset = None
     if node.get("dataset") is not None:
         dataset = (path.parent / str(node["dataset"])).resolve()
@@ -412,9 +419,29 @@ def load_user(path: Path, scene: Scene, require_dataset: bool = True) -> SimUser
 
     user = SimUser(str(node.get("user", path.stem)), str(node.get("description", "")), tuple(rules),
                    int(num("interactions", 13, int)), float(num("target_fraction", 0.9, (int, float))),
-                   int(num("seed", 0, int)), dataset, path)
+                   int(num("seed", 0, int)), dataset, path, _noise(c, node))
     c.raise_if_errors()
     return user
+
+
+def _noise(c: Collector, node: YMap) -> Noise:
+    """The teacher's stated noise rates (each a probability; absent: an exact teacher)."""
+    raw = node.get("noise")
+    if raw is None:
+        return Noise()
+    if not isinstance(raw, YMap):
+        c.error(node.where("noise"), "noise must be a mapping of rates",
+                "write noise: {mislabel: 0.1, misplace: 0.1, inconsistent: 0.1, slips: 0.05}")
+        return Noise()
+    c.unknown_keys(raw, NOISE_KEYS, "noise")
+    rates = {}
+    for key in NOISE_KEYS:
+        v = raw.get(key, 0.0)
+        if isinstance(v, bool) or not isinstance(v, (int, float)) or not 0.0 <= v <= 1.0:
+            c.error(raw.where(key), f"noise {key} must be a probability between 0 and 1", f"write {key}: 0.1")
+            v = 0.0
+        rates[key] = float(v)
+    return Noise(**rates)
 
 
 class GoalSelectionKind(DomainKind):

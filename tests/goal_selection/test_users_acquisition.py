@@ -89,3 +89,55 @@ def test_after_one_demonstration_goals_on_training_like_scenes_reproduce_the_dem
     assert rep["median_v_selected"] <= rep["best_v_at_demonstrated_tidy"] + 1e-9
     wide = held_out_scenes(base, 4, np.random.default_rng(10), AcquisitionConfig(test_objects=(5, 6)))
     assert goal_report(TOP_RIGHT, acq.profile, wide, np.random.default_rng(0), FAST)["copies_of_demonstrated_tidy"] == 0
+
+
+BESIDE = SimUser("beside", "", (Rule("blue", clustered=True, within=1), Rule("yellow", beside="blue", within=1)))
+
+
+def test_beside_rule_wants_each_yellow_next_to_the_nearest_blue(base):
+    from tamp.goal_selection.model import ObjectSpec
+    g = base.grid
+    scene = base.with_objects((ObjectSpec("y", "yellow"), ObjectSpec("b", "blue"), ObjectSpec("p", "pink")))
+    assert BESIDE.judge(scene, (g.cell(5, 1), g.cell(6, 2), g.cell(0, 0)))  # diagonal neighbours, pink anywhere
+    assert not BESIDE.judge(scene, (g.cell(5, 1), g.cell(7, 3), g.cell(0, 0)))
+    rel = BESIDE.relevant_features(("pink", "yellow", "blue"), ("top_left", "top_right"))
+    assert "yellow-blue.distance_x" in rel["direct"] and "blue.dispersion_y" in rel["direct"]
+    assert not any(f.startswith("pink.") for f in rel["direct"] + rel["implied"])
+
+
+def test_a_teacher_mislabels_at_the_stated_rate(base):
+    from dataclasses import replace
+    from tamp.goal_selection.users import Noise
+    noisy = replace(TOP_RIGHT, noise=Noise(mislabel=0.3))
+    rng = np.random.default_rng(3)
+    scenes = [random_scene(base, 4, rng, ("block",), unique=False) for _ in range(400)]
+    flips = [noisy.label(s, st.cells, rng) != TOP_RIGHT.judge(s, st.cells) for s, st in scenes]
+    assert 0.24 <= np.mean(flips) <= 0.36
+    assert not any(TOP_RIGHT.label(s, st.cells, rng) != TOP_RIGHT.judge(s, st.cells) for s, st in scenes[:50])
+
+
+def test_an_exact_teacher_is_always_understood_and_slips_cause_language_failures(base):
+    from dataclasses import replace
+    from tamp.goal_selection.users import Noise
+    slippy = replace(PINK, noise=Noise(slips=1.0))
+    exact_out, slip_out = [], []
+    for k in range(4):
+        scene, state = random_scene(base, 4, np.random.default_rng(k), ("block", "basket"), unique=True)
+        exact_out += interact(PINK, scene, state, None, np.random.default_rng(k), FAST).outcomes
+        slip_out += interact(slippy, scene, state, None, np.random.default_rng(k), FAST).outcomes
+    assert exact_out and set(exact_out) == {"success"}
+    assert "language failure" in slip_out
+
+
+def test_imprecise_placements_land_next_to_the_named_cell(base):
+    from tamp.goal_selection.acquisition import _misplace
+    from tamp.goal_selection.model import TidyState
+    from tamp.sdk import Step
+    scene, _ = random_scene(base, 3, np.random.default_rng(0), ("block",), unique=True)
+    g = scene.grid
+    state = TidyState((g.cell(8, 4), g.cell(0, 0), g.cell(1, 0)), g.cell(8, 4))
+    step = Step("place", (scene.objects[0].name, g.name(g.cell(8, 4))), motion=True)
+    rng = np.random.default_rng(1)
+    moved = [_misplace(scene, state, step, rng, 1.0).cells[0] for _ in range(20)]
+    assert all(c != g.cell(8, 4) and g.chebyshev(c, g.cell(8, 4)) == 1 for c in moved)
+    assert _misplace(scene, state, step, rng, 0.0) == state

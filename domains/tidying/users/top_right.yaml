@@ -6,5 +6,6 @@ hidden_profile:
   - {objects: all, near: top_right, within: 2}
 interactions: 13
 target_fraction: 0.9
+noise: {mislabel: 0.1, misplace: 0.1, inconsistent: 0.1, slips: 0.05}   # an imprecise teacher (users.Noise)
 seed: 1
 dataset: ../data/top_right.json     # labelled states from 13 simulated interactions
