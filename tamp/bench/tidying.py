@@ -1,6 +1,9 @@
-"""Tidying goal selection (seed 004): the profile acquisition curve (Fig. 6), planning speed and
-quality on 4 objects x 45 cells (unrestricted annealing vs exhaustive search and vs the best of 20
-long annealing runs; restricted A* vs breadth-first search), and the command test set.
+"""Tidying goal selection (seed 004): the profile acquisition curve (Fig. 6) with noisy simulated
+teachers, interaction efficiency per simulated user beside the paper's Table 1, the features each
+profile selects against its hidden rule, planning speed and quality on 4 objects x 45 cells
+(unrestricted annealing vs exhaustive search and vs the best of 20 long annealing runs; the
+restricted planner alone vs the unrestricted planner, its A* paths vs breadth-first search), and
+the command parser on its development set and on a held-out set. Writes out/tidying_fig6.png.
 
 Every baseline (exhaustive enumeration, BFS, long annealing runs) is measured in the same run.
 """
@@ -15,7 +18,7 @@ import numpy as np
 
 DOMAIN = Path(__file__).resolve().parents[2] / "domains" / "tidying" / "domain.yaml"
 PAPER_USERS = ("top_right", "pink_bottom_left")
-USERS = PAPER_USERS + ("colour_groups",)
+USERS = PAPER_USERS + ("colour_groups", "yellow_beside_blue")
 
 
 def _median(xs: list[float]) -> float:
@@ -34,82 +37,138 @@ def _curve_stats(curves: list[list[float]], target: float) -> dict:
             "median_success_at_last_interaction": round(float(med[-1]), 3) if len(med) else None}
 
 
-def _acquisition(domain, quick: bool) -> dict:
-    """Fig. 6: after each interaction, the fraction of held-out scenes whose self-selected goal the
-    simulated user calls tidy; medians over repeats with different teaching scenes.
+# The paper's Table 1: four people instructing the real robot (Sec. 6.2).
+PAPER_TABLE_1 = [
+    {"gender": "male", "native": False, "interactions": 17, "robot_failures": 4, "language_failures": 4,
+     "efficiency": 0.53},
+    {"gender": "male", "native": True, "interactions": 17, "robot_failures": 2, "language_failures": 1,
+     "efficiency": 0.82},
+    {"gender": "female", "native": True, "interactions": 10, "robot_failures": 1, "language_failures": 1,
+     "efficiency": 0.8},
+    {"gender": "female", "native": True, "interactions": 9, "robot_failures": 1, "language_failures": 0,
+     "efficiency": 0.89},
+]
 
-    The headline curve uses test scenes unlike the teaching ones (3-6 objects, any mix of colours,
-    random start placements; teaching always has 4 objects, one of each colour plus one). The
-    ablations use the same seeds and test scenes: 4-object test scenes like the teaching ones, the
-    earlier planner whose chains were guided toward the nearest demonstrated tidy state
-    (``shaping``, which could trade V for closeness), and the planner without the tie-break."""
-    from ..goal_selection.acquisition import AcquisitionConfig, acquire, goal_report, held_out_scenes, success_rate
+
+def _table_1(outcomes: list[list[tuple[str, ...]]]) -> dict:
+    """Interaction efficiency as in the paper: instructions the robot carried out as meant over all
+    instructions, from every teaching interaction of every repeat."""
+    flat = [o for rep in outcomes for inter in rep for o in inter]
+    per_task = [len(inter) for rep in outcomes for inter in rep]
+    n = len(flat)
+    return {"instructions": n, "instructions_per_task_median": float(np.median(per_task)) if per_task else None,
+            "robot_failures": flat.count("robot failure"), "language_failures": flat.count("language failure"),
+            "efficiency": round(flat.count("success") / n, 3) if n else None}
+
+
+def _features_vs_rule(user, profiles: list) -> dict:
+    """The features the final profiles select (narrow bandwidths) against the ones the hidden rule
+    names (``direct``) or fixes as a consequence (``implied``)."""
+    names = profiles[0].names
+    classes = tuple(dict.fromkeys(n.split(".")[0] for n in names if "-" not in n.split(".")[0]))
+    landmarks = tuple(dict.fromkeys(n.split(".to_")[1].rsplit("_", 1)[0] for n in names if ".to_" in n))
+    rel = user.relevant_features(classes, landmarks)
+    direct, implied = set(rel["direct"]), set(rel["implied"])
+    recall, precision, outside = [], [], []
+    for prof in profiles:
+        sel = set(prof.selected())
+        recall.append(len(sel & direct) / len(direct) if direct else 1.0)
+        precision.append(len(sel & (direct | implied)) / len(sel) if sel else 0.0)
+        outside.append(sorted(sel - direct - implied))
+    return {"rule_features_direct": rel["direct"], "rule_features_implied": rel["implied"],
+            "selected_per_repeat": [p.selected()[:10] for p in profiles],
+            "direct_recall_per_repeat": [round(x, 3) for x in recall],
+            "precision_per_repeat": [round(x, 3) for x in precision],
+            "selected_outside_rule_per_repeat": outside,
+            "median_direct_recall": round(float(np.median(recall)), 3),
+            "median_precision": round(float(np.median(precision)), 3)}
+
+
+def _acquisition(domain, quick: bool) -> dict:
+    """Fig. 6 with noisy simulated teachers: after each interaction, the fraction of held-out scenes
+    whose self-selected goal the hidden profile calls tidy (judged exactly: the noise is in the
+    teaching); medians over repeats with different teaching scenes and noise draws.
+
+    Test scenes are unlike the teaching ones (3-6 objects, any mix of colours, random start
+    placements; teaching always has 4 objects, one of each colour plus one). The ablations use the
+    same seeds: 4-object test scenes like the teaching ones, and the earlier planner whose chains
+    were guided toward the nearest demonstrated tidy state (``shaping``)."""
+    from ..goal_selection.acquisition import AcquisitionConfig, acquire, held_out_scenes, success_rate
 
     base = domain.scene.with_objects(())
     n_tests = 4 if quick else 13  # the paper's thirteen test images
     limit = 2 if quick else domain.parts.learning.interactions
-    repeats = 1 if quick else 3
-    guided_repeats = 1 if quick else 2
+    repeats = 1 if quick else 4
     anneal = domain.parts.planner.annealing
     guided = replace(anneal, shaping=0.01, tie_tolerance=0.0, polish=False)  # the earlier planner
-    no_tie = replace(anneal, tie_tolerance=0.0)
-    out = {"planner": {"default": {"shaping": anneal.shaping, "tie_tolerance": anneal.tie_tolerance,
-                                   "polish": anneal.polish},
-                       "guided_ablation": {"shaping": guided.shaping, "tie_tolerance": 0.0, "polish": False},
-                       "polish_top": anneal.polish_top},
-           "profile": {"alpha0": domain.parts.profile.alpha0, "beta0": domain.parts.profile.beta0,
-                       "bandwidth_bounds": [domain.parts.profile.h_min, domain.parts.profile.h_max]}}
+    out: dict = {"criterion": "median curve stays >= target from this interaction on (strict)",
+                 "profile": {"alpha0": domain.parts.profile.alpha0, "beta0": domain.parts.profile.beta0,
+                             "bandwidth_bounds": [domain.parts.profile.h_min, domain.parts.profile.h_max]},
+                 "paper_table_1": PAPER_TABLE_1, "users": {}}
     for name in (USERS[:1] if quick else USERS):
         user = domain.load_user(DOMAIN.parent / "users" / f"{name}.yaml")
         paper = name in PAPER_USERS
         tests = held_out_scenes(base, n_tests, np.random.default_rng(2000 + user.seed),
                                 AcquisitionConfig(test_objects=(3, 6)))
         same = held_out_scenes(base, n_tests, np.random.default_rng(1000 + user.seed))
-        t0 = time.perf_counter()
-        curves, same_curves, g_curves, spoken, labelled, selected = [], [], [], [], [], []
-        reports: dict = {"after_first": [], "after_last": []}
-        for r in range(repeats if paper or quick else 1):
+        t0 = time.process_time()
+        curves, same_curves, g_curves, outcomes, finals = [], [], [], [], []
+        for r in range(repeats):
             seed = [7, user.seed, r]
             acq = acquire(user, base, np.random.default_rng(seed), domain.parts.profile, anneal,
                           tests=tests, until_good=False, max_interactions=limit)
             curves.append(acq.curve)
-            spoken += acq.instructions
-            labelled.append(int(len(acq.dataset.labels)))
-            selected.append(acq.profile.selected()[:8])
-            if not paper:
-                continue
-            same_curves.append([success_rate(user, p, same, np.random.default_rng(5), anneal) for p in acq.profiles])
-            g = None
-            if r < guided_repeats:
+            outcomes.append(acq.outcomes)
+            finals.append(acq.profile)
+            if paper and r == 0 and not quick:
+                same_curves.append([success_rate(user, p, same, np.random.default_rng(5), anneal)
+                                    for p in acq.profiles])
                 g = acquire(user, base, np.random.default_rng(seed), domain.parts.profile, guided,
                             tests=tests, until_good=False, max_interactions=limit)
                 g_curves.append(g.curve)
-            for key, k in (("after_first", 0), ("after_last", -1)):
-                rep = {"different_scenes": goal_report(user, acq.profiles[k], tests, np.random.default_rng(6), anneal),
-                       "training_like_scenes": goal_report(user, acq.profiles[k], same, np.random.default_rng(6), anneal),
-                       "different_scenes_without_tie_break": goal_report(user, acq.profiles[k], tests,
-                                                                         np.random.default_rng(6), no_tie)}
-                if g is not None:
-                    rep["guided_planner_training_like_scenes"] = goal_report(user, g.profiles[k], same,
-                                                                             np.random.default_rng(6), guided)
-                    rep["guided_planner_different_scenes"] = goal_report(user, g.profiles[k], tests,
-                                                                         np.random.default_rng(6), guided)
-                reports[key].append(rep)
-        entry = {"description": user.description, "test_scenes": n_tests, "test_objects": [3, 6],
-                 "repeats": len(curves), "target_fraction": user.target_fraction,
-                 **_curve_stats(curves, user.target_fraction)}
-        if paper:
-            entry["ablation"] = {
+        entry = {"description": user.description, "paper_profile": paper, "noise": user.noise.as_dict(),
+                 "test_scenes": n_tests, "test_objects": [3, 6], "repeats": len(curves),
+                 "target_fraction": user.target_fraction, **_curve_stats(curves, user.target_fraction),
+                 "table_1": _table_1(outcomes), "features_vs_rule": _features_vs_rule(user, finals)}
+        if same_curves:
+            entry["ablation_one_repeat"] = {
                 "training_like_test_scenes_4_objects": _curve_stats(same_curves, user.target_fraction),
-                "guided_planner_repeats": len(g_curves),
-                "guided_planner_different_scenes": _curve_stats(g_curves, user.target_fraction),
-            }
-            entry["goal_reports_per_repeat"] = reports
-        entry.update({"instructions_per_interaction_median": float(np.median(spoken)),
-                      "labelled_states_per_repeat": labelled, "selected_features_per_repeat": selected,
-                      "seconds": round(time.perf_counter() - t0, 2)})
-        out[name] = entry
+                "guided_planner_different_scenes": _curve_stats(g_curves, user.target_fraction)}
+        entry["cpu_seconds"] = round(time.process_time() - t0, 1)
+        out["users"][name] = entry
     return out
+
+
+def _plot_fig6(acq: dict, path: Path) -> Path:
+    """Fig. 6: success on held-out scenes after each interaction, one panel per hidden profile."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    users = acq["users"]
+    fig, axes = plt.subplots(1, len(users), figsize=(3.6 * len(users), 3.4), sharey=True, squeeze=False)
+    for ax, (name, e) in zip(axes[0], users.items()):
+        med = e["median_success_by_interactions"]
+        xs = np.arange(1, len(med) + 1)
+        for c in e["success_by_interactions_per_repeat"]:
+            ax.plot(xs, c, color="0.75", linewidth=0.8)
+        ax.plot(xs, med, color="C0", marker="o", linewidth=2, label="median")
+        ax.axhline(e["target_fraction"], color="C3", linestyle="--", linewidth=1, label="target")
+        stays = e["median_stays_at_target_from"]
+        if stays:
+            ax.axvline(stays, color="C2", linestyle=":", linewidth=1, label=f"stays from {stays}")
+        ax.set(title=f"{name}{' (paper)' if e['paper_profile'] else ''}", xlabel="interactions",
+               ylim=(-0.02, 1.02), xticks=xs)
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7, loc="lower right")
+    axes[0][0].set_ylabel("held-out scenes tidy (3-6 objects)")
+    fig.suptitle("Profile acquisition with noisy simulated teachers (cf. paper Fig. 6)", fontsize=10)
+    fig.tight_layout()
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
 
 
 def _instances(domain, n_objects: int, count: int, seed: int):
@@ -244,7 +303,7 @@ def _commands(domain) -> dict:
             "held_out_not_in_development": _score(held, domain.scene.classes, dev)}
 
 
-def run(quick: bool = False) -> dict:
+def run(quick: bool = False, out: Path | None = None) -> dict:
     from ..kinds import load_domain
 
     domain = load_domain(DOMAIN)
@@ -257,11 +316,13 @@ def run(quick: bool = False) -> dict:
         "restricted": _restricted(domain, quick),
         "acquisition": _acquisition(domain, quick),
     }
-    acq = result["acquisition"]
+    acq = result["acquisition"]["users"]
+    result["acquisition"]["plot"] = str(_plot_fig6(result["acquisition"],
+                                                   out or Path("out") / "tidying_fig6.png").resolve())
     un, re_ = result["unrestricted"], result["restricted"]
     result["checks"] = {
-        "paper_profiles_90pct_within_13": all((acq[u]["first_interaction_median_at_target"] or 99) <= 13
-                                              for u in PAPER_USERS if u in acq),
+        "paper_profiles_stay_90pct_from_interaction_13_or_earlier": all(
+            (acq[u]["median_stays_at_target_from"] or 99) <= 13 for u in PAPER_USERS if u in acq),
         "unrestricted_under_0.5s": un["median_seconds_4x45"] < 0.5,
         "unrestricted_within_1pct": min(un["min_value_ratio_vs_exhaustive_3x45"],
                                         un["min_value_ratio_vs_best_of_long_runs_4x45"]) >= 0.99,

@@ -25,6 +25,7 @@ from .model import HELD, Scene, TidyState
 from .plan import StepPolicy, assign, expand, relocations, rollout
 from .profile import Dataset, Profile, fit_profile
 from .restricted import RestrictedConfig, restricted_plan
+from .person import SPEEDS, VERBOSITY, FeedbackAdapter, styled
 from .users import Noise, Rule, SimUser
 from .world import MoveEvent, SymbolicTidyWorld
 
@@ -71,7 +72,8 @@ class TidyingDomain(Domain, Learnable, Personal):
             name=self.domain_name, kind="goal-selection", source=self.domain_source,
             summary=(f"{s.grid.width} x {s.grid.height} grid, {len(s.objects)} objects, "
                      f"planner {self.parts.planner.method}"),
-            actions=("move", "pick", "place"), limits=Limits(max_steps=60, max_replans=10))
+            actions=("move", "pick", "place"), preferences={"speed": SPEEDS, "verbosity": VERBOSITY},
+            limits=Limits(max_steps=60, max_replans=10))
 
     @property
     def scene(self) -> Scene:
@@ -86,7 +88,11 @@ class TidyingDomain(Domain, Learnable, Personal):
         return load_user(Path(path), self.scene)
 
     def user_info(self, user: SimUser) -> UserInfo:
-        return UserInfo(user.name)
+        return UserInfo(user.name, {"speed": user.speed, "verbosity": user.verbosity})
+
+    def adapter(self, user: SimUser) -> FeedbackAdapter:
+        """Corrections and labels the person gives during a run refit their profile."""
+        return FeedbackAdapter(self.scene, user, self.profile_for, self.parts.profile)
 
     def remember(self, user: SimUser, policy: Any) -> dict:
         """The fitted profile of this person (what tidy means to them), so a later visit need not teach it again."""
@@ -176,7 +182,7 @@ class TidyingDomain(Domain, Learnable, Personal):
         profile = self.profile_for(user)
         self._active.profile = profile
         self._active.tau = self.parts.planner.threshold
-        return TidyPlanner(self, profile)
+        return TidyPlanner(self, profile, user)
 
     def command(self, text: str, state: TidyState, history: History = History(),
                 user: SimUser | None = None) -> Resolution:
@@ -227,9 +233,11 @@ class TidyingDomain(Domain, Learnable, Personal):
         for k, ev in enumerate(node):
             pos = node.where(k) if hasattr(node, "where") else None
             if not isinstance(ev, YMap):
-                c.error(pos, "an event must be a mapping with after: and move:", "write {after: 3, move: {obj: [x, y]}}")
+                c.error(pos, "an event must be a mapping with after: and move: (or say:)",
+                        "write {after: 3, move: {obj: [x, y]}} or {after: 3, say: this is not tidy}")
                 continue
-            c.unknown_keys(ev, ("during", "at", "move") if "during" in ev else ("after", "move"), "an event")
+            c.unknown_keys(ev, ("during", "at", "move", "say") if "during" in ev else ("after", "move", "say"),
+                           "an event")
             after = ev.get("after")
             steps = action = during = None
             at = ev.get("at", 0.5)
@@ -250,10 +258,14 @@ class TidyingDomain(Domain, Learnable, Personal):
                         "write after: 3 or after: place")
             mv = ev.get("move")
             moves = []
-            if not isinstance(mv, YMap) or not mv:
+            say = ev.get("say")
+            if say is not None and (not isinstance(say, str) or not say.strip()):
+                c.error(ev.where("say"), "say: must be what the person says", 'write say: "this is not tidy"')
+            speaks_only = say is not None and mv is None
+            if not speaks_only and (not isinstance(mv, YMap) or not mv):
                 c.error(ev.where("move") if "move" in ev else ev.where(), "move: must map objects to cells",
                         "write move: {pink_block: [4, 2]}")
-            else:
+            elif not speaks_only:
                 for oname, cell in mv.items():
                     if oname not in names:
                         c.error(mv.where_key(oname), f"unknown object '{oname}'{did_you_mean(oname, names)}",
@@ -263,7 +275,8 @@ class TidyingDomain(Domain, Learnable, Personal):
                     if idx is not None:
                         moves.append((names.index(oname), idx))
             events.append(MoveEvent(tuple(moves), steps, action, None if during is None else str(during),
-                                    float(at) if isinstance(at, (int, float)) else 0.5))
+                                    float(at) if isinstance(at, (int, float)) else 0.5,
+                                    str(say) if isinstance(say, str) else None))
         c.raise_if_errors()
         return tuple(events)
 
@@ -271,9 +284,10 @@ class TidyingDomain(Domain, Learnable, Personal):
 class TidyPlanner(Planner):
     """Selects the goal with the profile, then plans pick-and-place steps toward it."""
 
-    def __init__(self, domain: TidyingDomain, profile: Profile):
+    def __init__(self, domain: TidyingDomain, profile: Profile, user: SimUser):
         self.domain = domain
         self.profile = profile
+        self.user = user
 
     def solve(self, state: TidyState, budget: Budget | None = None) -> PlanResult:
         policy = self.policy(state, budget)
@@ -319,6 +333,7 @@ class TidyPlanner(Planner):
                 t0: float) -> StepPolicy:
         scene = self.domain.scene
         fmap = feature_map(scene)
+        steps = styled(scene, steps, self.user.speed, self.user.verbosity)
         states = rollout(scene, state, steps)
         stats = PlanStats(seconds=time.perf_counter() - t0, states_expanded=int(evaluated), value=float(value),
                           goal_probability=float(value), expected_steps=float(len(steps)), method=method)
@@ -359,7 +374,8 @@ def save_dataset(path: Path, data: Dataset, names: tuple[str, ...], meta: dict) 
                                               "labels": data.labels.astype(int).tolist()}) + "\n")
 
 
-USER_KEYS = ("user", "description", "hidden_profile", "interactions", "target_fraction", "seed", "dataset", "noise")
+USER_KEYS = ("user", "description", "hidden_profile", "interactions", "target_fraction", "seed", "dataset", "noise",
+             "speed", "verbosity")
 RULE_KEYS = ("objects", "near", "clustered", "within", "beside")
 NOISE_KEYS = ("mislabel", "misplace", "inconsistent", "slips")
 
@@ -419,9 +435,19 @@ def load_user(path: Path, scene: Scene, require_dataset: bool = True) -> SimUser
 
     user = SimUser(str(node.get("user", path.stem)), str(node.get("description", "")), tuple(rules),
                    int(num("interactions", 13, int)), float(num("target_fraction", 0.9, (int, float))),
-                   int(num("seed", 0, int)), dataset, path, _noise(c, node))
+                   int(num("seed", 0, int)), dataset, path, _noise(c, node),
+                   _level(c, node, "speed", SPEEDS, "medium"), _level(c, node, "verbosity", VERBOSITY, "quiet"))
     c.raise_if_errors()
     return user
+
+
+def _level(c: Collector, node: YMap, key: str, levels: tuple[str, ...], default: str) -> str:
+    v = node.get(key, default)
+    if v not in levels:
+        c.error(node.where(key), f"{key} {v!r} is not one of {', '.join(levels)}{did_you_mean(str(v), levels)}",
+                f"write {key}: {default}")
+        return default
+    return str(v)
 
 
 def _noise(c: Collector, node: YMap) -> Noise:

@@ -140,9 +140,26 @@ def _loo(h: np.ndarray, x: np.ndarray, a: np.ndarray, b: np.ndarray, pbar: np.nd
 
 def fit_profile(data: Dataset, names: tuple[str, ...], config: ProfileConfig = ProfileConfig()) -> Profile:
     """Merge the dataset into counts and fit the bandwidths by L-BFGS-B (positivity bounds)."""
+    x, a, b = data.counts()
+    return _fit(x.reshape(-1, len(names)), a, b, names, config)
+
+
+def add_labels(profile: Profile, features: np.ndarray, labels: np.ndarray,
+               config: ProfileConfig = ProfileConfig()) -> Profile:
+    """The profile refitted with more labelled states (a person's corrections and labels)."""
+    x = np.vstack([profile.points.reshape(-1, len(profile.names)), np.atleast_2d(features)])
+    labels = np.asarray(labels, float)
+    a = np.concatenate([profile.alpha, labels])
+    b = np.concatenate([profile.beta, 1.0 - labels])
+    uniq, inv = np.unique(np.round(x, 9), axis=0, return_inverse=True)
+    inv = inv.reshape(-1)
+    return _fit(uniq, np.bincount(inv, weights=a, minlength=len(uniq)),
+                np.bincount(inv, weights=b, minlength=len(uniq)), profile.names, config)
+
+
+def _fit(x: np.ndarray, a: np.ndarray, b: np.ndarray, names: tuple[str, ...], config: ProfileConfig) -> Profile:
     from scipy.optimize import minimize
 
-    x, a, b = data.counts()
     d = len(names)
     if len(x) < 2 or not a.any() or not b.any():
         # Nothing to cross-validate against: keep a moderate bandwidth everywhere.

@@ -25,8 +25,9 @@ from tamp.sdk import (Alert, AlertKind, Observation, Preempted, Step, StepResult
 
 from .actions import apply
 from .model import HELD, Scene, TidyState
+from .person import MOVED, SAYS, duration_factor
 from .render import COLOURS
-from .world import MoveEvent
+from .world import MoveEvent, plain_label
 
 log = logging.getLogger(__name__)
 
@@ -140,8 +141,9 @@ class SimTidyWorld(SteppedWorld):
             cells.append(HELD if i in self.held else self._cell_of(self.session.object_pose(o.name)[:2, 3]))
         return Observation(TidyState(tuple(cells), self.robot_cell, tuple(self.held)), self.session.frames())
 
-    def _vertical(self, cell: int, z_to: float):
-        """The straight tool motion from the current height to ``z_to`` above ``cell`` (a Motion, not yet run)."""
+    def _vertical(self, cell: int, z_to: float, factor: float):
+        """The straight tool motion from the current height to ``z_to`` above ``cell`` at the duration
+        ``factor`` of the person's speed (a Motion, not yet run)."""
         from robots.follow import CartesianTrajectory
 
         from robots.cartesian import heading_of
@@ -152,7 +154,7 @@ class SimTidyWorld(SteppedWorld):
         x, y, _ = self.cell_xyz(cell, 0.0)
         traj = CartesianTrajectory(np.linspace(0.0, 1.0, len(zs)), np.array([[x, y, z] for z in zs]),
                                    headings=np.full(len(zs), heading_of(tool)))
-        return self.robot.follow(traj, 1.0, ik_stride=1)
+        return self.robot.follow(traj, factor, ik_stride=1)
 
     def perform(self, step: Step) -> StepRun:
         state = self.observe().state
@@ -161,7 +163,7 @@ class SimTidyWorld(SteppedWorld):
             return StepResult(StepStatus.FAILED, reason=why)
         t0 = self.session.time
         self._step_events = [k for k, ev in enumerate(self.events) if k not in self.fired and ev.during is not None
-                             and ev.during in (step.action, step.label())]
+                             and ev.runs_during(step)]
         self._happened = []
         checker = self.robot.checker
         if step.action == "move":
@@ -169,7 +171,7 @@ class SimTidyWorld(SteppedWorld):
             q = self._hover_q(cell)
             if q is None:
                 return StepResult(StepStatus.FAILED, reason=f"no IK solution above {step.args[0]}")
-            ended = yield from self._motion_ticks(self.robot.transit_motion(q, 1.0), step, 0, 1, None)
+            ended = yield from self._motion_ticks(self.robot.transit_motion(q, duration_factor(step)), step, 0, 1, None)
             if ended.status is not StepStatus.SUCCEEDED:
                 return _named(ended, "transit")
             motion = ended.motion
@@ -181,7 +183,8 @@ class SimTidyWorld(SteppedWorld):
             target = o.name if step.action == "pick" else None
             checker.ignore = {o.name}  # the gripper closes around the object it picks or places
             try:
-                down = yield from self._motion_ticks(self._vertical(self.robot_cell, height * 0.6), step, 0, 2, target)
+                down = yield from self._motion_ticks(self._vertical(self.robot_cell, height * 0.6, duration_factor(step)),
+                                                    step, 0, 2, target)
             finally:
                 checker.ignore = set()
             if down.status is not StepStatus.SUCCEEDED:
@@ -199,7 +202,8 @@ class SimTidyWorld(SteppedWorld):
                 self.held.remove(i)
             checker.ignore = ({o.name} if step.action == "place" else set()) | self._touching()
             try:
-                up = yield from self._motion_ticks(self._vertical(self.robot_cell, HOVER), step, 1, 2, None)
+                up = yield from self._motion_ticks(self._vertical(self.robot_cell, HOVER, duration_factor(step)),
+                                                  step, 1, 2, None)
             finally:
                 checker.ignore = set()
             if up.status is not StepStatus.SUCCEEDED:
@@ -210,7 +214,7 @@ class SimTidyWorld(SteppedWorld):
         for k, ev in enumerate(self.events):
             if k not in self.fired and ev.during is None and (
                     (ev.after_steps is not None and self.steps >= ev.after_steps) or
-                    (ev.after_action is not None and ev.after_action in (step.action, step.label()))):
+                    (ev.after_action is not None and ev.names(step))):
                 self.fired.add(k)
                 happened += self._fire(ev)
         return StepResult(StepStatus.SUCCEEDED, duration=self.session.time - t0, events=tuple(happened), motion=motion)
@@ -238,7 +242,7 @@ class SimTidyWorld(SteppedWorld):
             for k in [k for k in self._step_events if self.events[k].at <= progress]:
                 self._step_events.remove(k)
                 self.fired.add(k)
-                self._happened += [f"{text} at {100 * progress:.0f}% of {step.label()}" for text in self._fire(self.events[k])]
+                self._happened += [f"{text} at {100 * progress:.0f}% of {plain_label(step)}" for text in self._fire(self.events[k])]
             if motion.status.ended or stopped is not None:
                 continue
             alerts: tuple[Alert, ...] = ()
@@ -276,7 +280,9 @@ class SimTidyWorld(SteppedWorld):
             pose[0, 3], pose[1, 3] = x, y
             self.session.set_object_pose(name, pose)
             state = state.with_object(i, target)
-            out.append(f"the person moved {name} to {g.name(target)}")
+            out.append(f"{MOVED}{name} to {g.name(target)}")
+        if ev.say:
+            out.append(SAYS + ev.say)
         return out
 
     def close(self) -> None:

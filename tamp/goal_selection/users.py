@@ -82,6 +82,8 @@ class SimUser:
     dataset: Path | None = None  # a labelled dataset to learn from instead of interacting
     source: Path | None = None
     noise: Noise = Noise()
+    speed: str = "medium"  # how fast they like the robot to move (slow, medium, quick)
+    verbosity: str = "quiet"  # informative: announce each motion first
     learned: Any = field(default=None, compare=False)  # the Profile learned on earlier visits (their person profile)
 
     def selected(self, scene: Scene) -> list[list[int]]:

@@ -11,7 +11,10 @@ from tamp.sdk import Observation, Step, StepResult, StepRun, StepStatus, Stepped
 
 from .actions import apply
 from .model import HELD, Scene, TidyState
+from .person import MOVED, SAYS, duration_factor
 from .render import render_scene
+
+SPEECH_SECONDS = 2.0
 
 log = logging.getLogger(__name__)
 
@@ -19,15 +22,29 @@ log = logging.getLogger(__name__)
 @dataclass(frozen=True)
 class MoveEvent:
     """After ``after_steps`` steps, or after the first step whose action (or label) is
-    ``after_action``, the person moves objects to cells; with ``during`` instead, while the first
-    step of that action (or label) runs, at the fraction ``at`` of it (sim world; the symbolic
-    world's steps have no middle, so it ignores them)."""
+    ``after_action``, the person moves objects to cells and says ``say``; with ``during`` instead,
+    while the first step of that action (or label) runs, at the fraction ``at`` of it (sim world;
+    the symbolic world's steps have no middle, so it ignores them)."""
 
     moves: tuple[tuple[int, int], ...]  # (object index, cell)
     after_steps: int | None = None
     after_action: str | None = None
     during: str | None = None
     at: float = 0.5
+    say: str | None = None  # what the person says then ("this is not tidy")
+
+    def names(self, step: Step) -> bool:
+        """Whether ``step`` is the one ``after_action`` names: its action, or its action and arguments
+        (``pick(pink_block)``) whatever the speed and verbosity it runs at."""
+        return self.after_action in (step.action, plain_label(step))
+
+    def runs_during(self, step: Step) -> bool:
+        return self.during in (step.action, plain_label(step))
+
+
+def plain_label(step: Step) -> str:
+    """``pick(pink_block)``: the step's label without its speed and verbosity."""
+    return f"{step.action}({', '.join(step.args)})"
 
 
 class SymbolicTidyWorld(SteppedWorld):
@@ -63,11 +80,13 @@ class SymbolicTidyWorld(SteppedWorld):
             if k in self.fired:
                 continue
             due = (ev.after_steps is not None and self.steps >= ev.after_steps) or \
-                  (ev.after_action is not None and ev.after_action in (step.action, step.label()))
+                  (ev.after_action is not None and ev.names(step))
             if due:
                 self.fired.add(k)
                 happened += self._fire(ev)
-        return StepResult(StepStatus.SUCCEEDED, duration=1.0, events=tuple(happened))
+        # nominal seconds, scaled by the person's speed; an announcement adds its speaking time
+        duration = duration_factor(step) + (SPEECH_SECONDS if step.utterance else 0.0)
+        return StepResult(StepStatus.SUCCEEDED, duration=duration, events=tuple(happened))
 
     def _fire(self, ev: MoveEvent) -> list[str]:
         out = []
@@ -80,7 +99,9 @@ class SymbolicTidyWorld(SteppedWorld):
             occupied = self.state.occupied() - {self.state.cells[i]}
             target = cell if cell not in occupied and cell not in grid.obstacles else grid.nearest_free(cell, occupied)
             self.state = self.state.with_object(i, target)
-            out.append(f"the person moved {name} to {grid.name(target)}")
+            out.append(f"{MOVED}{name} to {grid.name(target)}")
+        if ev.say:
+            out.append(SAYS + ev.say)
         log.info("; ".join(out))
         return out
 

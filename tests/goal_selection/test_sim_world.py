@@ -49,7 +49,7 @@ def test_the_person_moving_the_target_mid_pick_raises_target_lost_and_stop_preem
     try:
         policy = d.planner(user).solve(world.observe().state).policy
         move, pick = policy.steps[:2]
-        assert pick.label() == "pick(pink_block)"
+        assert (pick.action, pick.args) == ("pick", ("pink_block",))
         assert world.execute(move).status is StepStatus.SUCCEEDED
         world.start(pick)
         while not (tick := world.update()).alerts:
