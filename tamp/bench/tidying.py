@@ -163,7 +163,7 @@ def _plot_fig6(acq: dict, path: Path) -> Path:
         ax.grid(alpha=0.3)
         ax.legend(fontsize=7, loc="lower right")
     axes[0][0].set_ylabel("held-out scenes tidy (3-6 objects)")
-    fig.suptitle("Profile acquisition with noisy simulated teachers (cf. paper Fig. 6)", fontsize=10)
+    fig.suptitle("Fig. 6 analogue: noisy simulated teachers", fontsize=10)
     fig.tight_layout()
     path.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(path, dpi=110)
