@@ -18,6 +18,7 @@ execute:                              # the execution action: the strap motion
   speech: "Hold still, I am putting the strap over your right arm."
   primitive: {kind: interaction-promp, demos: data/demos.npz, condition_on: pose}
 cost: {C: 1, failed: 5, request: 1, success: -1}   # multiples of C: 5C failed, C per request, -C success
+# a request may cost more (`cost:` in requests:); a person's `costs:` (users/*.yaml) declares a limitation
 discount: 0.9
 features: {kind: random-fourier, p: 150, gamma: 0.25}   # gamma of the RBF kernel on standardised poses
 learning:
@@ -27,12 +28,13 @@ learning:
   max_steps: 10                       # actions per episode before it counts as a failure
   online_step_size: 0.3               # stage 3: refinement with the person (eq. 2 on real steps)
   planning_steps: 50                  # Dyna planning updates per real step, with the adapted model
-  exact_execute: true                 # Q(x, EXECUTE) = its cost from the classifier (false: approximate it, as the paper)
-  sim_refinement: 500                 # stage 3: `tamp learn` refines against pybullet for this many episodes (~0.1 s each; 0 = off)
+  exact_execute: false                # Q(x, EXECUTE) approximated by the features, as the paper (true: its average cost from the classifier)
+  active_labels: 600                  # stage 3: `tamp learn` labels this many poses by the pybullet strap check where the classifier is unsure (~0.1 s each; 0 = off)
+  active_batch: 40                    # per round; the classifier is refitted and stage 2 rerun after each
   seed: 0
 models:
   kde: {bandwidths: [0.005, 0.01, 0.02, 0.03, 0.05, 0.08], folds: 5}
-  svm: {C: [0.1, 1, 10, 100], gamma: [0.01, 0.03, 0.1, 0.3, 1], folds: 4}
+  svm: {C: [0.1, 1, 10, 100, 1000], gamma: [0.01, 0.03, 0.1, 0.3, 1], folds: 4}
 data:
   responses: data/responses.csv       # recorded (pose before, request, pose after)
   poses: data/poses.csv               # labelled poses: is the strap motion feasible there?

@@ -1,148 +1,246 @@
-"""Backpack request MDP: the paper's Fig. 4 (reward and actions vs iterations for several p), the
-headline figures at p = 150, the paper's variant (Q of EXECUTE approximated too), every simulated
-person, the broken-arm adaptation, stage 3 against pybullet (real strap outcomes refine the
-classifier and the policy; the classifier's hold-out accuracy before and after), and ``sim``: the
-shipped policy (what `tamp learn` caches, with its configured stage 3) run by the executive in the
-pybullet world, every shipped user, and the deployed classifier on fresh pybullet-labelled poses.
+"""Backpack request MDP (seed 000), pybullet first.
 
-The baseline is the policy that executes at once (no requests), measured in the same process.
+- ``sim``: the deployed policy (what `tamp learn` caches: stages 1-3, Q(EXECUTE) approximated as in
+  the paper) run by the executive in the pybullet world, 100 seeds per shipped person, with the
+  paper's Table I beside 10-trial blocks; the fraction of start poses already feasible.
+- ``variants``: the paper's variant and the exact variant (Q(EXECUTE) = its average cost) frozen,
+  side by side on the same pybullet seeds; the baseline executes at once (no requests).
+- ``classifier``: the deployed and the stage-1 classifiers on 200 fresh pybullet-labelled poses
+  (precision, recall, calibration).
+- ``fig4``: the paper's Fig. 4 protocol in the simulation model (40 runs, p in {10, 50, 100, 150},
+  30,000 iterations, 2,500 evaluation episodes every 2,500 iterations), both variants at p = 150.
+- ``second_visit``: the broken-arm person over two visits through the person-profile store.
+
+Every comparison with the paper is two-sided: a policy that solves an easier problem fails it too.
 """
 
 from __future__ import annotations
 
+import tempfile
 import time
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
 
 DOMAIN = Path(__file__).resolve().parents[2] / "domains" / "backpack" / "domain.yaml"
+# The paper: Fig. 4 (text) "reward and number of actions converge to values close to -1 and 2.5";
+# its error bars are not given as numbers, so the spread is Table I's standard deviation (0.67).
+PAPER_FIG4 = {"reward": -1.0, "actions": 2.5, "spread": 0.67}
+PAPER_TABLE1 = {"reward": {"mean": -1.5, "std": 0.67}, "actions": {"mean": 3.5, "std": 0.67}, "success": 1.0}
+ACTIONS_RANGE = (1.5, 3.5)  # the paper's range of actions per episode, 2.5 +- 1.0
+TARGETS = {"cooperative": 0.97, "noisy": 0.93, "reluctant": 0.93, "broken_arm": 0.90}
+FIG4_SEEDS = range(1000, 1040)  # never used while choosing settings (seeds 0-3 were)
 
 
 def run(quick: bool = False, plot: bool = False, out: Path | None = None) -> dict:
     from ..kinds import load_domain
-    from ..request_mdp.adaptation import person_episodes
-    from ..request_mdp.learn import train_policy
-    from ..request_mdp.models import fit_stage1
-    from ..request_mdp.qlearn import CostModel, Simulator, evaluate_model
+    from ..request_mdp.learn import load_or_train
 
     domain = load_domain(DOMAIN)
     spec = domain.spec
-    ps = (10, 150) if quick else (10, 50, 100, 150)
-    # evaluation seeds start at 1000, away from the seeds 0-3 used to choose step size and kernel width
-    seeds = range(1000, 1002) if quick else range(1000, 1010)
-    iterations = 5000 if quick else spec.learning.iterations
-    every = 2500
-    episodes = 300 if quick else 2500
-    costs = CostModel.of(spec)
-    curves: dict[int | str, list[list[dict]]] = {p: [] for p in ps}
-    curves["150-paper"] = []  # Q(x, EXECUTE) approximated by the features too, as in the paper
-    finals, paper_finals, stage1s, baselines = [], [], {}, []
-    # stage 1 (P and c) is fitted once from the recorded data, as in the paper; the runs differ in the
-    # stage-2 seed (random features, exploration, simulated responses)
-    s1 = fit_stage1(spec, int(np.random.default_rng(spec.learning.seed).integers(2 ** 31)))
-    sim = Simulator.of(s1)
-    for seed in seeds:
-        stage1s[seed] = s1
-        for p in ps + ("150-paper",):
-            points: list[dict] = []
-
-            def checkpoint(it, qf, points=points, sim=sim, seed=seed):
-                r = evaluate_model(qf, sim, costs, episodes, spec.learning.max_steps, np.random.default_rng(10_000 + seed))
-                points.append({"iteration": it, **r.summary()})
-
-            paper = p == "150-paper"
-            t = train_policy(spec, seed, p=150 if paper else p, iterations=iterations, stage1=s1, every=every,
-                             on_checkpoint=checkpoint, exact=False if paper else None)
-            curves[p].append(points)
-            if p == 150 or paper:
-                (paper_finals if paper else finals).append(
-                    (t, evaluate_model(t.q, sim, costs, episodes, spec.learning.max_steps,
-                                       np.random.default_rng(20_000 + seed))))
-        # baseline: EXECUTE at once from the same start poses
-        starts = sim.start(episodes, np.random.default_rng(20_000 + seed))
-        ok = s1.classifier.predict(starts)
-        baselines.append(float(np.mean(np.where(ok, -costs.success, -costs.failed) / costs.C)))
-    # the curves' runs include their checkpoint evaluations; time one clean run for the training-time claim
     t0 = time.process_time()
-    train_policy(spec, seeds[0], p=150, iterations=iterations, stage1=stage1s[seeds[0]])
-    clean_seconds = time.process_time() - t0
-    rewards = np.array([f[1].summary()["reward"] for f in finals])
-    actions = np.array([f[1].summary()["actions"] for f in finals])
-    success = np.array([f[1].summary()["success"] for f in finals])
-    p_exec = np.array([float(np.mean(f[1].extra["p_success"][f[1].actions > 0])) for f in finals])
-    n = len(finals)
-
-    def ms(a):
-        return {"mean": round(float(a.mean()), 4), "se": round(float(a.std(ddof=1) / np.sqrt(len(a))), 4) if len(a) > 1 else 0.0}
-
-    result = {
-        "setting": {"p": 150, "iterations": iterations, "seeds": n, "episodes_per_seed": episodes, "C": spec.cost.C,
-                    "discount": spec.discount, "evaluated_in": "stage-1 simulation model (KDE responses, classifier outcome)"},
-        "reward": ms(rewards), "actions": ms(actions), "success": ms(success),
-        "classifier_p_at_execute": ms(p_exec),
-        "baseline_execute_at_once": {"reward": ms(np.array(baselines))},
-        "train_seconds_one_core": round(clean_seconds, 3),
-        "paper": {"reward": -1.0, "actions": 2.5},
-        "curves": {str(p): _curve_stats(curves[p]) for p in curves},
-        "paper_variant": {"what": "Q(x, EXECUTE) approximated by the features (exact_execute: false)",
-                          "reward": ms(np.array([f[1].summary()["reward"] for f in paper_finals])),
-                          "actions": ms(np.array([f[1].summary()["actions"] for f in paper_finals])),
-                          "success": ms(np.array([f[1].summary()["success"] for f in paper_finals]))},
-    }
-    best = finals[0][0]
-    result["people"] = person_episodes(spec, best.q, best.stage1, 100 if quick else 500, seed=7)
-    result["adaptation"] = _adaptation(spec, best, quick)
-    from ..request_mdp.simrefine import holdout_poses, refine_with_pybullet
-
-    held = holdout_poses(spec, 20 if quick else 200, seed=13)
-    result["pybullet_refinement"] = refine_with_pybullet(
-        spec, best.q, best.stage1, 20 if quick else 150, 10 if quick else 100, seed=21,
-        refit_every=10 if quick else 25, holdout=held)[0]
-    result["sim"] = sim_block(domain, quick)
-    result["claims"] = {"reward>=-1": result["reward"]["mean"] >= -1.0, "actions<=2.5": result["actions"]["mean"] <= 2.5,
-                        "success>=0.97": result["success"]["mean"] >= 0.97,
-                        "train<30s": clean_seconds < 30.0,
-                        "adaptation_lowers_raise_rate": result["adaptation"]["raise_rate_lowered"],
-                        "adaptation_success>=0.9": result["adaptation"]["success_kept_with_refinement"],
-                        "sim_cooperative_success>=0.9": result["sim"]["users"]["cooperative"]["success"] >= 0.9}
+    q, s1 = load_or_train(spec)  # trains and caches stages 1-3 when missing, as `tamp learn` would
+    result: dict = {"setting": {"p": spec.features.p, "iterations": spec.learning.iterations,
+                                "exact_execute": spec.learning.exact_execute,
+                                "active_labels": spec.learning.active_labels},
+                    "load_or_train_cpu_seconds": round(time.process_time() - t0, 2)}
+    seeds = range(10) if quick else range(100)
+    result["sim"] = sim_block(domain, seeds)
+    result["variants"] = variants_block(domain, s1, seeds)
+    result["classifier"] = classifier_block(spec, s1, 40 if quick else 200)
+    result["fig4"] = fig4_block(spec, s1, quick)
+    result["second_visit"] = second_visit_block(domain, 10 if quick else 50)
+    result["claims"] = _claims(result)
     if plot:
-        result["plot"] = str(_plot(result["curves"], out or Path("out") / "backpack_fig4.png").resolve())
+        result["plot"] = str(_plot(result["fig4"]["curves"], out or Path("out") / "backpack_fig4.png").resolve())
     return result
 
 
-def sim_block(domain, quick: bool = False) -> dict:
-    """The shipped policy in the pybullet world: ``tamp run --world sim --seed s`` for every shipped user
-    and seed (the executive, with in-episode refinement), and the stage-1 and deployed classifiers
-    against fresh start poses labelled by the pybullet strap check."""
+def _episode_reward(spec, user, episode) -> tuple[float, int, int]:
+    """Reward (units of C, with the person's costs), actions and raise requests of one executive episode."""
+    costs = {**spec.request_costs, **dict(user.costs)}
+    actions = [line.step.action for line in episode.lines if line.step is not None]
+    requests = sum(costs[a] for a in actions if a in costs)
+    executed = spec.execute.name in actions
+    outcome = (-spec.cost.success if episode.succeeded else -spec.cost.failed) if executed else 0.0
+    return outcome - requests, len(actions), actions.count("raise_right_arm")
+
+
+def sim_block(domain, seeds) -> dict:
+    """`tamp run --world sim --seed s` for every shipped person and seed (with in-episode refinement)."""
     from ..executive import run_seeded
-    from ..request_mdp.learn import load_or_train
-    from ..request_mdp.models import fit_stage1
-    from ..request_mdp.simrefine import _metrics, holdout_poses
+    from ..request_mdp.simrefine import StrapCheck
 
     spec = domain.spec
-    t0 = time.perf_counter()
-    _q, s1 = load_or_train(spec)  # trains (and caches) when missing, as `tamp run` would
-    train_wall = time.perf_counter() - t0
-    seeds = range(10) if quick else range(100)  # 100 seeds: the standard error of a ~90% rate is then 3%
     users = {}
-    t0 = time.perf_counter()
-    for path in sorted(spec.users.glob("*.yaml")):
-        user = domain.load_user(path)
-        eps = [run_seeded(domain, user, "sim", s) for s in seeds]
-        ok = np.array([e.succeeded for e in eps], dtype=float)
-        users[path.stem] = {"episodes": len(eps), "success": round(float(ok.mean()), 4),
-                            "success_se": round(float(ok.std(ddof=1) / np.sqrt(len(ok))), 4),
-                            "success_first_50_seeds": round(float(ok[:50].mean()), 4),
-                            "actions": round(float(np.mean([e.steps for e in eps])), 3)}
-    run_wall = time.perf_counter() - t0
-    held = holdout_poses(spec, 40 if quick else 200, seed=13)
+    check = StrapCheck(spec)
+    t0 = time.process_time()
+    try:
+        for path in sorted(spec.users.glob("*.yaml")):
+            user = domain.load_user(path)
+            rows, start_ok = [], []
+            for s in seeds:
+                ep = run_seeded(domain, user, "sim", s)
+                rows.append((*_episode_reward(spec, user, ep), ep.succeeded))
+                first = ep.lines[0].state
+                start_ok.append(check.feasible(np.array(first["shoulder"] + first["elbow"] + first["hand"])))
+            r, a, raises, ok = (np.array(c, dtype=float) for c in zip(*rows))
+            blocks = [{"reward": _ms(r[i:i + 10], "std"), "actions": _ms(a[i:i + 10], "std"),
+                       "success": round(float(ok[i:i + 10].mean()), 2)} for i in range(0, len(r) - 9, 10)]
+            users[path.stem] = {"episodes": len(r), "success": round(float(ok.mean()), 4),
+                                "success_se": round(float(ok.std(ddof=1) / np.sqrt(len(ok))), 4),
+                                "actions": _ms(a), "reward": _ms(r), "raise_requests": round(float(raises.mean()), 3),
+                                "start_feasible_in_pybullet": round(float(np.mean(start_ok)), 3),
+                                "declared_costs": dict(user.costs), "table1_blocks": blocks}
+    finally:
+        check.close()
+    return {"world": "sim (pybullet, executive, in-episode refinement)", "seeds_per_user": len(seeds),
+            "paper_table1": PAPER_TABLE1, "users": users, "cpu_seconds": round(time.process_time() - t0, 1)}
+
+
+def variants_block(domain, s1, seeds) -> dict:
+    """Frozen policies on the same pybullet seeds: the paper's variant (Q(EXECUTE) approximated), the
+    exact one (its average cost), both stage 2 on the deployed stage-3 models, and executing at once."""
+    from ..request_mdp.learn import train_policy
+    from ..request_mdp.simrefine import StrapCheck
+
+    spec = domain.spec
+    check = StrapCheck(spec)
+    out: dict = {}
+    try:
+        for path in sorted(spec.users.glob("*.yaml")):
+            user = domain.load_user(path)
+            row = {}
+            for name, exact in (("paper_approximated", False), ("exact", True)):
+                q = train_policy(spec, spec.learning.seed, stage1=s1, exact=exact, costs=dict(user.costs)).q
+                row[name] = _frozen(spec, q, user, seeds, check)
+            row["execute_at_once"] = _frozen(spec, None, user, seeds, check)
+            out[path.stem] = row
+    finally:
+        check.close()
+    return out
+
+
+def _frozen(spec, q, person, seeds, check) -> dict:
+    ok, acts = [], []
+    for s in seeds:
+        rng = np.random.default_rng(s)
+        body, steps, success = person.random_body(rng), 0, False
+        while steps < spec.learning.max_steps:
+            x = np.array(body.pose())
+            a = len(spec.requests) if q is None else int(np.argmin(q.values(x)[0]))
+            steps += 1
+            if a == len(spec.requests):
+                success = check.feasible(x)
+                break
+            body, _ = person.respond(body, spec.requests[a].name, rng)
+        ok.append(success)
+        acts.append(steps)
+    return {"success": round(float(np.mean(ok)), 3), "actions": round(float(np.mean(acts)), 3)}
+
+
+def classifier_block(spec, s1, n: int) -> dict:
+    from ..request_mdp.models import fit_stage1
+    from ..request_mdp.simrefine import holdout_poses, metrics
+
+    xs, truth = holdout_poses(spec, n, seed=13)  # seed 13: no pool or training draw uses it
     stage1 = fit_stage1(spec, int(np.random.default_rng(spec.learning.seed).integers(2 ** 31))).classifier
-    return {"world": "sim (pybullet strap check)", "seeds_per_user": len(seeds), "users": users,
-            "stage3_episodes": spec.learning.sim_refinement,
-            "classifier_holdout": {"deployed": _metrics(s1.classifier, *held), "stage1_48_labels": _metrics(stage1, *held),
-                                   "labelled_by": "ProMP-conditioned strap motion in pybullet, fresh start poses of "
-                                                  f"{spec.data.people[0]} (seed 13)"},
-            "wall_seconds": {"load_or_train": round(train_wall, 2), "episodes": round(run_wall, 2)}}
+    return {"fresh_poses": "every shipped person's start area, arm raised and hanging in equal parts, seed 13",
+            "deployed": metrics(s1.classifier, xs, truth), "stage1_96_labels": metrics(stage1, xs, truth)}
+
+
+def fig4_block(spec, s1, quick: bool) -> dict:
+    """Fig. 4 in the simulation model with the deployed stage-3 models; the baseline executes at once."""
+    from ..request_mdp.learn import train_policy
+    from ..request_mdp.qlearn import CostModel, Simulator, evaluate_model
+
+    seeds = FIG4_SEEDS[:2] if quick else FIG4_SEEDS
+    iterations = 5000 if quick else spec.learning.iterations
+    episodes = 300 if quick else 2500
+    costs = CostModel.of(spec)
+    sim = Simulator.of(s1)
+    variants = {"10": (10, False), "50": (50, False), "100": (100, False), "150": (150, False), "150-exact": (150, True)}
+    if quick:
+        variants = {k: variants[k] for k in ("10", "150", "150-exact")}
+    curves = {}
+    t0 = time.process_time()
+    for name, (p, exact) in variants.items():
+        runs = []
+        for seed in seeds:
+            points: list[dict] = []
+
+            def checkpoint(it, qf, points=points, seed=seed):
+                r = evaluate_model(qf, sim, costs, episodes, spec.learning.max_steps, np.random.default_rng(10_000 + seed))
+                points.append({"iteration": it, **r.summary()})
+
+            train_policy(spec, seed, p=p, iterations=iterations, stage1=s1, every=2500, on_checkpoint=checkpoint, exact=exact)
+            runs.append(points)
+        curves[name] = _curve_stats(runs)
+    starts = s1.starts
+    p_start = s1.classifier.probability(starts)
+    baseline = float(np.mean(p_start * -costs.success + (1 - p_start) * -costs.failed))
+    final = {k: c[-1] for k, c in curves.items()}
+    return {"runs": len(seeds), "iterations": iterations, "episodes_per_checkpoint": episodes,
+            "model": "stage-1 KDE responses, deployed (stage-3) classifier, hanging-arm start poses",
+            "start_feasible_in_model": {"mean_p_success": round(float(p_start.mean()), 3),
+                                        "predicted_feasible": round(float((p_start >= 0.5).mean()), 3)},
+            "baseline_execute_at_once_reward": round(baseline, 3), "paper": PAPER_FIG4,
+            "final_p150": {"paper_approximated": final["150"], "exact": final["150-exact"]},
+            "curves": curves, "cpu_seconds": round(time.process_time() - t0, 1)}
+
+
+def second_visit_block(domain, episodes: int) -> dict:
+    """The broken-arm person in pybullet: a first visit of ``episodes`` runs and a second of as many,
+    each run recalling and remembering through the person-profile store (``tamp run --person``); the
+    same first visit without the declared limitation for comparison."""
+    from ..executive import run_seeded
+    from ..profiles import ProfileStore, recall, remember
+
+    spec = domain.spec
+    user = domain.load_user(spec.users / "broken_arm.yaml")
+
+    def visits(person, store, seed0: int) -> list[int]:
+        raises = []
+        for k in range(2 * episodes):
+            u = recall(store, "broken-arm-person", domain, person)
+            ep = run_seeded(domain, u, "sim", seed0 + k)
+            remember(store, "broken-arm-person", domain, ep.user, ep.policy)
+            raises.append(_episode_reward(spec, u, ep)[2])
+        return raises
+
+    with tempfile.TemporaryDirectory() as a, tempfile.TemporaryDirectory() as b:
+        declared = visits(user, ProfileStore(Path(a)), 5000)
+        undeclared = visits(replace(user, costs=()), ProfileStore(Path(b)), 5000)
+    first, second = float(np.mean(declared[:episodes])), float(np.mean(declared[episodes:]))
+    return {"episodes_per_visit": episodes, "seeds": "5000 on (never used elsewhere)",
+            "raise_requests_per_episode": {"first_visit": round(first, 3), "second_visit": round(second, 3),
+                                           "first_visit_without_declared_costs": round(float(np.mean(undeclared[:episodes])), 3),
+                                           "second_visit_without_declared_costs": round(float(np.mean(undeclared[episodes:])), 3)},
+            "ratio": round(second / first, 3) if first > 0 else None}
+
+
+def _claims(r: dict) -> dict:
+    users = r["sim"]["users"]
+    claims = {f"sim_{u}_success>={t}": users[u]["success"] >= t for u, t in TARGETS.items() if u in users}
+    claims["broken_arm_limitation_declared"] = bool(users.get("broken_arm", {}).get("declared_costs"))
+    lo, hi = ACTIONS_RANGE
+    claims["sim_actions_within_2.5+-1_every_user"] = all(lo <= u["actions"]["mean"] <= hi for u in users.values())
+    prec = r["classifier"]["deployed"]["precision"]
+    claims["classifier_precision>=0.9_fresh"] = prec is not None and prec >= 0.9
+    f = r["fig4"]["final_p150"]["paper_approximated"]
+    s = PAPER_FIG4["spread"]
+    claims["fig4_p150_reward_within_paper+-spread"] = abs(f["reward"] - PAPER_FIG4["reward"]) <= s
+    claims["fig4_p150_actions_within_paper+-spread"] = abs(f["actions"] - PAPER_FIG4["actions"]) <= s
+    v = r["second_visit"]["raise_requests_per_episode"]
+    claims["second_visit_raises<=half_first"] = v["second_visit"] <= 0.5 * v["first_visit"]
+    return claims
+
+
+def _ms(a, spread: str = "se") -> dict:
+    a = np.asarray(a, dtype=float)
+    s = float(a.std(ddof=1)) if len(a) > 1 else 0.0
+    return {"mean": round(float(a.mean()), 3), spread: round(s if spread == "std" else s / np.sqrt(len(a)), 3)}
 
 
 def _curve_stats(runs: list[list[dict]]) -> list[dict]:
@@ -152,15 +250,11 @@ def _curve_stats(runs: list[list[dict]]) -> list[dict]:
         a = np.array([run[k]["actions"] for run in runs])
         se = (lambda v: float(v.std(ddof=1) / np.sqrt(len(v))) if len(v) > 1 else 0.0)
         out.append({"iteration": runs[0][k]["iteration"], "reward": round(float(r.mean()), 4), "reward_se": round(se(r), 4),
-                    "actions": round(float(a.mean()), 4), "actions_se": round(se(a), 4)})
+                    "reward_std": round(float(r.std(ddof=1)) if len(r) > 1 else 0.0, 4),
+                    "actions": round(float(a.mean()), 4), "actions_se": round(se(a), 4),
+                    "actions_std": round(float(a.std(ddof=1)) if len(a) > 1 else 0.0, 4),
+                    "success": round(float(np.mean([run[k]["success"] for run in runs])), 4)})
     return out
-
-
-def _adaptation(spec, trained, quick: bool) -> dict:
-    from ..request_mdp.adaptation import adapt
-
-    return adapt(spec, trained.q, trained.stage1, "broken_arm", episodes=60 if quick else 300,
-                 evaluate=100 if quick else 500, seed=11)
 
 
 def _plot(curves: dict, path: Path) -> Path:
@@ -174,13 +268,16 @@ def _plot(curves: dict, path: Path) -> Path:
     fig, axes = plt.subplots(1, 2, figsize=(11, 4.4))
     for p, pts in curves.items():
         it = [x["iteration"] for x in pts]
-        paper = p.endswith("-paper")
-        label = "p = 150, Q(EXECUTE) approximated (paper)" if paper else f"p = {p}"
-        style = {"linestyle": "--", "color": "black"} if paper else {}
+        exact = p.endswith("-exact")
+        label = "p = 150, Q(EXECUTE) exact" if exact else f"p = {p}"
+        style = {"linestyle": "--", "color": "black"} if exact else {}
         axes[0].errorbar(it, [x["reward"] for x in pts], yerr=[x["reward_se"] for x in pts], label=label, capsize=2, **style)
         axes[1].errorbar(it, [x["actions"] for x in pts], yerr=[x["actions_se"] for x in pts], label=label, capsize=2, **style)
-    axes[0].set(xlabel="iterations", ylabel="average reward", title="(a) Average reward")
-    axes[1].set(xlabel="iterations", ylabel="number of actions", title="(b) Number of actions")
+    for ax, key in zip(axes, ("reward", "actions")):
+        ax.axhline(PAPER_FIG4[key], color="grey", linewidth=0.8)
+        ax.axhspan(PAPER_FIG4[key] - PAPER_FIG4["spread"], PAPER_FIG4[key] + PAPER_FIG4["spread"], color="grey", alpha=0.12)
+    axes[0].set(xlabel="iterations", ylabel="average reward", title="(a) Average reward (grey: paper +- spread)")
+    axes[1].set(xlabel="iterations", ylabel="number of actions", title="(b) Number of actions (grey: paper +- spread)")
     for ax in axes:
         ax.grid(alpha=0.3)
     handles, labels = axes[0].get_legend_handles_labels()

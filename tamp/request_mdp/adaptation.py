@@ -29,7 +29,8 @@ def _td(q: QFunction, x: np.ndarray, a: int, target: float, alpha: float) -> Non
 
 def run_episode(spec: Spec, q: QFunction, s1: Stage1, person: Person, rng: np.random.Generator,
                 learner: "OnlineLearner | None" = None) -> dict:
-    costs = CostModel.of(spec)
+    """One episode in the model world: the person answers, EXECUTE succeeds with the classifier's p."""
+    costs = CostModel.of(spec, dict(person.costs))
     ex = len(spec.requests)
     body = person.random_body(rng)
     total, raises, steps, success = 0.0, 0, 0, False
@@ -38,7 +39,7 @@ def run_episode(spec: Spec, q: QFunction, s1: Stage1, person: Person, rng: np.ra
         a = int(np.argmin(q.values(x)[0]))
         steps += 1
         if a == ex:
-            success = bool(s1.classifier.predict(x[None])[0])
+            success = bool(rng.random() < s1.classifier.probability(x[None])[0])
             c = costs.success if success else costs.failed
             total += c
             if learner:
@@ -47,19 +48,33 @@ def run_episode(spec: Spec, q: QFunction, s1: Stage1, person: Person, rng: np.ra
         if spec.requests[a].name == RAISE:
             raises += 1
         body, _ = person.respond(body, spec.requests[a].name, rng)
-        total += costs.request
+        total += costs.requests[a]
         if learner:
-            learner.step(x, a, costs.request, np.array(body.pose()))
+            learner.step(x, a, costs.requests[a], np.array(body.pose()))
     return {"reward": -total / costs.C, "actions": steps, "success": success, "raises": raises}
 
 
 class OnlineLearner:
-    def __init__(self, spec: Spec, q: QFunction, s1: Stage1, rng: np.random.Generator):
+    """Stage 3 with one person; ``costs`` are theirs, ``own`` their responses from earlier visits."""
+
+    def __init__(self, spec: Spec, q: QFunction, s1: Stage1, rng: np.random.Generator,
+                 costs: dict[str, float] | None = None, own: dict[str, np.ndarray] | None = None):
         self.spec, self.q, self.s1, self.rng = spec, q, s1, rng
-        self.costs = CostModel.of(spec)
-        self.own: list[list[np.ndarray]] = [[] for _ in spec.requests]
+        self.costs = CostModel.of(spec, costs)
+        self.own: list[list[np.ndarray]] = [list((own or {}).get(r.name, ())) for r in spec.requests]
         self.seen: list[np.ndarray] = []
-        self.model = s1.displacements
+        self.model = self._mixed()
+
+    def _mixed(self):
+        model = self.s1.displacements
+        for r, own in enumerate(self.own):
+            if own:
+                model = model.with_samples(r, np.array(own), len(own) / (len(own) + PRIOR))
+        return model
+
+    def responses(self) -> dict[str, list[list[float]]]:
+        """This person's observed displacements per request (what a profile keeps)."""
+        return {r.name: [list(map(float, d)) for d in own] for r, own in zip(self.spec.requests, self.own) if own}
 
     def step(self, x: np.ndarray, a: int, c: float, x2: np.ndarray | None) -> None:
         alpha, g = self.spec.learning.online_step_size, self.spec.discount
@@ -68,10 +83,7 @@ class OnlineLearner:
         self.seen.append(x)
         if x2 is not None:
             self.own[a].append(x2 - x)
-            self.model = self.s1.displacements
-            for r, own in enumerate(self.own):
-                if own:
-                    self.model = self.model.with_samples(r, np.array(own), len(own) / (len(own) + PRIOR))
+            self.model = self._mixed()
         self._plan(alpha, g)
 
     def _plan(self, alpha: float, g: float) -> None:
@@ -79,12 +91,12 @@ class OnlineLearner:
         for _ in range(self.spec.learning.planning_steps):
             x = self.seen[int(self.rng.integers(len(self.seen)))]
             a = int(self.rng.integers(ex + 1))
-            if a == ex:
-                ok = bool(self.s1.classifier.predict(x[None])[0])
-                target = self.costs.success if ok else self.costs.failed
+            if a == ex:  # the average cost under the classifier's p(success)
+                p = float(self.s1.classifier.probability(x[None])[0])
+                target = p * self.costs.success + (1.0 - p) * self.costs.failed
             else:
                 x2 = x + self.model.sample(a, 1, self.rng)[0]
-                target = self.costs.request + g * float(np.min(self.q.values(x2)[0]))
+                target = self.costs.requests[a] + g * float(np.min(self.q.values(x2)[0]))
             _td(self.q, x, a, target, alpha)
 
 
@@ -120,7 +132,7 @@ def adapt(spec: Spec, q: QFunction, s1: Stage1, person_name: str, episodes: int,
     rng = np.random.default_rng(seed)
     before = _summary([run_episode(spec, q, s1, person, rng) for _ in range(evaluate)])
     refined = QFunction(q.features, q.theta.copy(), q.execute)
-    learner = OnlineLearner(spec, refined, s1, np.random.default_rng(seed + 1))
+    learner = OnlineLearner(spec, refined, s1, np.random.default_rng(seed + 1), costs=dict(person.costs))
     during = [run_episode(spec, refined, s1, person, rng, learner) for _ in range(episodes)]
     after = _summary([run_episode(spec, refined, s1, person, rng) for _ in range(evaluate)])
     k = min(50, len(during))

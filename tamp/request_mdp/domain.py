@@ -59,11 +59,11 @@ class RequestPolicy(Policy, Tabulated):
             return
         x, a = self._last
         self._last = None
-        c = self.spec.cost
+        c = self.learner.costs
         if state.executed:
-            self.learner.step(x, a, (c.success if state.succeeded else c.failed) * c.C, None)
+            self.learner.step(x, a, c.success if state.succeeded else c.failed, None)
         else:
-            self.learner.step(x, a, c.request * c.C, np.array(state.pose))
+            self.learner.step(x, a, c.requests[a], np.array(state.pose))
 
     def observe(self, step: Step, result: StepResult, state: PoseState) -> None:
         if result.status is not StepStatus.SUCCEEDED:  # a stopped or failed step taught nothing about the person
@@ -139,21 +139,23 @@ class RequestPlanner(Planner):
 
         t0 = time.perf_counter()
         spec = self.domain.spec
-        q, s1 = load_or_train(spec)
+        costs = dict(self.user.costs)
+        q, s1 = load_or_train(spec, costs=costs)
         theta = q.theta.copy() if self.user.refined_theta is None else np.array(self.user.refined_theta)
         q = QFunction(q.features, theta, q.execute)
         x = np.array(state.pose)
         value = float(q.values(x)[0].min())
         # goal probability and expected steps: 200 greedy rollouts from this pose in the learned model
         sim = Simulator(s1.displacements, s1.classifier, x[None])
-        ev = evaluate_model(q, sim, CostModel.of(spec), 200, spec.learning.max_steps, np.random.default_rng(0))
+        ev = evaluate_model(q, sim, CostModel.of(spec, costs), 200, spec.learning.max_steps, np.random.default_rng(0))
         stats = PlanStats(time.perf_counter() - t0, 200, value, float(ev.success.mean()), float(ev.actions.mean()),
                           "dyna-q, random Fourier features")
         learner = None
         if spec.learning.online_step_size > 0:
             from .adaptation import OnlineLearner
 
-            learner = OnlineLearner(spec, q, s1, np.random.default_rng(spec.learning.seed + 3))
+            own = {k: np.array(v) for k, v in self.user.own_responses}
+            learner = OnlineLearner(spec, q, s1, np.random.default_rng(spec.learning.seed + 3), costs, own)
         return RequestPolicy(spec, q, s1.classifier, stats, learner, start=state, displacements=s1.displacements)
 
 
@@ -202,22 +204,40 @@ class RequestMdpDomain(Domain, Learnable, Personal):
         return lines
 
     def remember(self, user: Person, policy: Policy | None) -> dict:
-        """The Q weights as online refinement with this person left them (stage 3 on their own responses)."""
+        """The Q weights as online refinement with this person left them (stage 3 on their own
+        responses), those responses (the adapted response model) and the costs the weights are for."""
         if not isinstance(policy, RequestPolicy):
             return {}
-        return {"p": self.spec.features.p, "seed": self.spec.learning.seed, "theta": policy.q.theta.tolist()}
+        own = policy.learner.responses() if policy.learner is not None else {}
+        return {"p": self.spec.features.p, "seed": self.spec.learning.seed, "costs": dict(user.costs),
+                "exact_execute": self.spec.learning.exact_execute, "theta": policy.q.theta.tolist(), "responses": own}
 
     def recall(self, user: Person, profile) -> Person:
         if "theta" not in profile:
             return user
         theta = np.asarray(profile["theta"], dtype=float)
-        shape = (len(self.spec.actions), self.spec.features.p)
-        if (profile.get("p"), profile.get("seed")) != (self.spec.features.p, self.spec.learning.seed) or theta.shape != shape:
+        spec = self.spec
+        shape = (len(spec.actions), spec.features.p)
+        if (profile.get("p"), profile.get("seed")) != (spec.features.p, spec.learning.seed) or theta.shape != shape:
             raise ValueError(f"its Q weights are for p = {profile.get('p')}, seed {profile.get('seed')}, shape {theta.shape}; "
-                             f"this domain uses p = {self.spec.features.p}, seed {self.spec.learning.seed}, shape {shape}")
+                             f"this domain uses p = {spec.features.p}, seed {spec.learning.seed}, shape {shape}")
+        if profile.get("costs", {}) != dict(user.costs) or profile.get("exact_execute", spec.learning.exact_execute) \
+                != spec.learning.exact_execute:
+            raise ValueError(f"its Q weights are for costs {profile.get('costs', {})} and exact_execute "
+                             f"{profile.get('exact_execute')}; this run has costs {dict(user.costs)} and exact_execute "
+                             f"{spec.learning.exact_execute}")
         if not np.all(np.isfinite(theta)):
             raise ValueError("its Q weights are not all finite")
-        return replace(user, refined_theta=tuple(map(tuple, theta.tolist())))
+        own = profile.get("responses", {})
+        if not isinstance(own, dict) or any(k not in spec.requests_names for k in own):
+            raise ValueError("its responses must map request names to displacements")
+        responses = []
+        for k, v in own.items():
+            d = np.asarray(v, dtype=float)
+            if d.ndim != 2 or d.shape[1] != 9 or not np.all(np.isfinite(d)):
+                raise ValueError(f"its responses to {k} must be finite 9-D displacements")
+            responses.append((k, tuple(map(tuple, d.tolist()))))
+        return replace(user, refined_theta=tuple(map(tuple, theta.tolist())), own_responses=tuple(responses))
 
     def stale_artifacts(self, world: str) -> list[str]:  # every world acts by the learned policy
         from .learn import stale

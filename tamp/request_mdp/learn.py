@@ -20,7 +20,7 @@ from .. import artifacts
 from ..sdk import Progress
 
 from .models import (DisplacementModel, FourierFeatures, Stage1, SuccessClassifier, fit_stage1, fourier_features,
-                     require_data)
+                     read_responses, require_data)
 from .qlearn import CostModel, ExecuteCost, QFunction, Simulator, evaluate_model, new_q, train
 from .spec import Spec
 
@@ -56,17 +56,22 @@ def execute_cost(spec: Spec, s1: Stage1, exact: bool | None = None) -> ExecuteCo
 
 def train_policy(spec: Spec, seed: int, p: int | None = None, iterations: int | None = None,
                  progress: Progress | None = None, stage1: Stage1 | None = None, exact: bool | None = None,
-                 every: int = 2500, on_checkpoint: Callable[[int, QFunction], None] | None = None) -> Trained:
-    """Fit stage 1 (unless given) and run stage 2 from the generator seeded with ``seed``;
-    ``progress`` gets the bar "stage 2 Q-learning" over the iterations."""
+                 every: int = 2500, on_checkpoint: Callable[[int, QFunction], None] | None = None,
+                 costs: dict[str, float] | None = None) -> Trained:
+    """Fit stage 1 (unless given) and run stage 2 from the generator seeded with ``seed``, with the
+    domain's costs overridden by ``costs`` (a person's declared limitation); ``progress`` gets the bar
+    "stage 2 Q-learning" over the iterations."""
     progress = _bar(progress)
     rng = np.random.default_rng(seed)
     s1_seed = int(rng.integers(2 ** 31))  # drawn even when stage 1 is given, so the rest is the same
     s1 = stage1 if stage1 is not None else fit_stage1(spec, s1_seed)
     p = p or spec.features.p
     iterations = iterations or spec.learning.iterations
-    features = fourier_features(s1.starts, p, spec.features.gamma, int(rng.integers(2 ** 31)))
-    costs = CostModel.of(spec)
+    # standardised on every recorded pose (both postures), not only the hanging-arm start poses
+    rec = read_responses(spec.data.responses)
+    features = fourier_features(rec.before[np.isin(rec.person, spec.data.people)], p, spec.features.gamma,
+                                int(rng.integers(2 ** 31)))
+    cost_model = CostModel.of(spec, costs)
     q = new_q(features, len(spec.actions), execute_cost(spec, s1, exact))
 
     def checkpoint(it: int, qf: QFunction) -> None:
@@ -75,10 +80,11 @@ def train_policy(spec: Spec, seed: int, p: int | None = None, iterations: int | 
             on_checkpoint(it, qf)
 
     t0 = time.process_time()
-    train(q, Simulator.of(s1), costs, iterations, spec.learning.step_size, spec.learning.exploration,
+    train(q, Simulator.of(s1), cost_model, iterations, spec.learning.step_size, spec.learning.exploration,
           spec.learning.max_steps, rng, callback=checkpoint, every=min(every, iterations))
     seconds = time.process_time() - t0
     report = {"seed": seed, "p": p, "iterations": iterations, "train_cpu_seconds": round(seconds, 3),
+              "request_costs": dict(zip(spec.requests_names, cost_model.requests)),
               "exact_execute": q.execute is not None,
               "kde_bandwidths": dict(zip(s1.displacements.requests, s1.displacements.bandwidths)),
               "svm": {"C": s1.classifier.C, "gamma": s1.classifier.gamma, "cv_accuracy": round(s1.classifier.cv_accuracy, 3)}}
@@ -86,24 +92,27 @@ def train_policy(spec: Spec, seed: int, p: int | None = None, iterations: int | 
 
 
 def build(spec: Spec, progress: Progress | None = None) -> Trained:
-    """Stages 1 and 2, then (when ``learning.sim_refinement`` > 0) stage 3 against the pybullet world:
-    real strap outcomes refit the classifier and Dyna planning updates the policy. ``progress`` gets
-    the bars "stage 2 Q-learning iterations" and "stage 3 pybullet episodes"."""
+    """Stages 1 and 2, then (when ``learning.active_labels`` > 0) stage 3 against the pybullet world:
+    strap checks where the classifier is unsure refit it, and stage 2 is rerun on the refitted model
+    (:mod:`.active`). ``progress`` gets the bars "stage 2 Q-learning iterations" and "stage 3 pybullet labels"."""
     progress = _bar(progress)
     trained = train_policy(spec, spec.learning.seed, progress=progress)
-    episodes = spec.learning.sim_refinement
-    if episodes <= 0:
+    labels = spec.learning.active_labels
+    if labels <= 0:
         return trained
-    from dataclasses import replace
+    from .active import refine
+    from .simrefine import StrapCheck
 
-    from .simrefine import refine_with_pybullet
-
-    progress.say(f"stage 3: {episodes} strap episodes in pybullet")
-    report, q, clf = refine_with_pybullet(spec, trained.q, trained.stage1, episodes, 0, spec.learning.seed + 7,
-                                          on_episode=lambda done, total: progress.bar("stage 3 pybullet episodes",
-                                                                                      done, total))
-    log.info("refined against pybullet over %d episodes: %s", episodes, report)
-    return Trained(q, replace(trained.stage1, classifier=clf), {**trained.report, "pybullet_refinement": report})
+    progress.say(f"stage 3: {labels} strap checks in pybullet where the classifier is unsure")
+    check = StrapCheck(spec)
+    try:
+        s1, q, report = refine(spec, trained.stage1, lambda s: train_policy(spec, spec.learning.seed, stage1=s).q,
+                               labels, spec.learning.active_batch, spec.learning.seed + 7, check,
+                               on_label=lambda done, total: progress.bar("stage 3 pybullet labels", done, total))
+    finally:
+        check.close()
+    log.info("stage 3 against pybullet: %s", report)
+    return Trained(q, s1, {**trained.report, "active_learning": report})
 
 
 def _arrays(trained: Trained) -> dict[str, np.ndarray]:
@@ -196,9 +205,26 @@ def learn(domain, progress: Progress | None = None, force: bool = False) -> dict
     return {**trained.report, "cache": str(art.path), "cached": False}
 
 
-def load_or_train(spec: Spec, progress: Progress | None = None) -> tuple[QFunction, Stage1]:
+def declared_costs(spec: Spec, costs: dict[str, float] | None) -> dict[str, float]:
+    """The entries of a person's ``costs:`` that differ from the domain's request costs."""
+    return {k: float(v) for k, v in sorted((costs or {}).items()) if spec.request_costs.get(k) != v}
+
+
+def cost_artifact(spec: Spec, costs: dict[str, float]) -> artifacts.Artifact:
+    """The cache entry of the policy retrained (stage 2 on the stage-3 models) for a person's costs."""
+    base = artifact(spec)
+    tag = "-".join(f"{k}{v:g}" for k, v in costs.items())
+    key = artifacts.input_key((base.path,), [base.key, sorted(costs.items())], CACHE_FORMAT)
+    return artifacts.Artifact(base.path.with_name(f"{base.path.stem}.costs-{tag}.npz"),
+                              f"{base.what} with costs {costs}", key, CACHE_FORMAT)
+
+
+def load_or_train(spec: Spec, progress: Progress | None = None,
+                  costs: dict[str, float] | None = None) -> tuple[QFunction, Stage1]:
     """The cached policy and the stage-1 models it was trained with; when the cache is missing,
-    stale or broken it is trained (saying so through ``progress`` and the log) and cached."""
+    stale or broken it is trained (saying so through ``progress`` and the log) and cached. With
+    ``costs`` (a person's declared limitation) that differ from the domain's, the policy is stage 2
+    rerun with those costs on the same (stage-3) models, cached beside it."""
     progress = _bar(progress)
     art = artifact(spec)
     cached = artifacts.load(art, _read, progress.say)
@@ -209,5 +235,19 @@ def load_or_train(spec: Spec, progress: Progress | None = None) -> tuple[QFuncti
         q, s1 = trained.q, trained.stage1
     else:
         q, _report, s1 = cached
+    declared = declared_costs(spec, costs)
+    if declared:
+        q = _for_costs(spec, s1, declared, progress)
     q = QFunction(q.features, q.theta, execute_cost(spec, s1))
     return q, s1
+
+
+def _for_costs(spec: Spec, s1: Stage1, costs: dict[str, float], progress: Progress) -> QFunction:
+    art = cost_artifact(spec, costs)
+    cached = artifacts.load(art, _read, progress.say)
+    if cached is not None:
+        return cached[0]
+    progress.say(f"training {art.what} ...")
+    trained = train_policy(spec, spec.learning.seed, stage1=s1, costs=costs)
+    artifacts.save(art, artifacts.write_npz(_arrays(trained)), {"report": trained.report})
+    return trained.q

@@ -24,6 +24,7 @@ from .spec import Spec
 # Standardising divides by each coordinate's spread; the shoulder height barely varies in the data, and
 # dividing by its tiny spread would turn centimetres of noise into huge feature changes.
 MIN_SCALE = 0.05
+HANGING_DROP = 0.25  # m the elbow is below the shoulder when the arm hangs (upper arm 0.30 m; raised: ~0.03)
 
 
 @dataclass(frozen=True)
@@ -140,10 +141,12 @@ def fit_classifier(poses: np.ndarray, labels: np.ndarray, Cs: tuple[float, ...],
 
     mean, scale = poses.mean(0), np.maximum(poses.std(0), MIN_SCALE)
     z = (poses - mean) / scale
-    # with 48 labels one k-fold split is a noisy judge (it picked very different kernels for different
-    # seeds); repeating the split 10 times makes the choice of C and gamma stable
+    # with ~100 labels one k-fold split is a noisy judge (it picked very different kernels for different
+    # seeds); repeating the split 10 times makes the choice of C and gamma stable; with the hundreds of
+    # stage-3 labels fewer repeats judge as well (about 1000 validation poses either way)
+    repeats = max(1, min(10, 1000 // len(labels)))
     grid = GridSearchCV(SVC(kernel="rbf"), {"C": list(Cs), "gamma": list(gammas)},
-                        cv=RepeatedStratifiedKFold(n_splits=folds, n_repeats=10, random_state=seed))
+                        cv=RepeatedStratifiedKFold(n_splits=folds, n_repeats=repeats, random_state=seed))
     grid.fit(z, labels)
     best = grid.best_params_
     cal = CalibratedClassifierCV(SVC(kernel="rbf", C=best["C"], gamma=best["gamma"]), method="sigmoid",
@@ -197,5 +200,13 @@ def fit_stage1(spec: Spec, seed: int) -> Stage1:
     disp = fit_displacements(rec, requests, spec.data.people, spec.models.kde_bandwidths, spec.models.kde_folds, seed)
     poses, labels = read_poses(spec.data.poses)
     clf = fit_classifier(poses, labels, spec.models.svm_C, spec.models.svm_gamma, spec.models.svm_folds, seed)
-    starts = rec.before[np.isin(rec.person, spec.data.people)]
-    return Stage1(disp, clf, starts)
+    return Stage1(disp, clf, start_poses(rec, spec.data.people))
+
+
+def start_poses(rec: Recordings, people: tuple[str, ...]) -> np.ndarray:
+    """The model's start poses, drawn like the paper's: the recorded poses of the training people in
+    which the arm hangs (the person walks up with the arm lowered, the paper's Fig. 5a), so an
+    episode needs one to two requests on average."""
+    before = rec.before[np.isin(rec.person, people)]
+    hanging = (before[:, 5] - before[:, 2]) < -HANGING_DROP
+    return before[hanging]

@@ -85,8 +85,12 @@ class Person:
     sway: float = 0.01  # std of the drift of the torso per request (metres)
     max_elevation: float = math.radians(110)  # a broken arm cannot go higher than this
     start: StartDistribution = StartDistribution()
+    # a declared limitation: requests that cost this person more (multiples of C), e.g. raising a broken arm
+    costs: tuple[tuple[str, float], ...] = ()
     # Q weights refined online with this person on earlier visits (from their profile), else None
     refined_theta: tuple[tuple[float, ...], ...] | None = None
+    # this person's own responses from earlier visits (request -> displacements), for the online model
+    own_responses: tuple[tuple[str, tuple[tuple[float, ...], ...]], ...] = ()
 
     def random_body(self, rng: np.random.Generator) -> Body:
         s = self.start

@@ -2,10 +2,12 @@
 
 Q(x, a) = phi(x)^T theta_a over random Fourier features; the update is the paper's eq. (2):
 theta_a += alpha * phi(x) * (c + gamma * min_a' Q(x', a') - Q(x, a)). Costs are minimised.
-EXECUTE ends an episode; its cost comes from the success classifier's decision at the pose (5C if
-it predicts failure, -C if success), as the paper's simulation does. The classifier's calibrated
-probability at the executed poses is reported alongside. An episode that reaches ``max_steps`` is cut off
-(bootstrapped in learning, counted as a failure in evaluation).
+EXECUTE ends an episode. The paper estimates "the average cost c(x, a)" of EXECUTE with the success
+classifier: here its calibrated probability p(x), so learning takes the expectation
+p(x) (-C) + (1 - p(x)) 5C as the cost of EXECUTE (the exact Q(x, EXECUTE) is that expectation), and
+an evaluated episode succeeds with probability p(x). Each request has its own cost (``CostModel.requests``: the paper's rule
+for physically demanding requests). An episode that reaches ``max_steps`` is cut off (bootstrapped in
+learning, counted as a failure in evaluation).
 """
 
 from __future__ import annotations
@@ -22,35 +24,39 @@ from .spec import Spec
 class CostModel:
     C: float
     failed: float
-    request: float
+    requests: tuple[float, ...]  # per request, in the order of spec.requests
     success: float
     discount: float
 
     @classmethod
-    def of(cls, spec: Spec) -> "CostModel":
+    def of(cls, spec: Spec, costs: dict[str, float] | None = None) -> "CostModel":
+        """The domain's costs; ``costs`` (a user's ``costs:``, multiples of C) overrides single requests."""
         c = spec.cost
-        return cls(c.C, c.failed * c.C, c.request * c.C, c.success * c.C, spec.discount)
+        table = {**spec.request_costs, **(costs or {})}
+        return cls(c.C, c.failed * c.C, tuple(table[r.name] * c.C for r in spec.requests), c.success * c.C,
+                   spec.discount)
 
 
 @dataclass(frozen=True)
 class ExecuteCost:
-    """The exact Q of the terminal EXECUTE: its cost from the success classifier's decision."""
+    """The exact Q of the terminal EXECUTE: its average cost under the classifier's p(success)."""
 
     classifier: SuccessClassifier
     success: float
     failed: float
 
     def __call__(self, x: np.ndarray) -> np.ndarray:
-        return np.where(self.classifier.predict(np.atleast_2d(x)), self.success, self.failed)
+        p = self.classifier.probability(np.atleast_2d(x))
+        return p * self.success + (1.0 - p) * self.failed
 
 
 @dataclass
 class QFunction:
     """Q(x, a) = phi(x)^T theta_a; with ``execute`` set, Q(x, EXECUTE) is that exact cost instead.
 
-    EXECUTE ends the episode, so Q*(x, EXECUTE) = c(x, EXECUTE), which the stage-1 classifier
-    already gives; approximating that step function with smooth features (the paper's choice) is what
-    makes a greedy policy execute just outside the feasible region.
+    EXECUTE ends the episode, so Q*(x, EXECUTE) = c(x, EXECUTE), which the classifier already
+    gives; the paper approximates it with the features too (the default), which smooths the steep
+    edge of the feasible region and so executes a little outside it more often.
     """
 
     features: FourierFeatures
@@ -70,7 +76,7 @@ class QFunction:
 
 @dataclass(frozen=True)
 class Simulator:
-    """The stage-1 simulation model: start poses, x' = x + d(a) with d ~ KDE, classifier outcome."""
+    """The stage-1 simulation model: start poses, x' = x + d(a) with d ~ KDE, success with p(x)."""
 
     displacements: DisplacementModel
     classifier: SuccessClassifier
@@ -112,9 +118,9 @@ def train(q: QFunction, sim: Simulator, costs: CostModel, iterations: int, step_
         if exact is not None:
             qx[ex] = exact(x)[0]
         a = int(random_a[it]) if explore[it] else int(np.argmin(qx))
-        if a == ex:
-            ok = bool(success.predict(x[None])[0])
-            target = costs.success if ok else costs.failed
+        if a == ex:  # the average cost of EXECUTE, as the paper estimates it with the classifier
+            p_ok = float(success.probability(x[None])[0])
+            target = p_ok * costs.success + (1.0 - p_ok) * costs.failed
             done = True
         else:
             x2 = x + samples[a][picks[a][it]] + bw[a] * noise[it]
@@ -122,7 +128,7 @@ def train(q: QFunction, sim: Simulator, costs: CostModel, iterations: int, step_
             q2 = theta @ phi2
             if exact is not None:
                 q2[ex] = exact(x2)[0]
-            target = costs.request + costs.discount * float(np.min(q2))
+            target = costs.requests[a] + costs.discount * float(np.min(q2))
             done = False
         if exact is None or a != ex:  # an exact EXECUTE value has nothing to learn
             theta[a] += step_size * decay[it] * (target - qx[a]) * phi
@@ -174,16 +180,16 @@ def evaluate_model(q: QFunction, sim: Simulator, costs: CostModel, episodes: int
         a = q.greedy(x[idx])
         actions[idx] += 1
         run = idx[a == ex]
-        ok = sim.classifier.predict(x[run])
+        p_exec[run] = sim.classifier.probability(x[run])
+        ok = rng.random(len(run)) < p_exec[run]
         cost[run] += np.where(ok, costs.success, costs.failed)
         success[run] = ok
-        p_exec[run] = sim.classifier.probability(x[run])
         active[run] = False
         for r in range(ex):
             sel = idx[a == r]
             if len(sel):
                 x[sel] = x[sel] + sim.displacements.sample(r, len(sel), rng)
-                cost[sel] += costs.request
+                cost[sel] += costs.requests[r]
                 requests[sel, r] += 1
     return EvalResult(-cost / costs.C, actions, success, requests, {"p_success": p_exec})
 

@@ -21,6 +21,7 @@ class Request:
     name: str
     speech: str
     label: str  # e.g. MOVE FORWARD, for tables and plots
+    cost: float | None = None  # multiples of C; None: the domain's cost.request
 
 
 @dataclass(frozen=True)
@@ -54,8 +55,9 @@ class Learning:
     online_step_size: float = 0.2
     planning_steps: int = 20  # Dyna planning updates per real step during online refinement
     seed: int = 0
-    exact_execute: bool = True  # Q(x, EXECUTE) = its classifier cost; False approximates it too (the paper)
-    sim_refinement: int = 0  # stage 3 against pybullet in `tamp learn`: episodes with real strap outcomes
+    exact_execute: bool = False  # False: Q(x, EXECUTE) approximated by the features (the paper); True: its average cost
+    active_labels: int = 0  # stage 3 in `tamp learn`: poses labelled by the pybullet strap check where the classifier is unsure
+    active_batch: int = 25  # labels per round (the classifier is refitted and the policy retrained after each)
 
 
 @dataclass(frozen=True)
@@ -98,6 +100,15 @@ class Spec:
     @property
     def actions(self) -> tuple[str, ...]:
         return tuple(r.name for r in self.requests) + (self.execute.name,)
+
+    @property
+    def requests_names(self) -> tuple[str, ...]:
+        return tuple(r.name for r in self.requests)
+
+    @property
+    def request_costs(self) -> dict[str, float]:
+        """Each request's cost in multiples of C (a physically demanding request may cost more)."""
+        return {r.name: self.cost.request if r.cost is None else r.cost for r in self.requests}
 
     @property
     def root(self) -> Path:
@@ -188,9 +199,10 @@ def parse_spec(node: YMap, source: Path, c: Collector) -> Spec:
             c.error(req_node.where(key), f"request '{key}' must be a mapping with its speech",
                     f"write {key}: {{speech: \"Please ...\"}}")
             continue
-        r.keys(value, ("speech", "label"), f"request '{key}'")
+        r.keys(value, ("speech", "label", "cost"), f"request '{key}'")
         speech = r.text(value, "speech", None, 'speech: "Please raise your right arm."')
-        requests.append(Request(str(key), speech, str(value.get("label", key.replace("_", " ").upper()))))
+        cost_of = r.number(value, "cost", 1.0, 0.0, 1e3) if "cost" in value else None
+        requests.append(Request(str(key), speech, str(value.get("label", key.replace("_", " ").upper())), cost_of))
     if req_node and not requests:
         c.error(node.where("requests"), "no usable request", "declare at least one request")
     ex = r.mapping(node, "execute", "execute: {name: execute, speech: ..., primitive: {...}}", required=True)
@@ -222,11 +234,11 @@ def parse_spec(node: YMap, source: Path, c: Collector) -> Spec:
     features = Features(r.number(fn, "p", 150, 1, 100_000, integer=True), r.number(fn, "gamma", 0.5, 1e-6, 1e3))
     ln = r.mapping(node, "learning", "learning: {iterations: 30000, step_size: 0.1}")
     r.keys(ln, ("iterations", "step_size", "exploration", "max_steps", "online_step_size", "planning_steps", "seed",
-                "exact_execute", "sim_refinement"), "learning")
-    exact = ln.get("exact_execute", True)
+                "exact_execute", "active_labels", "active_batch"), "learning")
+    exact = ln.get("exact_execute", False)
     if not isinstance(exact, bool):
-        c.error(ln.where("exact_execute"), "exact_execute: must be true or false", "write exact_execute: true")
-        exact = True
+        c.error(ln.where("exact_execute"), "exact_execute: must be true or false", "write exact_execute: false")
+        exact = False
     d = Learning()
     learning = Learning(r.number(ln, "iterations", d.iterations, 1, 10_000_000, integer=True),
                         r.number(ln, "step_size", d.step_size, 1e-6, 1.0),
@@ -235,7 +247,8 @@ def parse_spec(node: YMap, source: Path, c: Collector) -> Spec:
                         r.number(ln, "online_step_size", d.online_step_size, 0.0, 1.0),
                         r.number(ln, "planning_steps", d.planning_steps, 0, 10_000, integer=True),
                         r.number(ln, "seed", d.seed, 0, 2 ** 31, integer=True), exact,
-                        r.number(ln, "sim_refinement", 0, 0, 100_000, integer=True))
+                        r.number(ln, "active_labels", 0, 0, 100_000, integer=True),
+                        r.number(ln, "active_batch", d.active_batch, 1, 10_000, integer=True))
     mn = r.mapping(node, "models", "models: {kde: {bandwidths: [...], folds: 5}, svm: {...}}")
     r.keys(mn, ("kde", "svm"), "models")
     kde = r.mapping(mn, "kde", "kde: {bandwidths: [0.01, 0.02, 0.05], folds: 5}")

@@ -11,7 +11,7 @@ from ..errors import did_you_mean
 from ..yamlsource import YMap, load_file
 from .person import RAISE, Person, RequestResponse, StartDistribution
 
-PERSON_KEYS = ("person", "description", "compliance", "sway", "max_elevation", "start", "requests")
+PERSON_KEYS = ("person", "description", "compliance", "sway", "max_elevation", "start", "requests", "costs")
 REQUEST_KEYS = ("compliance", "step", "noise", "direction_noise")
 START_KEYS = ("x", "y", "raised")
 
@@ -91,9 +91,21 @@ def parse_person(node: Any, source: Path, requests: tuple[str, ...]) -> Person:
             step=math.radians(step) if raise_arm else step,
             noise=math.radians(noise) if raise_arm else noise,
             direction_noise=math.radians(_number(c, r, "direction_noise", 10.0, 0.0, 90.0)))
+    costs: list[tuple[str, float]] = []
+    given_costs = node.get("costs", YMap())
+    if not isinstance(given_costs, YMap):
+        c.error(node.where("costs"), "costs: must map request names to costs (multiples of C)",
+                "write costs: {raise_right_arm: 3}")
+        given_costs = YMap()
+    for key in given_costs:
+        if key not in requests:
+            c.error(given_costs.where_key(key), f"unknown request '{key}' in costs{did_you_mean(key, requests)}",
+                    f"the domain's requests are: {', '.join(requests)}")
+        else:
+            costs.append((str(key), _number(c, given_costs, key, 1.0, 0.0, 1000.0)))
     c.raise_if_errors()
     description = node.get("description", "")
-    return Person(str(name), str(description), responses, sway, math.radians(max_el), start)
+    return Person(str(name), str(description), responses, sway, math.radians(max_el), start, tuple(costs))
 
 
 def load_person(path: Path, requests: tuple[str, ...]) -> Person:

@@ -16,6 +16,7 @@ from tamp.kinds import load_domain
 from tamp.yamlsource import load_text
 
 ROOT = Path(__file__).resolve().parents[2] / "domains" / "backpack"
+STAGE3 = "  active_labels: 600 "
 
 
 @pytest.fixture(scope="module")
@@ -25,13 +26,13 @@ def domain():
 
 @pytest.fixture(scope="module")
 def stage2_domain(tmp_path_factory):
-    """The shipped domain without stage 3 (no pybullet refinement when it trains: keeps the tests fast)."""
+    """The shipped domain without stage 3 (no pybullet labels when it trains: keeps the tests fast)."""
     d = tmp_path_factory.mktemp("stage2") / "backpack"
     shutil.copytree(ROOT, d, ignore=shutil.ignore_patterns("cache"))
     f = d / "domain.yaml"
     text = f.read_text()
-    assert "  sim_refinement: 500 " in text
-    f.write_text(text.replace("  sim_refinement: 500 ", "  sim_refinement: 0 "))
+    assert STAGE3 in text
+    f.write_text(text.replace(STAGE3, "  active_labels: 0 "))
     return load_domain(d)
 
 
@@ -142,10 +143,10 @@ def test_training_is_deterministic_and_beats_executing_at_once(domain, stage1):
     np.testing.assert_array_equal(a.q.theta, b.q.theta)
     sim, costs = Simulator.of(stage1), CostModel.of(spec)
     ev = evaluate_model(a.q, sim, costs, 1000, spec.learning.max_steps, np.random.default_rng(1))
-    starts = sim.start(1000, np.random.default_rng(1))
-    baseline = np.where(stage1.classifier.predict(starts), -costs.success, -costs.failed).mean()
+    p = stage1.classifier.probability(sim.start(1000, np.random.default_rng(1)))
+    baseline = (p * -costs.success + (1 - p) * -costs.failed).mean()  # execute at once, on average
     assert ev.summary()["reward"] > baseline + 0.5
-    assert ev.summary()["success"] > 0.85
+    assert ev.summary()["success"] > p.mean() + 0.2
 
 
 def test_promp_conditioned_on_a_demo_pose_stays_near_that_demo(domain):
@@ -192,23 +193,26 @@ def test_strap_check_rejects_a_person_out_of_reach(domain):
     assert good.feasible and good.joints
 
 
-def test_exact_execute_policy_never_runs_a_strap_motion_predicted_to_fail(domain, stage1):
+def test_exact_execute_is_the_average_cost_and_executes_where_success_is_likely(domain, stage1):
     from tamp.request_mdp.learn import train_policy
     from tamp.request_mdp.qlearn import CostModel, Simulator, evaluate_model
 
-    t = train_policy(domain.spec, 5, iterations=4000, stage1=stage1)
-    assert t.q.execute is not None
+    assert domain.spec.learning.exact_execute is False  # the paper's approximation is the default
+    t = train_policy(domain.spec, 5, iterations=4000, stage1=stage1, exact=True)
+    x = stage1.starts[:20]
+    p = stage1.classifier.probability(x)
+    np.testing.assert_allclose(t.q.values(x)[:, -1], p * -1.0 + (1 - p) * 5.0)
     ev = evaluate_model(t.q, Simulator.of(stage1), CostModel.of(domain.spec), 500, domain.spec.learning.max_steps,
                         np.random.default_rng(2))
     executed = ev.extra["p_success"] > 0
-    assert np.all(ev.success[executed])  # every executed pose is one the classifier predicts to succeed
+    assert ev.extra["p_success"][executed].mean() > 0.75 > stage1.classifier.probability(stage1.starts).mean()
 
 
 def test_learn_caches_the_policy_and_reuses_it(tmp_path):
     d = tmp_path / "backpack"
     shutil.copytree(ROOT, d, ignore=shutil.ignore_patterns("cache"))
     text = (d / "domain.yaml").read_text().replace("iterations: 30000", "iterations: 3000")
-    text = text.replace("  sim_refinement: 500 ", "  sim_refinement: 0 ")  # stage 3 has its own (slow) test
+    text = text.replace(STAGE3, "  active_labels: 0 ")  # stage 3 has its own (slow) test
     (d / "domain.yaml").write_text(text)
     from tamp.request_mdp.learn import learn
 
@@ -244,7 +248,7 @@ def test_stale_policy_is_listed_and_a_tampered_cache_is_not_used(tmp_path):
     d = tmp_path / "backpack"
     shutil.copytree(ROOT, d, ignore=shutil.ignore_patterns("cache"))
     text = (d / "domain.yaml").read_text().replace("iterations: 30000", "iterations: 1000")
-    (d / "domain.yaml").write_text(text.replace("  sim_refinement: 500 ", "  sim_refinement: 0 "))
+    (d / "domain.yaml").write_text(text.replace(STAGE3, "  active_labels: 0 "))
     dom = load_domain(d)
     assert len(stale(dom.spec)) == 1 and "(no cache)" in stale(dom.spec)[0]
     seen = _Seen()
@@ -266,8 +270,10 @@ def test_quick_benchmark_reports_every_claim():
     from tamp.bench.backpack import run
 
     result = run(quick=True)
-    assert set(result["claims"]) >= {"reward>=-1", "actions<=2.5", "success>=0.97", "train<30s"}
-    assert result["setting"]["seeds"] == 2 and "150-paper" in result["curves"]
+    assert set(result["claims"]) >= {"sim_cooperative_success>=0.97", "classifier_precision>=0.9_fresh",
+                                     "fig4_p150_actions_within_paper+-spread", "second_visit_raises<=half_first"}
+    assert result["fig4"]["runs"] == 2 and "150-exact" in result["fig4"]["curves"]
+    assert len(result["sim"]["users"]["cooperative"]["table1_blocks"]) == 1
 
 
 def test_cached_stage1_models_equal_the_fitted_ones(tmp_path, domain):
@@ -285,18 +291,19 @@ def test_cached_stage1_models_equal_the_fitted_ones(tmp_path, domain):
 
 
 @pytest.mark.slow
-def test_learn_with_pybullet_refinement_caches_a_refitted_classifier(tmp_path):
+def test_learn_with_active_pybullet_labels_caches_a_refitted_classifier(tmp_path):
     from tamp.request_mdp.learn import learn, load_or_train
 
     d = tmp_path / "backpack"
     shutil.copytree(ROOT, d, ignore=shutil.ignore_patterns("cache"))
-    text = (d / "domain.yaml").read_text().replace("  sim_refinement: 500 ", "  sim_refinement: 30 ")
-    (d / "domain.yaml").write_text(text)
+    text = (d / "domain.yaml").read_text().replace(STAGE3, "  active_labels: 30 ").replace("iterations: 30000", "iterations: 3000")
+    (d / "domain.yaml").write_text(text.replace("  active_batch: 40 ", "  active_batch: 15 "))
     dom = load_domain(d)
     seen = _Seen()
     report = learn(dom, progress=seen)
-    assert report["pybullet_refinement"]["labels_after"] > 48
-    assert ("stage 3 pybullet episodes", 30, 30) in seen.events and ("stage 3 pybullet episodes", 1, 30) in seen.events
+    assert report["active_learning"]["labels_total"] == dom.spec.data.labelled + 30
+    assert [r["labels"] for r in report["active_learning"]["rounds"]] == [15, 30]
+    assert ("stage 3 pybullet labels", 15, 30) in seen.events and ("stage 3 pybullet labels", 30, 30) in seen.events
     _q, s1 = load_or_train(dom.spec)
     plain = load_domain(ROOT)
     from tamp.request_mdp.models import fit_stage1

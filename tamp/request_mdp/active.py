@@ -1,0 +1,96 @@
+"""Stage 3 against pybullet by active learning: label poses where the classifier is unsure.
+
+The 96 stage-1 labels leave the feasibility boundary vague where it matters. Each round draws a
+pool of candidate poses, half where the current policy executes in the simulation model and half
+random poses of the training people with the arm raised and hanging in equal parts (start areas
+widened by ``WIDEN``: requests take people beyond them); the ``batch`` candidates with the largest
+p (1 - p), spread out by farthest-point selection among the most uncertain, are labelled by the
+pybullet strap check; the classifier is refitted on every label so far (same grid search), and
+stage 2 is rerun with it so the next pool follows the new policy.
+"""
+
+from __future__ import annotations
+
+from dataclasses import replace
+from typing import Callable
+
+import numpy as np
+
+from .adaptation import load_people
+from .models import Stage1, SuccessClassifier, fit_classifier, read_poses
+from .qlearn import QFunction, Simulator
+from .simrefine import posture_poses
+from .spec import Spec
+
+POOL = 1500  # candidates per round
+WIDEN = 0.15  # metres added to the start areas on every side for random candidates
+SHORTLIST = 4  # the batch is picked among the SHORTLIST x batch most uncertain candidates
+
+
+def executed_poses(q: QFunction, sim: Simulator, n: int, max_steps: int, rng: np.random.Generator) -> np.ndarray:
+    """Where the greedy policy runs EXECUTE in ``n`` model episodes (cut-off episodes give none)."""
+    ex = q.theta.shape[0] - 1
+    x = sim.start(n, rng)
+    active = np.ones(n, bool)
+    out = []
+    for _ in range(max_steps):
+        idx = np.flatnonzero(active)
+        if len(idx) == 0:
+            break
+        a = q.greedy(x[idx])
+        out.append(x[idx[a == ex]])
+        active[idx[a == ex]] = False
+        for r in range(ex):
+            sel = idx[a == r]
+            if len(sel):
+                x[sel] = x[sel] + sim.displacements.sample(r, len(sel), rng)
+    return np.concatenate(out) if out else np.zeros((0, x.shape[1]))
+
+
+def select(classifier: SuccessClassifier, candidates: np.ndarray, batch: int) -> np.ndarray:
+    """Indices of ``batch`` candidates: most uncertain first, then each farthest from those already picked."""
+    p = classifier.probability(candidates)
+    short = np.argsort(-(p * (1.0 - p)))[:SHORTLIST * batch]
+    z = (candidates[short] - classifier.mean) / classifier.scale
+    picked = [0]
+    dist = np.linalg.norm(z - z[0], axis=1)
+    while len(picked) < min(batch, len(short)):
+        k = int(np.argmax(dist))
+        picked.append(k)
+        dist = np.minimum(dist, np.linalg.norm(z - z[k], axis=1))
+    return short[picked]
+
+
+def refine(spec: Spec, s1: Stage1, retrain: Callable[[Stage1], QFunction], labels: int, batch: int, seed: int,
+           check, on_label: Callable[[int, int], None] | None = None) -> tuple[Stage1, QFunction, dict]:
+    """``labels`` pybullet labels in rounds of ``batch``; returns the stage-1 models with the refitted
+    classifier, the policy retrained on them, and a report. ``check.feasible(pose)`` labels a pose;
+    ``retrain(stage1)`` runs stage 2."""
+    rng = np.random.default_rng(seed)
+    people = [p for name, p in load_people(spec).items() if name in spec.data.people]
+    poses, known = read_poses(spec.data.poses)
+    poses, known = list(poses), list(known)
+    q = retrain(s1)
+    rounds = []
+    done = 0
+    m = spec.models
+    while done < labels:
+        k = min(batch, labels - done)
+        sim = Simulator.of(s1)
+        pool = np.concatenate([executed_poses(q, sim, POOL // 2, spec.learning.max_steps, rng),
+                               posture_poses(people, POOL // 2, rng, widen=WIDEN)])
+        chosen = pool[select(s1.classifier, pool, k)]
+        found = [check.feasible(x) for x in chosen]
+        poses.extend(chosen)
+        known.extend(int(f) for f in found)
+        done += k
+        clf = fit_classifier(np.array(poses), np.array(known), m.svm_C, m.svm_gamma, m.svm_folds, int(rng.integers(2 ** 31)))
+        s1 = replace(s1, classifier=clf)
+        q = retrain(s1)
+        rounds.append({"labels": done, "feasible_in_batch": round(float(np.mean(found)), 3), "svm_C": clf.C,
+                       "svm_gamma": clf.gamma, "cv_accuracy": round(clf.cv_accuracy, 3)})
+        if on_label is not None:
+            on_label(done, labels)
+    report = {"active_labels": done, "labels_total": len(known), "feasible_fraction_of_active": round(
+        float(np.mean(known[-done:])) if done else 0.0, 3), "rounds": rounds}
+    return s1, q, report
