@@ -157,6 +157,7 @@ class Budget:
 
     seconds: float = 10.0
     max_states: int = 5_000_000
+    steps_taken: int = 0  # steps of the episode so far (a finite-horizon planner plans the rest)
 
 
 @dataclass(frozen=True)
@@ -193,6 +194,7 @@ class UserInfo:
 
     name: str
     preferences: Mapping[str, str] = field(default_factory=dict)
+    warnings: tuple = ()  # Problems worth saying about this user with this domain (tamp validate prints them)
 
     def describe(self) -> str:
         prefs = ", ".join(f"{k} {v}" for k, v in self.preferences.items())
