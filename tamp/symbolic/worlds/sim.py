@@ -58,7 +58,7 @@ class SimWorld(SteppedSim, PersonActs, SteppedWorld):
         from robots.sim import SimSession
 
         self.domain = domain
-        self.user = config.user
+        self.user = config.user.simulated()  # the person as they are, not as the robot believes
         self.rng = config.rng
         self.events = tuple(config.events)
         self.snapshot_dir = Path(config.snapshot_dir) if config.snapshot_dir else None
