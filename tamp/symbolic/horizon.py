@@ -51,7 +51,7 @@ class HorizonPlanner(Planner):
         mdp = self._mdp
         steps_left = max(0, self.domain.horizon - budget.steps_taken)
         layers = backward_induction(mdp, mdp.grounding.mask(state), steps_left)
-        policy = HorizonPolicy(mdp, layers, budget.steps_taken)
+        policy = HorizonPolicy(mdp, layers)
         return policy.finish(t0)
 
 
@@ -87,14 +87,13 @@ def backward_induction(mdp: GroundMDP, start: int, steps: int) -> list[dict[int,
 
 
 class HorizonPolicy(Policy, Tabulated):
-    """Time-dependent decisions from a solve; ``steps_taken`` at the solve, then one tick per observed step."""
+    """Time-dependent decisions from a solve: ``layers[clock]``, one tick per observed step."""
 
-    def __init__(self, mdp: GroundMDP, layers: list[dict[int, _Decision]], steps_taken: int):
+    def __init__(self, mdp: GroundMDP, layers: list[dict[int, _Decision]]):
         self.mdp, self.grounding, self.layers = mdp, mdp.grounding, layers
         self.start = next(iter(layers[0]))
         self.clock = 0
         self.steps_left = len(layers) - 1
-        self.offset = steps_taken
 
     def finish(self, t0: float) -> "HorizonPolicy":
         value, _, _, goal, steps = self.layers[0][self.start]

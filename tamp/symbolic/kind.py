@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
@@ -119,7 +118,7 @@ class Symbolic(Domain, Learnable, SceneChecked, Personal):
                 if profile[axis] not in levels:
                     raise ValueError(f"{axis} {profile[axis]!r} is not one of this domain's levels {list(levels)}")
                 changes[axis] = str(profile[axis])
-        return replace(user, **changes)
+        return user.stated(**changes)  # a remembered level is known: it leaves the belief
 
     def adapter(self, user: UserModel):
         """Bayes over the preferences the user left unknown; the two-evidence heuristic for stated ones
