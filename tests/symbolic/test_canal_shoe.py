@@ -96,3 +96,19 @@ def test_force_and_motor_rules_never_fire_when_unknown():
         if sp is not None:
             rewards = {rddl.reward(s, (name, args, sp, fo), prefs) for fo in rddl.THREE}
             assert len(rewards) == 1, name
+
+
+def test_a_replan_plans_only_the_steps_left(canal):
+    """What the executive does after a surprise: solve again with Budget.steps_taken."""
+    user = canal.load_user(DOMAIN.parent / "users" / "default.yaml")
+    optimum = rddl.Optimum([({"p_speed": "med", "p_information_providing": "ip_always"}, 1.0)])
+    policy = canal.planner(user).solve(canal.model.init).policy
+    state = canal.model.init
+    for _ in range(5):
+        step = policy.decide(state)
+        (exp,) = policy.expected(state, step)
+        policy.observe(step, None, exp.state)
+        state = exp.state
+    again = canal.planner(user).solve(state, Budget(steps_taken=5)).policy
+    assert again.stats.value == pytest.approx(optimum.value(5, _canal_state(state)), abs=1e-9)
+    assert again.decide(state) == policy.decide(state)
