@@ -147,6 +147,8 @@ def build_parser(help_requested: bool = True) -> argparse.ArgumentParser:
     p.add_argument("names", nargs="*")
     p.add_argument("--json", action="store_true", help="print only the JSON object")
     p.add_argument("--quick", action="store_true", help="small sizes (a smoke test)")
+    p.add_argument("--long", action="store_true",
+                   help="planner: also triangle-tireworld beyond p10, the largest size solved in 60 and 600 CPU-s")
     p.add_argument("--plot", action="store_true", help="write the benchmark's figures")
     return parser
 

@@ -382,6 +382,9 @@ BENCHMARKS = {"planner": False, "primitives": False, "motion": False, "shoe-sim"
               "sweep": False}
 
 
+LONG_BENCHMARKS = ("planner",)  # benchmarks with searches too long for the default run (--long)
+
+
 def cmd_bench(args) -> int:
     names = args.names or ["planner"]
     for name in names:
@@ -390,6 +393,11 @@ def cmd_bench(args) -> int:
     for name in names:
         module = importlib.import_module(f"tamp.bench.{name.replace('-', '_')}")
         kwargs = {"quick": args.quick}
+        if args.long:
+            if name not in LONG_BENCHMARKS:
+                raise InputError.at("<command line>", None, None, f"benchmark '{name}' has no long mode",
+                                    f"drop --long (it is for {', '.join(LONG_BENCHMARKS)})")
+            kwargs["long"] = True
         if args.plot:
             if not BENCHMARKS[name]:
                 raise InputError.at("<command line>", None, None, f"benchmark '{name}' draws no figures", "drop --plot")

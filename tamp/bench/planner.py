@@ -64,9 +64,11 @@ def _distribution(values: list[int]) -> dict:
             "max": ordered[-1], "mean": round(statistics.fmean(ordered), 3)}
 
 
-def run(quick: bool = False) -> dict:
+def run(quick: bool = False, long: bool = False) -> dict:
+    """``long`` adds the triangle-tireworld sizes beyond p10 (the largest solved in 60 and 600 CPU-s)."""
     from .adaptation import run as adaptation
     from .planner_core import run as core
+    from .planner_ippc import ippc
 
     domain = load_domain(SHOE)
     users = sorted((SHOE.parent / "users").glob("*.yaml"))
@@ -78,11 +80,14 @@ def run(quick: bool = False) -> dict:
     result = {"shoe_fitting": shoe}
     result.update(core(quick=quick))
     result["adaptation"] = adaptation(quick=quick)
+    result["ippc"] = ippc(quick=quick, long=long)
     result["targets"] = {
         "policy_from_scratch_ms<20": all(u["timing"]["policy_from_scratch_ms"] < 20 for u in shoe.values()),
         "decide_ms<0.5": all(u["timing"]["decide_ms"] < 0.5 for u in shoe.values()),
         "replan_ms<20": all(u["timing"]["replan_ms"] < 20 for u in shoe.values()),
         "goal_rate>=0.95": all(u["robustness"]["goal_rate"] >= 0.95 for u in shoe.values()),
         "no_run_over_budget": all(u["robustness"]["over_budget"] == 0 for u in shoe.values()),
+        "ippc_search_equals_vi_1e-6": all(r.get("goal_probability_equal_1e-6", True) and r.get("abs_value_difference", 0) <= 1e-6
+                                          for r in result["ippc"]["triangle_tireworld"] + result["ippc"]["other_problems"]),
     }
     return result
