@@ -115,7 +115,7 @@ def triangle_problem_pddl(k: int) -> str:
 PPDDL = Path(__file__).resolve().parents[2] / "tests" / "symbolic" / "ppddl" / "ippc"
 VI_MAX_STATES = 1_000_000  # the baseline enumerates at most this many states (p04: 843,098; p05: about 20 M)
 VI_CPU_SECONDS = 300.0
-LONG_SIZES = (12, 15, 20, 25, 30, 40, 50)
+LONG_SIZES = (12, 15, 20, 25, 30)
 
 
 def _imported(domain_file: Path, problem_text: str, name: str):
