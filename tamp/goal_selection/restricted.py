@@ -211,6 +211,8 @@ def beam_search(profile: Profile, scene: Scene, fmap: FeatureMap, start: tuple[i
     """Best placement found by relocating one object per level (a level per object), its V and path."""
     free = scene.grid.free_cells()
     n = len(start)
+    good = profile.points[profile.alpha > 0]
+    anchor = good[int(np.argmax(profile.value(good)))] if len(good) else fmap(np.array([start]))[0]
     beam = [(start, ())]
     best = (start, float(profile.value(fmap(np.array([start])))[0]), ())
     for _ in range(n):
@@ -227,10 +229,13 @@ def beam_search(profile: Profile, scene: Scene, fmap: FeatureMap, start: tuple[i
         if not kids:
             break
         arr = np.array(kids)
-        v, close = profile.value_and_shaping(fmap(arr))
+        feats = fmap(arr)
+        v = profile.value(feats)
+        close = -((feats - anchor) ** 2).sum(1)
         _, first = np.unique(arr, axis=0, return_index=True)
-        # half the beam by V, half by closeness to a state the person called tidy: where V is
-        # flat (far from every labelled state) closeness still leads toward the tidy region
+        # half the beam by V, half by closeness to the best state the person called tidy: where V
+        # is flat (far from every labelled state) closeness still leads toward the tidy region, and
+        # only the best one (a mislabelled scattered state would lead the beam astray)
         by_v = first[np.argsort(-v[first], kind="stable")[:width // 2]]
         rest = np.setdiff1d(first, by_v)
         by_close = rest[np.argsort(-close[rest], kind="stable")[:width - len(by_v)]]
