@@ -25,6 +25,7 @@ from typing import Any, Mapping
 
 import numpy as np
 
+from .checks import PrimitiveError
 from .frames import Frame, pose_frame, quat_left_matrix, rotation_quaternion, yaw_frame  # noqa: F401 (re-exported)
 
 log = logging.getLogger(__name__)
@@ -75,7 +76,8 @@ def frame_arrays(frames: Any, T: int, D: int) -> tuple[np.ndarray, np.ndarray]:
         A = np.broadcast_to(A[:, None], (A.shape[0], T) + A.shape[1:])
         b = np.broadcast_to(b[:, None], (b.shape[0], T) + b.shape[1:])
     if A.shape[1:] != (T, D, D) or b.shape[1:] != (T, D) or A.shape[0] != b.shape[0]:
-        raise ValueError(f"frames must be A (P, T, {D}, {D}) / b (P, T, {D}); got A {A.shape}, b {b.shape}")
+        raise PrimitiveError(f"must be A (P, T, {D}, {D}) / b (P, T, {D}); got A {A.shape}, b {b.shape}", "frames",
+                             "pass one Frame per task frame, or per-step (A, b) arrays")
     return np.ascontiguousarray(A), np.ascontiguousarray(b)
 
 
@@ -100,7 +102,8 @@ class Demonstration:
         if x.ndim == 1:
             x = x[:, None]
         if x.ndim != 2 or x.shape[0] != t.shape[0]:
-            raise ValueError(f"x must be (T, D) with T = len(t) = {t.shape[0]}, got {x.shape}")
+            raise PrimitiveError(f"must be (T, D) with T = len(t) = {t.shape[0]}, got {x.shape}", "Demonstration.x",
+                                 "store one state row per time stamp")
         A, b = frame_arrays(self.frames, x.shape[0], x.shape[1])
         for name, arr in (("t", t), ("x", x), ("A", A), ("b", b)):
             arr.setflags(write=False)
@@ -150,19 +153,21 @@ class DemoSet:
         demos = tuple(self.demos)
         object.__setattr__(self, "demos", demos)
         if not demos:
-            raise ValueError("a DemoSet needs at least one demonstration")
+            raise PrimitiveError("a DemoSet needs at least one demonstration", "demos", "pass one or more Demonstrations")
         D, P = demos[0].dim, demos[0].n_frames
         for i, d in enumerate(demos):
             if d.dim != D or d.n_frames != P:
-                raise ValueError(f"demonstration {i} has D={d.dim}, P={d.n_frames}; demonstration 0 has D={D}, P={P}")
+                raise PrimitiveError(f"has D={d.dim}, P={d.n_frames}; demonstration 0 has D={D}, P={P}", f"demos[{i}]",
+                                     "give every demonstration the same state blocks and frames")
         # no fields: the layout is unknown (the TP-HSMM then detects position + velocity itself)
         fields = tuple((str(k), int(v)) for k, v in self.fields)
         if fields and sum(v for _, v in fields) != D:
-            raise ValueError(f"fields {dict(fields)} add up to {sum(v for _, v in fields)}, the data has D={D}")
+            raise PrimitiveError(f"fields {dict(fields)} add up to {sum(v for _, v in fields)}, the data has D={D}",
+                                 "fields", "make the field sizes add up to the state's size")
         object.__setattr__(self, "fields", fields)
         names = tuple(self.frame_names) or tuple(f"frame{j}" for j in range(P))
         if len(names) != P:
-            raise ValueError(f"{len(names)} frame names for {P} frames")
+            raise PrimitiveError(f"{len(names)} frame names for {P} frames", "frame_names", "name every frame once")
         object.__setattr__(self, "frame_names", names)
 
     def __len__(self) -> int:

@@ -45,13 +45,16 @@ def world_frame_only(demos: DemoSet) -> DemoSet:
 
 def leave_one_out(demos: DemoSet, make_model: Callable[[], TPHSMM] = lambda: TPHSMM(6),
                   n_pos: int | None = None) -> dict:
-    """Mean / max RMSE, final-point error and spatial RMSE (metres, or the data's units) over folds."""
+    """Mean / max RMSE, final-point error and spatial RMSE (metres, or the data's units) over folds,
+    and the number of states each fold's model has (``make_model().fit`` may choose it, see
+    :class:`primitives.selection.AutoStates`: it then sees the training demonstrations only)."""
     if n_pos is None:
         blk = demos.block("position")
         n_pos = blk.stop if blk is not None else None
-    rmse, final, spatial = [], [], []
+    rmse, final, spatial, states = [], [], [], []
     for i in range(len(demos)):
         model = make_model().fit(demos.without(i))
+        states.append(model.n_states)
         n = n_pos or model.layout.n_pos
         d = demos[i]
         tr = model.generate(d.frames, d.x[0, :n])
@@ -60,4 +63,5 @@ def leave_one_out(demos: DemoSet, make_model: Callable[[], TPHSMM] = lambda: TPH
         spatial.append(rms(by_arc_length(tr.x), by_arc_length(d.x[:, :n])))
     r = lambda v: round(float(v), 5)  # noqa: E731
     return {"rmse_m": r(np.mean(rmse)), "rmse_max_m": r(np.max(rmse)), "final_error_m": r(np.mean(final)),
-            "final_error_max_m": r(np.max(final)), "spatial_rmse_m": r(np.mean(spatial)), "folds": len(demos)}
+            "final_error_max_m": r(np.max(final)), "spatial_rmse_m": r(np.mean(spatial)), "folds": len(demos),
+            "states_per_fold": states}

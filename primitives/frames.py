@@ -12,6 +12,8 @@ from typing import Sequence
 
 import numpy as np
 
+from .checks import PrimitiveError
+
 
 @dataclass(frozen=True, eq=False)
 class Frame:
@@ -24,7 +26,8 @@ class Frame:
         A = np.array(self.A, dtype=float)
         b = np.array(self.b, dtype=float).reshape(-1)
         if A.ndim != 2 or A.shape[0] != A.shape[1] or A.shape[0] != b.shape[0]:
-            raise ValueError(f"Frame needs A (D, D) and b (D,), got A {A.shape} and b {b.shape}")
+            raise PrimitiveError(f"needs A (D, D) and b (D,), got A {A.shape} and b {b.shape}", "Frame",
+                                 "pass a square rotation and an origin of the same size")
         A.setflags(write=False)
         b.setflags(write=False)
         object.__setattr__(self, "A", A)
@@ -43,7 +46,8 @@ class Frame:
         if dim == d:
             return self
         if dim % d:
-            raise ValueError(f"cannot lift a {d}-D frame to a {dim}-D state (not a multiple)")
+            raise PrimitiveError(f"cannot lift a {d}-D frame to a {dim}-D state (not a multiple)", "frames",
+                                 "pass frames of the position's size or of the model's state size")
         A = np.kron(np.eye(dim // d), self.A)
         b = np.concatenate([self.b, np.zeros(dim - d)])
         return Frame(A, b)

@@ -13,6 +13,7 @@ from typing import Any, Mapping
 
 import numpy as np
 
+from .checks import PrimitiveError
 from .hsmm import DurationModel
 from .promp import InteractionProMP, ProMP
 from .tphsmm import TPHSMM, Layout
@@ -21,7 +22,7 @@ from .tpgmm import TPGMMParams
 FORMAT_VERSION = 1
 
 
-class ModelFormatError(ValueError):
+class ModelFormatError(PrimitiveError):
     """A model file that this version cannot read (unknown version or kind, missing arrays)."""
 
 
@@ -86,6 +87,9 @@ def load_model(path: str | Path) -> Model:
                                f"{FORMAT_VERSION}); refit it (tamp learn --force)")
     with np.load(Path(path), allow_pickle=False) as z:
         a = {k: z[k] for k in z.files}
+    bad = next((k for k, v in a.items() if v.dtype.kind == "f" and not np.all(np.isfinite(v))), None)
+    if bad is not None:
+        raise ModelFormatError(f"array {bad} holds NaN or infinite values", str(path), "refit it (tamp learn --force)")
     try:
         if kind == "tp-hsmm":
             h = meta["hyper"]

@@ -16,6 +16,9 @@ from typing import Sequence
 
 import numpy as np
 
+from . import checks
+from .checks import PrimitiveError
+
 
 def basis(phases: np.ndarray, n_basis: int, width: float | None = None) -> np.ndarray:
     """Normalised Gaussian basis (len(phases), n_basis) with centres spread over [0, 1]."""
@@ -46,12 +49,14 @@ class ProMP:
             durations: Sequence[float] | None = None, dim_names: Sequence[str] = ()) -> "ProMP":
         """Trajectories (T_i, D), each mapped onto phase [0, 1]."""
         if len(trajectories) < 2:
-            raise ValueError("a ProMP needs at least two demonstrations to estimate a covariance")
-        D = trajectories[0].shape[1]
+            raise PrimitiveError("a ProMP needs at least two demonstrations to estimate a covariance", "trajectories",
+                                 "pass two or more demonstrations")
+        D = np.shape(trajectories[0])[-1]
         W = []
-        for y in trajectories:
-            if y.ndim != 2 or y.shape[1] != D:
-                raise ValueError(f"every trajectory must be (T, {D}), got {y.shape}")
+        for i, y in enumerate(trajectories):
+            y = checks.finite_array(y, f"trajectories[{i}]", (None, D), "re-record or drop that demonstration")
+            if y.shape[0] < 2:
+                raise PrimitiveError(f"has {y.shape[0]} sample(s)", f"trajectories[{i}]", "record at least 2 samples")
             Phi = basis(np.linspace(0.0, 1.0, y.shape[0]), n_basis)
             w = np.linalg.solve(Phi.T @ Phi + ridge * np.eye(n_basis), Phi.T @ y)  # (n_basis, D)
             W.append(w.T.reshape(-1))  # dim-major: [dim0 weights, dim1 weights, ...]
@@ -76,8 +81,19 @@ class ProMP:
     def condition(self, observed_dims: Sequence[int], values: np.ndarray, at_phase: float | Sequence[float] = 0.0,
                   noise: float | None = None) -> "ProMP":
         """The ProMP given ``values`` (n_phases, len(observed_dims)) of some dims at some phases."""
-        phases = np.atleast_1d(np.asarray(at_phase, dtype=float))
-        y = np.asarray(values, dtype=float).reshape(phases.shape[0], len(observed_dims)).reshape(-1)
+        phases = np.atleast_1d(checks.finite_array(at_phase, "at_phase", fix="pass phases in [0, 1]"))
+        if phases.ndim != 1 or np.any((phases < 0.0) | (phases > 1.0)):
+            raise PrimitiveError(f"must be phases in [0, 1], got {at_phase!r}", "at_phase", "pass phases in [0, 1]")
+        observed_dims = list(observed_dims)
+        bad = [d for d in observed_dims if not 0 <= int(d) < self.dim]
+        if bad:
+            raise PrimitiveError(f"dim {bad[0]} is not one of the ProMP's {self.dim} dims", "observed_dims",
+                                 f"pass dims in 0..{self.dim - 1}")
+        values = checks.finite_array(values, "values", fix="condition only on observed (finite) values")
+        if values.size != phases.shape[0] * len(observed_dims):
+            raise PrimitiveError(f"has {values.size} numbers, expected {phases.shape[0]} phase(s) x {len(observed_dims)} "
+                                 f"dims", "values", "pass (n_phases, len(observed_dims)) values")
+        y = values.reshape(-1)
         H = self.psi(phases, observed_dims)
         S = self.cov_w
         SH = S @ H.T
@@ -130,7 +146,8 @@ class InteractionProMP:
         obs = tuple(int(i) for i in observed)
         ctrl = tuple(i for i in range(D) if i not in obs)
         if not obs or not ctrl:
-            raise ValueError("an interaction ProMP needs observed and controlled dims")
+            raise PrimitiveError("an interaction ProMP needs observed and controlled dims", "observed",
+                                 f"observe some but not all of the {D} dims")
         return cls(ProMP.fit(trajectories, n_basis, ridge, reg, durations, dim_names), obs, ctrl)
 
     def condition(self, observed_dims: Sequence[int] | None, values: np.ndarray,

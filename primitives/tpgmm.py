@@ -16,12 +16,13 @@ from __future__ import annotations
 
 import logging
 from dataclasses import dataclass
-from typing import Sequence
+from typing import Callable, Sequence
 
 import numpy as np
 from scipy.special import logsumexp
 
 from .demos import Frame
+from .quaternions import flip, hemisphere_signs
 
 log = logging.getLogger(__name__)
 
@@ -115,9 +116,11 @@ def _m_step(Xl: np.ndarray, gamma: np.ndarray, psi: np.ndarray) -> tuple[np.ndar
 
 def fit_tpgmm(Xl: np.ndarray, starts: Sequence[int], n_states: int, reg: float = 1e-3,
               init: str = "time", max_iter: int = 200, tol: float = 1e-4,
-              rng: np.random.Generator | None = None) -> TPGMMParams:
+              rng: np.random.Generator | None = None,
+              progress: Callable[[int, int], None] | None = None) -> TPGMMParams:
     """EM for a TP-GMM. ``Xl`` (P, N, D) holds all demonstrations seen from every frame,
-    concatenated; ``starts`` are the first indices of the demonstrations."""
+    concatenated; ``starts`` are the first indices of the demonstrations; ``progress(it, max_iter)``
+    is called after every iteration."""
     P, N, D = Xl.shape
     if N < n_states:
         raise ValueError(f"{N} samples cannot support {n_states} states")
@@ -146,6 +149,8 @@ def fit_tpgmm(Xl: np.ndarray, starts: Sequence[int], n_states: int, reg: float =
             break
         gamma = np.exp(logp - norm)
         priors, mu, sigma = _m_step(Xl, gamma, psi)
+        if progress is not None:
+            progress(it + 1, max_iter)
     log.debug("TP-GMM EM: %d iterations, objective %.3f", len(history), history[-1])
     return TPGMMParams(priors, mu, sigma, np.array(history), np.array(lls))
 
@@ -163,8 +168,9 @@ def product_of_gaussians(mus: np.ndarray, sigmas: np.ndarray) -> tuple[np.ndarra
     return mean, 0.5 * (cov + cov.T)
 
 
-def combine_frames(params: TPGMMParams, frames: Sequence[Frame]) -> tuple[np.ndarray, np.ndarray]:
-    """World-frame Gaussian per state for new task parameters: (K, D) means, (K, D, D) covariances."""
+def combine_frames(params: TPGMMParams, frames: Sequence[Frame], quat: slice | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """World-frame Gaussian per state for new task parameters: (K, D) means, (K, D, D) covariances.
+    ``quat``: the columns of a unit-quaternion block, put in one hemisphere before the product."""
     P, D = params.n_frames, params.dim
     if len(frames) != P:
         raise ValueError(f"the model has {P} frames, {len(frames)} given")
@@ -174,12 +180,15 @@ def combine_frames(params: TPGMMParams, frames: Sequence[Frame]) -> tuple[np.nda
     mw = np.einsum("pde,kpe->kpd", A, params.mu) + b[None]  # (K, P, D)
     sw = np.einsum("pde,kpef,pgf->kpdg", A, params.sigma, A)  # A S A^T
     lam = np.linalg.inv(sw)  # (K, P, D, D)
+    if quat is not None:
+        mw, lam = flip(mw, lam, hemisphere_signs(mw, lam, quat), quat)
     cov = np.linalg.inv(lam.sum(axis=1))
     mean = np.einsum("kde,kpef,kpf->kd", cov, lam, mw)
     return mean, 0.5 * (cov + np.swapaxes(cov, -1, -2))
 
 
-def combine_frames_per_step(params: TPGMMParams, A: np.ndarray, b: np.ndarray, seq: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def combine_frames_per_step(params: TPGMMParams, A: np.ndarray, b: np.ndarray, seq: np.ndarray,
+                            quat: slice | None = None) -> tuple[np.ndarray, np.ndarray]:
     """Moving task parameters: A (P, T, D, D), b (P, T, D) and the state per step seq (T,) ->
     the product of Gaussians of the active state at every step, (T, D) and (T, D, D)."""
     mu = params.mu[seq]  # (T, P, D)
@@ -188,6 +197,8 @@ def combine_frames_per_step(params: TPGMMParams, A: np.ndarray, b: np.ndarray, s
     mw = np.einsum("tpde,tpe->tpd", At, mu) + np.swapaxes(b, 0, 1)
     sw = At @ sigma @ np.swapaxes(At, -1, -2)
     lam = np.linalg.inv(sw)
+    if quat is not None:
+        mw, lam = flip(mw, lam, hemisphere_signs(mw, lam, quat), quat)
     cov = np.linalg.inv(lam.sum(axis=1))
     mean = np.einsum("tde,tpef,tpf->td", cov, lam, mw)
     return mean, 0.5 * (cov + np.swapaxes(cov, -1, -2))

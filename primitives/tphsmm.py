@@ -4,14 +4,17 @@ from __future__ import annotations
 
 import logging
 from dataclasses import dataclass
-from typing import Sequence
+from typing import Callable, Sequence
 
 import numpy as np
 from scipy.special import logsumexp
 
+from . import checks
+from .checks import PrimitiveError
 from .demos import DemoSet, Demonstration, Frame
 from .hsmm import DurationModel, forward_variable, learn_durations, resume_sequence, state_sequence, time_in_state
 from .lqt import integrator, lqt_riccati
+from .quaternions import align_views, continuous_references, lift_pose_frame
 from .demos import frame_arrays
 from .tpgmm import TPGMMParams, combine_frames, combine_frames_per_step, fit_tpgmm, gauss_logpdf, state_logpdf
 
@@ -45,6 +48,15 @@ class Layout:
     @property
     def dim(self) -> int:
         return self.n_pos * (2 if self.has_velocity else 1) + self.n_extra
+
+    @property
+    def quaternion(self) -> slice | None:
+        """The columns of the unit-quaternion block (None without orientation)."""
+        return slice(self.dim - 4, self.dim) if self.orientation else None
+
+    def lift(self, frame: Frame) -> Frame:
+        """A frame of the position's size (or position + velocity) acting on the whole state."""
+        return lift_pose_frame(frame, self.n_pos, self.has_velocity, self.n_extra, self.orientation)
 
 
 def layout_of(demos: DemoSet | Sequence[Demonstration], n_pos: int | None = None) -> Layout:
@@ -86,8 +98,8 @@ class TPHSMM:
 
     def __init__(self, n_states: int = 6, reg: float = 1e-4, init: str = "time", control_weight: float = 1e-2,
                  max_iter: int = 200, tol: float = 1e-4, n_pos: int | None = None, seed: int = 0):
-        if n_states < 1:
-            raise ValueError("n_states must be >= 1")
+        if isinstance(n_states, bool) or not isinstance(n_states, (int, np.integer)) or n_states < 1:
+            raise PrimitiveError(f"must be an integer >= 1, got {n_states!r}", "n_states", "pass e.g. n_states=6")
         self.n_states, self.reg, self.init, self.control_weight = int(n_states), float(reg), init, float(control_weight)
         self.max_iter, self.tol, self.n_pos, self.seed = int(max_iter), float(tol), n_pos, int(seed)
         self.params: TPGMMParams | None = None
@@ -102,16 +114,20 @@ class TPHSMM:
                 "max_iter": self.max_iter, "tol": self.tol, "n_pos": self.n_pos, "seed": self.seed}
 
     # ------------------------------------------------------------------ learning
-    def fit(self, demos: DemoSet | Sequence[Demonstration]) -> "TPHSMM":
-        if len(demos) == 0:
-            raise ValueError("no demonstrations to fit")
+    def fit(self, demos: DemoSet | Sequence[Demonstration],
+            progress: Callable[[int, int], None] | None = None) -> "TPHSMM":
+        """EM over all frames jointly; ``progress(iteration, max_iter)`` is called after every EM
+        iteration (a long fit can say how far it is)."""
+        if len(demos) and demos[0].n_frames == 0:
+            raise PrimitiveError("a TP-HSMM needs at least one task frame per demonstration", "demos",
+                                 "record the task frames (e.g. start and target) with the demonstrations")
+        checks.demonstrations(demos, self.n_states)
         self.layout = layout_of(demos, self.n_pos)
         if isinstance(demos, DemoSet):
             self.frame_names = demos.frame_names
-        P = demos[0].n_frames
-        if P == 0:
-            raise ValueError("a TP-HSMM needs at least one task frame per demonstration")
         views = [d.local() for d in demos]  # each (P, T, D)
+        if self.layout.orientation:
+            views = align_views(views, self.layout.quaternion)
         starts = np.cumsum([0] + [v.shape[1] for v in views[:-1]])
         Xl = np.concatenate(views, axis=1)
         self.dt = float(np.median([d.dt for d in demos]))
@@ -119,7 +135,7 @@ class TPHSMM:
         size = np.mean([np.sqrt(np.mean(np.sum((d.x[:, :n] - d.x[:, :n].mean(0)) ** 2, axis=1))) for d in demos])
         self.scale = (float(max(size, 1e-12)), float(np.median([d.t[-1] - d.t[0] for d in demos])))
         self.params = fit_tpgmm(Xl, starts, self.n_states, self.reg, self.init, self.max_iter, self.tol,
-                                np.random.default_rng(self.seed))
+                                np.random.default_rng(self.seed), progress)
         seqs = self._decode(views)
         self.durations = learn_durations(seqs, self.n_states)
         return self
@@ -159,7 +175,7 @@ class TPHSMM:
         """Per-state world Gaussians for these frames; velocities scaled by 1 / duration_scale so
         the slower motion follows the same path."""
         self._check_fitted()
-        mean, cov = combine_frames(self.params, frames)
+        mean, cov = combine_frames(self.params, [self.layout.lift(f) for f in frames], self.layout.quaternion)
         return self._speed(mean, cov, duration_scale)
 
     def _speed(self, mean: np.ndarray, cov: np.ndarray, duration_scale: float) -> tuple[np.ndarray, np.ndarray]:
@@ -176,39 +192,64 @@ class TPHSMM:
         dt = self.dt if dt is None else float(dt)
         return self.durations.scaled(duration_scale * self.dt / dt), dt
 
-    def _initial_state(self, start: np.ndarray, first_mean: np.ndarray) -> np.ndarray:
-        """Integrator state from a position, the model's state layout, or the full integrator state.
-        Given a position only, velocity starts at zero and extra dims (orientation) at the first
-        state's mean."""
+    def _initial_state(self, start: np.ndarray, first_mean: np.ndarray, argument: str = "start") -> np.ndarray:
+        """Integrator state [pos, vel, extra] from a position, position + velocity, the model's state
+        layout, or the full integrator state. Missing velocity starts at zero and missing extra dims
+        (orientation) at the first reference's mean; a quaternion is put in the references' hemisphere."""
         lay = self.layout
-        start = np.asarray(start, dtype=float).reshape(-1)
-        x0 = np.zeros(2 * lay.n_pos + lay.n_extra)
-        if start.shape[0] == lay.n_pos:
-            x0[:lay.n_pos] = start
-            x0[2 * lay.n_pos:] = first_mean[lay.dim - lay.n_extra:]
-        elif start.shape[0] == 2 * lay.n_pos + lay.n_extra or start.shape[0] == lay.dim:
-            if lay.has_velocity or start.shape[0] == 2 * lay.n_pos + lay.n_extra:
-                x0[:2 * lay.n_pos] = start[:2 * lay.n_pos]
-                x0[2 * lay.n_pos:] = start[2 * lay.n_pos:]
-            else:
-                x0[:lay.n_pos] = start[:lay.n_pos]
-                x0[2 * lay.n_pos:] = start[lay.n_pos:]
+        start = checks.finite_array(start, argument, (None,), "pass the current tool state as finite numbers")
+        n, e = lay.n_pos, lay.n_extra
+        x0 = np.zeros(2 * n + e)
+        x0[2 * n:] = first_mean[lay.dim - e:]
+        sizes = {n: (n, 0), 2 * n + e: (2 * n, e), lay.dim: (lay.dim - e, e)}
+        if e and lay.has_velocity:
+            sizes.setdefault(2 * n, (2 * n, 0))
+        if start.shape[0] not in sizes:
+            raise PrimitiveError(f"has {start.shape[0]} values; the model's state is position ({n}), "
+                                 f"{'position + velocity (' + str(2 * n) + '), ' if lay.has_velocity else ''}"
+                                 f"or the full state ({lay.dim})", argument, "pass the tool position or its full state")
+        head, extra = sizes[start.shape[0]]
+        if head == lay.dim - e and not lay.has_velocity:
+            x0[:n] = start[:n]
         else:
-            raise ValueError(f"start must be the position ({lay.n_pos},) or the state ({lay.dim},), got {start.shape}")
+            x0[:head] = start[:head]
+        if extra:
+            x0[2 * n:] = start[head:head + extra]
+            if lay.orientation and x0[2 * n:] @ first_mean[lay.dim - e:] < 0:
+                x0[2 * n:] *= -1.0  # the same rotation, on the side of the references
         return x0
+
+    def _check_call(self, frames: Sequence, duration_scale: float, dt: float | None, n_steps: int | None) -> None:
+        checks.frames(frames, self.params.n_frames)
+        checks.positive(duration_scale, "duration_scale", "pass the speed's duration factor, e.g. 1.0")
+        if dt is not None:
+            checks.positive(dt, "dt", "pass the control period in seconds, e.g. 0.01")
+        if n_steps is not None and (isinstance(n_steps, bool) or not isinstance(n_steps, (int, np.integer)) or n_steps < 2):
+            raise PrimitiveError(f"must be an integer >= 2, got {n_steps!r}", "n_steps", "pass None for the learned duration")
 
     def _references(self, frames, seq: np.ndarray, duration_scale: float) -> tuple[np.ndarray, np.ndarray]:
         """Per-step reference means (T, D) and precisions (T, D, D). ``frames``: P constant
         :class:`Frame` s, or per frame a pair (A (T, D, D), b (T, D)) for moving task parameters."""
+        lay = self.layout
         if all(isinstance(f, Frame) for f in frames):
             mean, cov = self.state_gaussians(frames, duration_scale)
-            return mean[seq], np.linalg.inv(cov)[seq]
-        A, b = frame_arrays(list(frames), seq.shape[0], self.layout.dim)
-        if A.shape[0] != self.params.n_frames:
-            raise ValueError(f"the model has {self.params.n_frames} frames, {A.shape[0]} given")
-        mean, cov = combine_frames_per_step(self.params, A, b, seq)
-        mean, cov = self._speed(mean, cov, duration_scale)
-        return mean, np.linalg.inv(cov)
+            mean, prec = mean[seq], np.linalg.inv(cov)[seq]
+        else:
+            A, b = frame_arrays([self._lift_moving(f) for f in frames], seq.shape[0], lay.dim)
+            mean, cov = combine_frames_per_step(self.params, A, b, seq, lay.quaternion)
+            mean, cov = self._speed(mean, cov, duration_scale)
+            prec = np.linalg.inv(cov)
+        return continuous_references(mean, prec, lay.quaternion) if lay.orientation else (mean, prec)
+
+    def _lift_moving(self, frame):
+        """A constant Frame, or per-step (A (T, d, d), b (T, d)), lifted to the model's state."""
+        if isinstance(frame, Frame):
+            return self.layout.lift(frame)
+        A, b = np.asarray(frame[0], dtype=float), np.asarray(frame[1], dtype=float)
+        if A.ndim == 2:
+            return self.layout.lift(Frame(A, b))
+        lifted = [self.layout.lift(Frame(a, bb)) for a, bb in zip(A, b)]
+        return np.stack([f.A for f in lifted]), np.stack([f.b for f in lifted])
 
     def _steps(self, frames, n_steps: int | None, dm: DurationModel) -> int:
         if n_steps:
@@ -249,6 +290,7 @@ class TPHSMM:
         defaults to the expected duration of the most likely state path.
         """
         self._check_fitted()
+        self._check_call(frames, duration_scale, dt, n_steps)
         dm, dt = self._timing(duration_scale, dt)
         seq = state_sequence(dm, self._steps(frames, n_steps, dm))
         mean, prec = self._references(frames, seq, duration_scale)
@@ -262,12 +304,16 @@ class TPHSMM:
         already spent in it gives the residual duration, and the sequence continues from there
         (so a motion that was held up resumes where it is, not where the clock says)."""
         self._check_fitted()
+        self._check_call(frames, duration_scale, dt, n_steps)
+        elapsed = float(checks.finite_array(elapsed, "elapsed", (), "pass the seconds since the motion started"))
+        if elapsed < 0:
+            raise PrimitiveError(f"must be >= 0, got {elapsed:g}", "elapsed", "pass the seconds since the motion started")
         dm, dt = self._timing(duration_scale, dt)
         k = max(0, int(round(elapsed / dt)))
         prior = forward_variable(dm, k + 1)[k]
         mean, cov = self.state_gaussians([f if isinstance(f, Frame) else Frame(np.asarray(f[0])[0], np.asarray(f[1])[0])
                                           for f in frames], duration_scale)
-        x = self._initial_state(current, mean[int(np.argmax(prior))])
+        x = self._initial_state(current, mean[int(np.argmax(prior))], "current")
         lay = self.layout
         y = np.concatenate([x[:lay.n_pos], x[lay.n_pos:2 * lay.n_pos] if lay.has_velocity else [], x[2 * lay.n_pos:]])
         loglik = np.array([gauss_logpdf(y[None], mean[i], cov[i])[0] for i in range(self.n_states)])

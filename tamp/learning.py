@@ -3,8 +3,13 @@
 A domain's ``primitives:`` section maps a primitive name to its spec::
 
     primitives:
-      insert_shoe: {demos: demos/insert_shoe, model: tp-hsmm, states: 6}
+      insert_shoe: {demos: demos/insert_shoe, model: tp-hsmm}            # states: auto (the default)
+      grasp_cup: {demos: demos/grasp_cup, model: tp-hsmm, states: 6}     # a fixed number of states
       strap: {demos: demos/strap, model: promp, observed: [shoulder, elbow, hand], basis: 15}
+
+``states: auto`` picks K per primitive by cross-validated reproduction error over the
+demonstrations (:mod:`primitives.selection` says why); the result and the candidates' scores are
+reported, and a fixed K the data cannot support gets a warning.
 
 Fitted models go to ``<domain>/cache/<primitive>.npz`` through the artefact store
 (:mod:`tamp.artifacts`): keyed by a hash of the demonstration files, the spec with its defaults and
@@ -20,9 +25,10 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Mapping
 
-from primitives import DemoFileError, DemoSet, InteractionProMP, TPHSMM, load_demos, load_model, save_model
-from primitives.demos import MANIFEST
+from primitives import DemoFileError, DemoSet, InteractionProMP, PrimitiveError, TPHSMM, load_demos, load_model, save_model
+from primitives.demos import DATA, MANIFEST
 from primitives.persistence import FORMAT_VERSION
+from primitives.selection import AutoStates, Selection, support_warnings
 
 from . import artifacts
 from .errors import InputError, Problem
@@ -45,10 +51,15 @@ class LearnResult:
     n_demos: int
     demo_hash: str
     plots: tuple[Path, ...] = ()
+    states: str = ""  # how K was set, e.g. "K=6 (fixed)" or the auto selection's table
+    warnings: tuple[str, ...] = ()
 
     def __str__(self) -> str:
         what = f"fitted in {self.seconds:.2f} s" if self.refit else "cached model is current"
         text = f"{self.name}: {self.model}, {self.n_demos} demonstrations, {what} -> {self.cache}"
+        if self.states:
+            text += f"\n  states: {self.states}"
+        text += "".join(f"\n  warning: {w}" for w in self.warnings)
         if self.plots:
             text += f" (plots: {', '.join(p.name for p in self.plots)})"
         return text
@@ -87,11 +98,28 @@ def _load(demo_dir: Path) -> DemoSet:
         raise InputError(Problem(exc.file, pos[0] if pos else None, pos[1] if pos else None, exc.message, exc.fix)) from None
 
 
-def _tphsmm(spec: Mapping) -> TPHSMM:
-    """The unfitted model a tp-hsmm spec asks for (defaults filled in)."""
-    return TPHSMM(n_states=int(spec.get("states", 6)), reg=float(spec.get("reg", 1e-4)),
-                  init=str(spec.get("init", "time")), control_weight=float(spec.get("control_weight", 1e-2)),
-                  seed=int(spec.get("seed", 0)))
+AUTO = "auto"
+SELECTION = "cross-validated reproduction RMSE, v1"  # part of the cache key: a new criterion refits
+
+
+def _tphsmm(spec: Mapping, n_states: int | None = None) -> TPHSMM:
+    """The unfitted model a tp-hsmm spec asks for (defaults filled in; ``n_states`` for states: auto)."""
+    states = spec.get("states", AUTO)
+    return TPHSMM(n_states=int(n_states if n_states is not None else (6 if states == AUTO else states)),
+                  reg=float(spec.get("reg", 1e-4)), init=str(spec.get("init", "time")),
+                  control_weight=float(spec.get("control_weight", 1e-2)), seed=int(spec.get("seed", 0)))
+
+
+def demo_samples(demo_dir: Path) -> int | None:
+    """The number of samples in a demonstration folder, from the array headers (None: unreadable;
+    loading reports why)."""
+    import numpy as np
+
+    try:
+        with np.load(Path(demo_dir) / DATA, allow_pickle=False) as npz:
+            return sum(npz[k].shape[0] for k in npz.files if k.startswith("x_"))
+    except (OSError, ValueError, IndexError):
+        return None
 
 
 def _demo_files(demo_dir: Path) -> list[Path]:
@@ -102,6 +130,9 @@ def _resolved(spec: Mapping) -> dict:
     resolved = {str(k): v for k, v in spec.items()}
     if spec.get("model", "tp-hsmm") == "tp-hsmm":
         resolved["hyper"] = _tphsmm(spec).hyper()
+        if spec.get("states", AUTO) == AUTO:
+            resolved["hyper"]["n_states"] = AUTO
+            resolved["selection"] = SELECTION
     return resolved
 
 
@@ -120,14 +151,51 @@ def artifact(domain_dir: Path, name: str, spec: Mapping) -> artifacts.Artifact:
                               f"primitive {FORMAT_VERSION}")
 
 
-def fit_spec(demos: DemoSet, spec: Mapping, name: str = "?", domain_dir: Path = Path(".")):
+@dataclass(frozen=True)
+class Fitted:
+    model: object
+    states: str = ""  # how K was set
+    warnings: tuple[str, ...] = ()
+
+
+def _em_progress(progress: Progress | None, name: str, after_s: float = 2.0):
+    """An EM callback that shows a bar once a fit has taken longer than ``after_s``."""
+    if progress is None:
+        return None
+    t0 = time.perf_counter()
+
+    def report(it: int, max_iter: int) -> None:
+        if time.perf_counter() - t0 > after_s:
+            progress.bar(f"{name}: EM iterations", it, max_iter)
+    return report
+
+
+def _fit_tphsmm(demos: DemoSet, spec: Mapping, name: str, domain_dir: Path, progress: Progress | None) -> Fitted:
+    states = spec.get("states", AUTO)
+    try:
+        if states == AUTO:
+            auto = AutoStates(lambda k: _tphsmm(spec, k))
+            bar = (lambda done, total: progress.bar(f"{name}: choosing K", done, total)) if progress else None
+            model = auto.fit(demos, bar)
+            sel: Selection = auto.selection
+            return Fitted(model, f"auto -> {sel.describe()}", sel.warnings)
+        warnings = support_warnings(demos, int(states))
+        model = _tphsmm(spec).fit(demos, _em_progress(progress, name))
+        return Fitted(model, f"K={int(states)} (fixed)", warnings)
+    except PrimitiveError as exc:
+        key = "states" if exc.argument == "n_states" else "demos"
+        raise _spec_error(domain_dir, spec, key if key in spec else None, f"primitive {name}: {exc.message}", exc.fix) from None
+
+
+def fit_spec(demos: DemoSet, spec: Mapping, name: str = "?", domain_dir: Path = Path("."),
+             progress: Progress | None = None) -> Fitted:
     """Fit the model a spec asks for."""
     model = spec.get("model", "tp-hsmm")
     if model == "tp-hsmm":
         if demos.n_frames == 0:
             raise _spec_error(domain_dir, spec, "model", f"primitive {name}: a tp-hsmm needs task frames, the demos have none",
                               "use model: promp, or record frames with the demonstrations")
-        return _tphsmm(spec).fit(demos)
+        return _fit_tphsmm(demos, spec, name, domain_dir, progress)
     names = [k for k, _ in demos.fields]
     observed = [str(o) for o in spec.get("observed", [k for k in names if k != "position"])]
     missing = [o for o in observed if demos.block(o) is None]
@@ -135,15 +203,19 @@ def fit_spec(demos: DemoSet, spec: Mapping, name: str = "?", domain_dir: Path = 
         raise _spec_error(domain_dir, spec, "observed", f"primitive {name}: observed field {missing[0]!r} is not in the demos",
                           f"use fields of the demos: {', '.join(names)}")
     dims = [i for o in observed for i in range(demos.block(o).start, demos.block(o).stop)]
-    return InteractionProMP.fit([d.x for d in demos], dims, n_basis=int(spec.get("basis", 15)),
-                                durations=[d.t[-1] - d.t[0] for d in demos],
-                                dim_names=tuple(f"{k}{i}" for k, n in demos.fields for i in range(n)))
+    return Fitted(InteractionProMP.fit([d.x for d in demos], dims, n_basis=int(spec.get("basis", 15)),
+                                       durations=[d.t[-1] - d.t[0] for d in demos],
+                                       dim_names=tuple(f"{k}{i}" for k, n in demos.fields for i in range(n))))
 
 
-def _fit_and_save(art: artifacts.Artifact, demos: DemoSet, spec: Mapping, name: str, domain_dir: Path):
-    model = fit_spec(demos, spec, name, domain_dir)
-    artifacts.save(art, lambda tmp: save_model(model, tmp, {"primitive": name}), {"n_demos": len(demos)})
-    return model
+def _fit_and_save(art: artifacts.Artifact, demos: DemoSet, spec: Mapping, name: str, domain_dir: Path,
+                  progress: Progress | None = None) -> Fitted:
+    fitted = fit_spec(demos, spec, name, domain_dir, progress)
+    for w in fitted.warnings:
+        log.warning("primitive %s: %s", name, w)
+    artifacts.save(art, lambda tmp: save_model(fitted.model, tmp, {"primitive": name}),
+                   {"n_demos": len(demos), "states": fitted.states, "warnings": list(fitted.warnings)})
+    return fitted
 
 
 def stale_primitives(domain_dir: Path, specs: Mapping[str, Mapping]) -> list[str]:
@@ -169,7 +241,7 @@ def load_primitive(domain_dir: Path, name: str, spec: Mapping, progress: Progres
         demos = _load(_demo_dir(domain_dir, name, spec))
         if say is not None:
             say(f"fitting {art.what} ({len(demos)} demonstrations)")
-        model = _fit_and_save(art, demos, spec, name, domain_dir)
+        model = _fit_and_save(art, demos, spec, name, domain_dir, progress).model
     return model
 
 
@@ -192,7 +264,7 @@ def learn_domain(domain_dir: Path, specs: Mapping[str, Mapping], plot: bool = Fa
         demos = _load(demo_dir) if refit or plot else None
         if refit:
             progress.say(f"fitting {name} ({len(demos)} demonstrations)")
-            model = _fit_and_save(art, demos, spec, str(name), domain_dir)
+            model = _fit_and_save(art, demos, spec, str(name), domain_dir, progress).model
         else:
             progress.say(f"{name}: cached model is current")
         seconds = time.perf_counter() - t0
@@ -204,6 +276,8 @@ def learn_domain(domain_dir: Path, specs: Mapping[str, Mapping], plot: bool = Fa
             plots = tuple(plot_primitive(model, demos, domain_dir / "cache" / "plots", str(name)))
         side = artifacts.read_sidecar(art) or {}
         n = len(demos) if demos is not None else int(side.get("meta", {}).get("n_demos", 0) or 0)
-        results.append(LearnResult(str(name), str(spec.get("model", "tp-hsmm")), art.path, refit, seconds, n, art.key, plots))
+        meta = side.get("meta", {})
+        results.append(LearnResult(str(name), str(spec.get("model", "tp-hsmm")), art.path, refit, seconds, n, art.key, plots,
+                                   str(meta.get("states", "")), tuple(str(w) for w in meta.get("warnings", ()))))
         progress.bar("primitives", i + 1, len(specs))
     return results

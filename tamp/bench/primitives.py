@@ -9,6 +9,11 @@
   the unconditioned mean.
 - Speed modulation: generated durations against the declared factors, and the spatial path
   difference between speed levels.
+- Model selection: leave-one-out RMSE of every fixed K in 3..12 against ``states: auto`` (whose
+  K is chosen in each fold from the nine training demonstrations only, by cross-validated
+  reproduction error), per shipped primitive and on synthetic two-frame 2-D position + velocity
+  sets (seed 7, and seed 2027 held out: written before the selection was tuned); BIC's choice for
+  comparison.
 - Timings (medians): fit of 10 demos x 200 steps x 3 frames with K = 6, generation of 200 steps,
   ProMP conditioning; baselines: batch least-squares LQT, scikit-learn's GaussianMixture on the
   stacked frame views.
@@ -27,6 +32,7 @@ import numpy as np
 from primitives import Frame, InteractionProMP, TPHSMM, load_demos
 from primitives.evaluate import by_arc_length as _arc, leave_one_out, rms as _rms, world_frame_only
 from primitives.lqt import integrator, lqt_batch, lqt_riccati
+from primitives.selection import CANDIDATES, AutoStates
 from primitives.teacher import SHOE_PRIMITIVES, random_frames_set, reach_2d
 
 ROOT = Path(__file__).resolve().parents[2] / "domains"
@@ -128,6 +134,39 @@ def _synthetic_2d(n_states: int) -> dict:
     return res
 
 
+def _bic_choice(demos) -> int:
+    """K with the lowest BIC (every sample counted as independent), for comparison."""
+    N, P, D = sum(d.n_steps for d in demos), demos.n_frames, demos.dim
+    bic = {}
+    for K in CANDIDATES:
+        m = TPHSMM(K).fit(demos)
+        bic[K] = -2.0 * m.params.loglik[-1] + (K * P * (D + D * (D + 1) / 2) + K - 1) * np.log(N)
+    return min(bic, key=bic.get)
+
+
+def _selection_row(demos) -> dict:
+    fixed = {K: leave_one_out(demos, lambda K=K: TPHSMM(K))["rmse_m"] for K in CANDIDATES}
+    best = min(fixed, key=fixed.get)
+    t0 = time.process_time()
+    auto = leave_one_out(demos, AutoStates)
+    cpu = (time.process_time() - t0) / len(demos)
+    return {"fixed_k_rmse_m": {str(k): v for k, v in fixed.items()}, "best_fixed_k": best, "best_fixed_rmse_m": fixed[best],
+            "auto_rmse_m": auto["rmse_m"], "auto_final_error_m": auto["final_error_m"], "auto_k_per_fold": auto["states_per_fold"],
+            "auto_over_best": round(auto["rmse_m"] / max(fixed[best], 1e-12), 3), "auto_cpu_s_per_selection": round(cpu, 2),
+            "bic_k": _bic_choice(demos), "pass": bool(auto["rmse_m"] <= fixed[best])}
+
+
+def _model_selection(names: tuple[str, ...], held_out: bool) -> dict:
+    sets = {name: load_demos(SHOE / "demos" / name) for name in names}
+    sets["synthetic_2d_seed7"] = reach_2d(10, np.random.default_rng(7))
+    if held_out:
+        sets["synthetic_2d_seed2027_held_out"] = reach_2d(10, np.random.default_rng(2027))
+    rows = {name: _selection_row(demos) for name, demos in sets.items()}
+    return {"criterion": "leave-one-out RMSE; auto picks K per fold from the training demos only",
+            "per_set": rows, "pass": all(r["pass"] for r in rows.values()),
+            "worst_auto_over_best": max(r["auto_over_best"] for r in rows.values())}
+
+
 def _timings(repeats: int) -> dict:
     rng = np.random.default_rng(3)
     demos = random_frames_set(10, 3, rng)
@@ -206,9 +245,11 @@ def run(quick: bool = False) -> dict:
         "synthetic_2d_pos_vel_two_frames": _synthetic_2d(n_states),
         "speed_modulation": _speed(names, n_states),
         "online": _online(n_states),
+        "model_selection": _model_selection(names, not quick),
         "timing": _timings(3 if quick else 7),
     }
     checked = [result["leave_one_out"][n]["pass"] for n in CHECKED]
-    result["pass"] = bool(all(checked) and result["speed_modulation"]["pass"] and result["timing"]["pass"])
+    result["pass"] = bool(all(checked) and result["speed_modulation"]["pass"] and result["timing"]["pass"]
+                          and result["model_selection"]["pass"])
     result["seconds"] = round(time.perf_counter() - t0, 2)
     return result

@@ -279,7 +279,7 @@ def _primitives(node: YMap, source: Path, c: Collector) -> list[tuple[str, Any]]
             spec = YMap()
             spec.pos = raw.where_key(key)
         spec = want_map(spec, raw.where(key), c, f"the learning spec of primitive '{key}'", "{demos: demos/<name>, model: tp-hsmm, states: 6}")
-        if pname is not None and spec is not None and _primitive_spec_ok(pname, spec, c):
+        if pname is not None and spec is not None and _primitive_spec_ok(pname, spec, c, source):
             demos = spec.get("demos")
             if isinstance(demos, str) and not (source.parent / demos).is_dir():  # the symbolic world needs none
                 c.warning(spec.where("demos"), f"primitive {pname}: no demonstration folder {demos} next to the domain "
@@ -302,7 +302,7 @@ PRIMITIVE_MODELS = ("tp-hsmm", "promp")
 PRIMITIVE_KEYS = ("demos", "model", "states", "reg", "control_weight", "init", "basis", "observed", "seed")
 
 
-def _primitive_spec_ok(name: str, spec: YMap, c: Collector) -> bool:
+def _primitive_spec_ok(name: str, spec: YMap, c: Collector, source: Path) -> bool:
     before = len(c.errors)
     what = f"primitive '{name}'"
     for key in spec:
@@ -318,8 +318,16 @@ def _primitive_spec_ok(name: str, spec: YMap, c: Collector) -> bool:
     if not isinstance(model, str) or model not in PRIMITIVE_MODELS:
         c.error(spec.where("model"), f"model: of {what} is {model!r}, not a known model{did_you_mean(model, PRIMITIVE_MODELS)}",
                 f"use one of: {', '.join(PRIMITIVE_MODELS)}")
-    if "states" in spec:
-        want_int(spec["states"], spec.where("states"), c, f"states: of {what}", 1)
+    if "states" in spec and spec["states"] != "auto":
+        states = want_int(spec["states"], spec.where("states"), c, f"states: of {what} (or auto)", 1)
+        demos = spec.get("demos")
+        if states is not None and isinstance(demos, str) and (source.parent / demos).is_dir():
+            from ..learning import demo_samples  # reads the array shapes only
+
+            samples = demo_samples(source.parent / demos)
+            if samples is not None and states > samples:
+                c.error(spec.where("states"), f"states: of {what} is {states}, more than the {samples} samples of its "
+                        f"demonstrations", f"write states: auto, or at most {samples}")
     return len(c.errors) == before
 
 

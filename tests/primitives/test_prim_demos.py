@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from primitives import DemoFileError, DemoSet, Demonstration, Frame, load_demos, save_demos, yaw_frame
+from primitives import DemoFileError, DemoSet, Demonstration, Frame, PrimitiveError, load_demos, save_demos, yaw_frame
 from primitives.teacher import reach_2d
 
 
@@ -100,7 +100,7 @@ def test_per_step_frames_are_kept_and_stored_per_step(tmp_path):
     save_demos(DemoSet((d, d)), tmp_path / "v")
     back = load_demos(tmp_path / "v")
     assert np.allclose(back[0].b, d.b)
-    with pytest.raises(ValueError, match="Frame needs"):
+    with pytest.raises(PrimitiveError, match="Frame: needs"):
         Frame(np.eye(2), np.zeros(3))
 
 
