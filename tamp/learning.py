@@ -26,7 +26,7 @@ from pathlib import Path
 from typing import Mapping
 
 from primitives import DemoFileError, DemoSet, InteractionProMP, PrimitiveError, TPHSMM, load_demos, load_model, save_model
-from primitives.demos import DATA, MANIFEST
+from primitives.demos import MANIFEST
 from primitives.persistence import FORMAT_VERSION
 from primitives.selection import AutoStates, Selection, support_warnings
 
@@ -108,18 +108,6 @@ def _tphsmm(spec: Mapping, n_states: int | None = None) -> TPHSMM:
     return TPHSMM(n_states=int(n_states if n_states is not None else (6 if states == AUTO else states)),
                   reg=float(spec.get("reg", 1e-4)), init=str(spec.get("init", "time")),
                   control_weight=float(spec.get("control_weight", 1e-2)), seed=int(spec.get("seed", 0)))
-
-
-def demo_samples(demo_dir: Path) -> int | None:
-    """The number of samples in a demonstration folder, from the array headers (None: unreadable;
-    loading reports why)."""
-    import numpy as np
-
-    try:
-        with np.load(Path(demo_dir) / DATA, allow_pickle=False) as npz:
-            return sum(npz[k].shape[0] for k in npz.files if k.startswith("x_"))
-    except (OSError, ValueError, IndexError):
-        return None
 
 
 def _demo_files(demo_dir: Path) -> list[Path]:

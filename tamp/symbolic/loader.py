@@ -305,6 +305,18 @@ PRIMITIVE_MODELS = ("tp-hsmm", "promp")
 PRIMITIVE_KEYS = ("demos", "model", "states", "reg", "control_weight", "init", "basis", "observed", "seed")
 
 
+def _demo_samples(folder: Path) -> int | None:
+    """The number of samples in a demonstration folder's arrays (None: unreadable; tamp learn says why).
+    numpy only, so validation stays light."""
+    import numpy as np
+
+    try:
+        with np.load(folder / "demos.npz", allow_pickle=False) as npz:
+            return sum(npz[k].shape[0] for k in npz.files if k.startswith("x_"))
+    except (OSError, ValueError, IndexError):
+        return None
+
+
 def _primitive_spec_ok(name: str, spec: YMap, c: Collector, source: Path) -> bool:
     before = len(c.errors)
     what = f"primitive '{name}'"
@@ -325,9 +337,7 @@ def _primitive_spec_ok(name: str, spec: YMap, c: Collector, source: Path) -> boo
         states = want_int(spec["states"], spec.where("states"), c, f"states: of {what} (or auto)", 1)
         demos = spec.get("demos")
         if states is not None and isinstance(demos, str) and (source.parent / demos).is_dir():
-            from ..learning import demo_samples  # reads the array shapes only
-
-            samples = demo_samples(source.parent / demos)
+            samples = _demo_samples(source.parent / demos)
             if samples is not None and states > samples:
                 c.error(spec.where("states"), f"states: of {what} is {states}, more than the {samples} samples of its "
                         f"demonstrations", f"write states: auto, or at most {samples}")
