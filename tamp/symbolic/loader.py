@@ -334,7 +334,7 @@ def _primitive_spec_ok(name: str, spec: YMap, c: Collector, source: Path) -> boo
         c.error(spec.where("model"), f"model: of {what} is {model!r}, not a known model{did_you_mean(model, PRIMITIVE_MODELS)}",
                 f"use one of: {', '.join(PRIMITIVE_MODELS)}")
     if "states" in spec and spec["states"] != "auto":
-        states = want_int(spec["states"], spec.where("states"), c, f"states: of {what} (or auto)", 1)
+        states = want_int(spec["states"], spec.where("states"), c, f"states: of {what}", 1)
         demos = spec.get("demos")
         if states is not None and isinstance(demos, str) and (source.parent / demos).is_dir():
             samples = _demo_samples(source.parent / demos)
