@@ -26,18 +26,35 @@ def _fill(template: str, binding: dict[str, str]) -> str:
         return template  # braces that are not placeholders: say it as written
 
 
+def step_for(mdp: GroundMDP, c: Choice) -> Step:
+    """The step a choice stands for, with what the robot says (an ask's speech, or an inform before a motion)."""
+    act = c.action.action
+    binding = c.action.binding()
+    utter = None
+    if act.speech and not act.is_motion:
+        utter = _fill(act.speech, binding)
+    elif c.verbosity is not None and c.verbosity == mdp.domain.verbosity.informs:
+        # an informative robot always says what comes next; `inform:` words it, else the action's name does
+        utter = _fill(act.inform, binding) if act.inform else f"I am going to {act.name.replace('_', ' ')} now."
+    return Step(act.name, c.action.args, c.speed, c.verbosity, utter, motion=act.is_motion)
+
+
 class SymbolicPolicy(Policy, Tabulated):
     """A solved policy from one state: decisions, modelled outcomes, values and goal probabilities.
 
     Covered states: for value iteration every state of the enumerated reachable space; for
     heuristic search the states the policy reaches from the solve state (where values are exact).
+    ``reduce`` maps a state to the node it is solved as (heuristic search drops the atoms that can
+    no longer matter, see :mod:`tamp.symbolic.relevance`); statistics and tables are over nodes.
     """
 
     stats: PlanStats
 
     def __init__(self, grounding: Grounding, mdp: GroundMDP, start: int, greedy: Greedy,
-                 value: Callable[[int], float], covers: Callable[[int], bool] | None):
-        self.grounding, self.mdp, self.start = grounding, mdp, start
+                 value: Callable[[int], float], covers: Callable[[int], bool] | None,
+                 reduce: Callable[[int], int] | None = None):
+        self._reduce = reduce or (lambda s: s)
+        self.grounding, self.mdp, self.start = grounding, mdp, self._reduce(start)
         self._greedy_fn, self._value_fn, self._covers_fn = greedy, value, covers
         self._snap: dict[int, tuple[Choice | None, list]] = {}
         self._chains: dict[int, dict[int, tuple[float, float]]] = {}
@@ -70,12 +87,11 @@ class SymbolicPolicy(Policy, Tabulated):
 
     # -- contracts.Policy
     def _mask(self, state: Any) -> int | None:
-        if isinstance(state, int):
-            return state
-        m = self.grounding.try_mask(state)
-        if m is None or not self._covers(m):
+        m = state if isinstance(state, int) else self.grounding.try_mask(state)
+        if m is None:
             return None
-        return m
+        m = self._reduce(m)
+        return m if isinstance(state, int) or self._covers(m) else None
 
     def _covers(self, m: int) -> bool:
         return m in self.reachable or (self._covers_fn is not None and self._covers_fn(m))
@@ -91,20 +107,9 @@ class SymbolicPolicy(Policy, Tabulated):
         if m in self._steps:
             return self._steps[m]
         c, _ = (None, None) if self.mdp.is_goal(m) else self._greedy(m)
-        step = None if c is None else self._step(c)
+        step = None if c is None else step_for(self.mdp, c)
         self._steps[m] = step
         return step
-
-    def _step(self, c: Choice) -> Step:
-        act = c.action.action
-        binding = c.action.binding()
-        utter = None
-        if act.speech and not act.is_motion:
-            utter = _fill(act.speech, binding)
-        elif c.verbosity is not None and c.verbosity == self.mdp.domain.verbosity.informs:
-            # an informative robot always says what comes next; `inform:` words it, else the action's name does
-            utter = _fill(act.inform, binding) if act.inform else f"I am going to {act.name.replace('_', ' ')} now."
-        return Step(act.name, c.action.args, c.speed, c.verbosity, utter, motion=act.is_motion)
 
     def expected(self, state: frozenset[Atom], step: Step) -> list[Expected]:
         """Modelled outcomes of ``step`` in ``state`` (any applicable step, not only the policy's)."""
@@ -158,7 +163,7 @@ class SymbolicPolicy(Policy, Tabulated):
             if step is not None:
                 c = self.mdp.choice(self._greedy(m)[0].action, step.speed, step.verbosity)
                 outs = [OutcomeRow(self.mdp.outcome_names(c, ks), p, self.mdp.outcome_label(c, ks),
-                                   tuple(sorted(map(str, self.grounding.atoms_of(nxt)))))
+                                   tuple(sorted(map(str, self.grounding.atoms_of(self._reduce(nxt))))))
                         for p, nxt, ks in self.mdp.successors(m, c)]
             rows.append(PolicyRow(tuple(sorted(map(str, self.grounding.atoms_of(m)))), step, self._values[m], g,
                                   self.mdp.is_goal(m), n, tuple(outs)))
