@@ -2,7 +2,8 @@
 own frames and start only (the state sequence comes from the duration model; no peeking).
 
 RMSE is over time: the reproduction is resampled onto the demonstration's length on normalised
-time when their lengths differ. The spatial RMSE compares the two paths by arc length (timing
+time when their lengths differ. With an orientation block the rotation angle between the generated
+and demonstrated quaternions is reported too (RMS over time, and at the end), in degrees. The spatial RMSE compares the two paths by arc length (timing
 ignored); the final error is between the last points.
 """
 
@@ -36,6 +37,12 @@ def rms(a: np.ndarray, b: np.ndarray) -> float:
     return float(np.sqrt(np.mean(np.sum((a - b) ** 2, axis=1))))
 
 
+def angle_deg(q1: np.ndarray, q2: np.ndarray) -> np.ndarray:
+    """Rotation angle (degrees) between matching rows of unit quaternions, whatever their signs."""
+    dot = np.abs(np.sum(q1 * q2, axis=-1)) / (np.linalg.norm(q1, axis=-1) * np.linalg.norm(q2, axis=-1))
+    return np.degrees(2.0 * np.arccos(np.clip(dot, 0.0, 1.0)))
+
+
 def world_frame_only(demos: DemoSet) -> DemoSet:
     """The demonstrations with one identity frame: the baseline without task parameters."""
     D = demos.dim
@@ -51,17 +58,26 @@ def leave_one_out(demos: DemoSet, make_model: Callable[[], TPHSMM] = lambda: TPH
     if n_pos is None:
         blk = demos.block("position")
         n_pos = blk.stop if blk is not None else None
-    rmse, final, spatial, states = [], [], [], []
+    rmse, final, spatial, states, ori, ori_final = [], [], [], [], [], []
     for i in range(len(demos)):
         model = make_model().fit(demos.without(i))
         states.append(model.n_states)
         n = n_pos or model.layout.n_pos
         d = demos[i]
-        tr = model.generate(d.frames, d.x[0, :n])
+        # the robot knows its tool's orientation: an oriented model starts from the demo's full state
+        tr = model.generate(d.frames, d.x[0] if model.layout.orientation else d.x[0, :n])
         rmse.append(rms(resample(tr.x, d.n_steps), d.x[:, :n]))
         final.append(float(np.linalg.norm(tr.x[-1] - d.x[-1, :n])))
         spatial.append(rms(by_arc_length(tr.x), by_arc_length(d.x[:, :n])))
+        if model.layout.orientation:
+            err = angle_deg(resample(tr.q, d.n_steps), d.x[:, model.layout.quaternion])
+            ori.append(float(np.sqrt(np.mean(err ** 2))))
+            ori_final.append(float(err[-1]))
     r = lambda v: round(float(v), 5)  # noqa: E731
-    return {"rmse_m": r(np.mean(rmse)), "rmse_max_m": r(np.max(rmse)), "final_error_m": r(np.mean(final)),
+    out = {"rmse_m": r(np.mean(rmse)), "rmse_max_m": r(np.max(rmse)), "final_error_m": r(np.mean(final)),
             "final_error_max_m": r(np.max(final)), "spatial_rmse_m": r(np.mean(spatial)), "folds": len(demos),
             "states_per_fold": states}
+    if ori:
+        out.update(orientation_rmse_deg=round(float(np.mean(ori)), 3), orientation_final_deg=round(float(np.mean(ori_final)), 3),
+                   orientation_final_max_deg=round(float(np.max(ori_final)), 3))
+    return out

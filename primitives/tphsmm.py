@@ -1,4 +1,14 @@
-"""TP-HSMM motion primitive: TP-GMM states + HSMM timing + LQT synthesis (seed 002, sec. IV)."""
+"""TP-HSMM motion primitive: TP-GMM states + HSMM timing + LQT synthesis (seed 002, sec. IV).
+
+The generated :class:`Trajectory` is the executable reference: per sample ``t`` (s), position
+``x`` and velocity ``dx`` in the world, and, for a model with an ``orientation`` block (demos with
+``fields: {position: 3, velocity: 3, orientation: 4}``), ``q``: the tool's orientation per sample as
+a unit quaternion (w, x, y, z), renormalised after tracking, without sign jumps. Frames may be given
+at the position's size (``Frame(R, origin)``, or lifted position + velocity ones such as
+``yaw_frame(p, yaw, 6)``): the model lifts them to its state, so the quaternion block turns with R
+(local q = q_R^-1 * q); ``start`` may be the position, position + velocity, or the full state with
+the current quaternion.
+"""
 
 from __future__ import annotations
 

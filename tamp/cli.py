@@ -1,4 +1,4 @@
-"""The ``tamp`` command line: validate, plan, run, test, learn, bench.
+"""The ``tamp`` command line: validate, plan, run, test, learn, teach, bench.
 
 Exit codes: 0 success, 1 the task failed (goal not reached, a scenario failed),
 2 bad input (a message naming file and line, never a traceback).
@@ -106,6 +106,12 @@ def build_parser(help_requested: bool = True) -> argparse.ArgumentParser:
     p.add_argument("path", type=Path)
     p.add_argument("--plot", action="store_true", help="write PNGs of demonstrations and models")
     p.add_argument("--force", action="store_true", help="refit even when the cache is up to date")
+
+    p = sub.add_parser("teach", parents=[common], help="write demonstrations from a YAML spec or a recording CSV")
+    p.add_argument("spec", type=Path, nargs="?", help="the teaching spec (docs/teaching.md)")
+    p.add_argument("--csv", type=Path, help="convert a recording (CSV of end-effector and frame poses) instead")
+    p.add_argument("--out", type=Path, required=True, help="the demonstration folder to write, e.g. demos/offer_cup")
+    p.add_argument("--force", action="store_true", help="replace an existing demonstration folder")
 
     p = sub.add_parser("import", parents=[common], help="translate a PPDDL domain and problem into a domain.yaml")
     p.add_argument("format", choices=("ppddl",), help="the file format (ppddl: the IPPC subset of PPDDL)")

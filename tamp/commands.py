@@ -344,6 +344,12 @@ def _default_domains() -> Path:
     return here if here.is_dir() else Path(__file__).resolve().parents[1] / "domains"
 
 
+def cmd_teach(args) -> int:
+    from .teach_command import cmd_teach as teach  # numpy / scipy only when teaching
+
+    return teach(args)
+
+
 def cmd_learn(args) -> int:
     domain = load_domain(resolve_domain_path(args.path))
     if not isinstance(domain, Learnable):

@@ -4,8 +4,9 @@ description: >
   A robot arm picks a cup from a side table and hands it to a seated person, who takes it from the
   gripper. Written in YAML alone: the person's hand reactions come from the default vocabulary
   (reach_out, withdraw_hand, take_object), the hand-over point is a scene point above the palm, and
-  the motions reuse the shoe-fitting demonstrations (a grasp from above, and the same motion to
-  lower the cup into the hand).
+  both motions are taught from YAML specs (teach/grasp_cup.yaml, teach/offer_cup.yaml; tamp teach
+  SPEC --out demos/NAME): a grasp from above, and the hand-over that lifts the cup, brings it over
+  the open hand and lowers it onto the point above the palm.
 scene: scene.yaml
 
 types: [cup, spot]
@@ -22,13 +23,14 @@ preferences:
   speed: {levels: [slow, medium, quick], penalty: 3, duration_factors: {slow: 1.6, medium: 1.0, quick: 0.6}}
   verbosity: {levels: [informative, quiet], penalty: 2, informs: informative}
 
-primitives:                  # learned by `tamp learn domains/cup_handover` from the shoe demonstrations
-  grasp_from_above: {demos: ../shoe_fitting/demos/grasp_shoe, model: tp-hsmm, states: 6}
+primitives:                  # learned by `tamp learn domains/cup_handover`; states: auto chooses K
+  grasp_cup: {demos: demos/grasp_cup, model: tp-hsmm}
+  offer_cup: {demos: demos/offer_cup, model: tp-hsmm}
 
 actions:
   grasp_cup:
     params: {c: cup}
-    primitive: {name: grasp_from_above, frames: {target: c}}
+    primitive: {name: grasp_cup, frames: {target: c}}
     inform: "I am going to pick up your cup."
     pre:
       - not holding(c)
@@ -39,7 +41,7 @@ actions:
 
   offer_cup:
     params: {c: cup, s: spot}
-    primitive: {name: grasp_from_above, frames: {target: s}}   # lower the held cup onto the point above the palm
+    primitive: {name: offer_cup, frames: {target: s}}   # lift the held cup, over the hand, down onto the point above the palm
     inform: "Here is your cup."
     pre:
       - holding(c)

@@ -5,6 +5,9 @@
   over time (the reproduction resampled to the demo's length on normalised time if they differ),
   plus the final-point error and, for information, the spatial (arc-length) RMSE. Baseline: the
   same HSMM + LQT learned in the world frame only (no task parameters).
+- Orientation: leave-one-out on the taught sets with the tool's quaternion and full-rotation
+  frames (shoe fitting ``demos_pose/``, the cup handover's primitives): RMSE and the rotation
+  angle to the held-out demonstration.
 - The strap interaction ProMP: leave-one-out conditioned on the held-out person's arm, against
   the unconditioned mean.
 - Speed modulation: generated durations against the declared factors, and the spatial path
@@ -40,6 +43,9 @@ SHOE = ROOT / "shoe_fitting"
 STRAP = ROOT / "backpack" / "demos" / "strap"
 DEFAULT_FACTORS = {"slow": 1.6, "medium": 1.0, "quick": 0.6}
 CHECKED = ("approach_foot", "insert_shoe")
+CUP = ROOT / "cup_handover"
+ORIENTED = {"approach_foot": SHOE / "demos_pose" / "approach_foot", "insert_shoe": SHOE / "demos_pose" / "insert_shoe",
+            "grasp_cup": CUP / "demos" / "grasp_cup", "offer_cup": CUP / "demos" / "offer_cup"}
 
 
 def _times(fn: Callable[[], object], repeats: int) -> list[float]:
@@ -66,6 +72,20 @@ def _shoe_loo(names: tuple[str, ...], n_states: int) -> dict:
         if name in CHECKED:
             tp["pass"] = bool(tp["final_error_m"] <= 0.01 and tp["rmse_m"] <= 0.02)
         out[name] = tp
+    return out
+
+
+def _orientation(n_states: int) -> dict:
+    """Leave-one-out with orientation: the taught shoe-fitting pose sets and the cup handover's
+    primitives (full-rotation frames, the tool's quaternion), K fixed so the figure is the
+    orientation's, not the selection's."""
+    out = {}
+    for name, folder in ORIENTED.items():
+        demos = load_demos(folder)
+        res = leave_one_out(demos, lambda: TPHSMM(n_states))
+        out[name] = {k: res[k] for k in ("rmse_m", "final_error_m", "orientation_rmse_deg", "orientation_final_deg",
+                                         "orientation_final_max_deg")}
+    out["pass"] = all(r["orientation_final_deg"] < 5.0 for r in out.values())
     return out
 
 
@@ -241,6 +261,7 @@ def run(quick: bool = False) -> dict:
         "benchmark": "primitives",
         "quick": quick,
         "leave_one_out": _shoe_loo(names, n_states),
+        "orientation": _orientation(n_states),
         "strap_interaction_promp": _strap_loo(),
         "synthetic_2d_pos_vel_two_frames": _synthetic_2d(n_states),
         "speed_modulation": _speed(names, n_states),
