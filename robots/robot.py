@@ -2,11 +2,12 @@
 
 :meth:`Robot.follow` is the one path from a Cartesian or joint trajectory to
 executed motion (see :mod:`robots.follow`): it plans (IK, OMPL bridges where the
-direct way is blocked), times the path with toppra within the speed-scaled
-limits and returns a :class:`~robots.follow.Motion` that the caller advances one
-control tick per ``update()`` in the session, under the safety monitor, with
-online ruckig retargeting when a tracked frame moves. :meth:`Robot.run` is the
-blocking loop.
+direct way is blocked), keeps a learned primitive's own timing where the robot's
+limits allow it (toppra re-times only what breaks them; other paths are timed by
+toppra within the speed-scaled limits) and returns a :class:`~robots.follow.Motion`
+that the caller advances one control tick per ``update()`` in the session, under the
+safety monitor, regenerating or retargeting online (ruckig) when a tracked frame
+moves. :meth:`Robot.run` is the blocking loop.
 """
 
 from __future__ import annotations
