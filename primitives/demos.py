@@ -216,18 +216,21 @@ class DemoSet:
 # ----------------------------------------------------------------------------- files
 
 def _read_manifest(path: Path) -> Mapping[str, Any]:
-    # pyyaml is a project dependency; imported here so the numeric core needs numpy/scipy only.
-    import yaml
+    # the safe reader needs pyyaml (a project dependency); imported here so the numeric core needs numpy/scipy only
+    from safeio import LIMITS, InputProblem, load_yaml_text, read_text
 
     try:
-        data = yaml.safe_load(path.read_text(encoding="utf-8"))
-    except FileNotFoundError:
-        raise DemoFileError(path, "manifest not found", f"create {MANIFEST} next to {DATA} (see primitives.demos)") from None
-    except yaml.YAMLError as exc:
-        raise DemoFileError(path, f"manifest is not valid YAML: {exc}", "fix the YAML syntax") from None
+        data = load_yaml_text(read_text(path, "manifest", LIMITS.max_text_bytes), path)
+    except InputProblem as exc:
+        if "not found" in exc.message:
+            raise DemoFileError(path, "manifest not found", f"create {MANIFEST} next to {DATA} (see primitives.demos)") from None
+        raise DemoFileError(exc.file, f"{exc}", exc.fix) from None
     if not isinstance(data, Mapping):
         raise DemoFileError(path, "manifest must be a mapping (key: value lines)", "see primitives.demos for the keys")
     return data
+
+
+MAX_SAMPLES = 5_000_000  # values of one demonstration: learning time grows with it
 
 
 def _check_finite(file: Path, key: str, arr: np.ndarray) -> None:
@@ -243,6 +246,8 @@ def load_demos(path: str | Path, manifest: Mapping[str, Any] | None = None) -> D
     ``manifest`` may be passed already parsed (the tamp side does, to keep line numbers).
     Raises :class:`DemoFileError` naming the file, the key and a fix.
     """
+    from safeio import ArraySpec, InputProblem, confined, read_npz
+
     path = Path(path)
     folder = path.parent if path.suffix in (".yaml", ".yml") else path
     mpath = path if path.suffix in (".yaml", ".yml") else folder / MANIFEST
@@ -272,14 +277,14 @@ def load_demos(path: str | Path, manifest: Mapping[str, Any] | None = None) -> D
     if not isinstance(frame_names, (list, tuple)) or not all(isinstance(n, str) for n in frame_names):
         raise DemoFileError(mpath, "frames must be a list of frame names", "write frames: [start, target]", "frames")
     P = len(frame_names)
-    dpath = folder / str(man.get("data", DATA))
     try:
-        with np.load(dpath, allow_pickle=False) as npz:
-            arrays = {k: npz[k] for k in npz.files}
-    except FileNotFoundError:
-        raise DemoFileError(dpath, "demonstration data not found", "generate it (python -m primitives.teacher) or fix data:", "data") from None
-    except (ValueError, OSError) as exc:
-        raise DemoFileError(dpath, f"not a readable NPZ file ({exc})", "regenerate the file", "data") from None
+        dpath, _ = confined(str(man.get("data", DATA)), folder, mpath, None, "data")
+        arrays = read_npz(dpath, "demonstration data", default=ArraySpec(finite=False))  # checked below, by index
+    except InputProblem as exc:
+        if "not found" in exc.message:
+            raise DemoFileError(exc.file, "demonstration data not found",
+                                "generate it (python -m primitives.teacher) or fix data:", "data") from None
+        raise DemoFileError(exc.file, exc.message, exc.fix, "data") from None
     found = sorted(int(k[2:]) for k in arrays if k.startswith("x_") and k[2:].isdigit())
     if len(found) != n_demos or found != list(range(n_demos)):
         raise DemoFileError(dpath, f"manifest says n_demos: {n_demos}, the data holds {len(found)} demonstrations "
@@ -291,6 +296,9 @@ def load_demos(path: str | Path, manifest: Mapping[str, Any] | None = None) -> D
             if keys[k] not in arrays:
                 raise DemoFileError(dpath, f"array {keys[k]} is missing", "regenerate the file", keys[k])
         t, x = arrays[keys["t"]].astype(float), arrays[keys["x"]].astype(float)
+        if t.size * max(D, 1) > MAX_SAMPLES:
+            raise DemoFileError(dpath, f"demonstration {i} has {t.size:,} samples of {D} values; the limit is "
+                                f"{MAX_SAMPLES:,} values", "downsample the demonstration", keys["t"])
         if x.ndim != 2 or x.shape[1] != D:
             raise DemoFileError(dpath, f"{keys['x']} has shape {x.shape}, expected (T, {D}) from fields {dict(fields)}",
                                 "fix fields in the manifest or the data", keys["x"])

@@ -11,10 +11,15 @@ import xml.etree.ElementTree as ET
 from dataclasses import dataclass
 from pathlib import Path
 
+import logging
+
+from safeio import LIMITS, InputProblem, confined, read_bytes
+
 from .errors import DescriptionError
 from .fields import Fields
 from .yamlnodes import load_yaml
 
+log = logging.getLogger(__name__)
 ROBOTS_DIR = Path(__file__).resolve().parent
 PYBULLET_DATA_PREFIX = "pybullet_data/"
 
@@ -82,8 +87,31 @@ def resolve_asset(text: str, relative_to: Path) -> Path:
     return path if path.is_absolute() else (relative_to.parent / path).resolve()
 
 
+def confined_asset(f: Fields, key: str, example: str, relative_to: Path, allow_outside: bool = False) -> Path:
+    """The asset ``f[key]`` names: a ``pybullet_data/`` model, or a file inside the folder of ``relative_to``
+    (symlinks followed); anything else is an error unless ``allow_outside`` (then a logged warning)."""
+    text = f.string(key, example)
+    base = relative_to.parent
+    if text.startswith(PYBULLET_DATA_PREFIX):
+        import pybullet_data
+
+        text, base, allow_outside = text[len(PYBULLET_DATA_PREFIX):], Path(pybullet_data.getDataPath()), False
+    try:
+        path, warning = confined(text, base, f.file, f.node.where(key), f"{f.where}.{key}" if f.where else key, allow_outside)
+    except InputProblem as exc:
+        raise DescriptionError(exc.file, exc.line, exc.column, exc.message, exc.fix) from None
+    if warning:
+        log.warning("%s: %s (allowed by allow_outside_paths)", f.file, warning)
+    return path
+
+
 def _read_urdf(path: Path) -> _Urdf:
-    root = ET.parse(path).getroot()
+    try:
+        root = ET.fromstring(read_bytes(path, "URDF file", LIMITS.max_text_bytes))
+    except InputProblem as exc:
+        raise DescriptionError(exc.file, exc.line, exc.column, exc.message, exc.fix) from None
+    except ET.ParseError as exc:
+        raise DescriptionError(str(path), *exc.position, f"the URDF is not valid XML ({exc})", "give a URDF file") from None
     links = tuple(link.get("name", "") for link in root.findall("link"))
     joints: dict[str, tuple[str, float, float]] = {}
     for joint in root.findall("joint"):
@@ -117,8 +145,7 @@ def load_robot(name_or_path: str | Path) -> RobotDescription:
     f.unknown_keys(("robot", "urdf", "base_link", "end_effector", "tool_offset", "joints", "home", "limits",
                     "gripper", "allowed_collisions", "description", "rail"))
     name = f.string("robot", "panda")
-    urdf_text = f.string("urdf", "pybullet_data/franka_panda/panda.urdf")
-    urdf = resolve_asset(urdf_text, path)
+    urdf = confined_asset(f, "urdf", "pybullet_data/franka_panda/panda.urdf", path)
     if not urdf.exists():
         raise f.fail("urdf", f"URDF file not found: {urdf}",
                      "give a path relative to this YAML, or pybullet_data/<file> for a model shipped with pybullet")

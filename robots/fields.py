@@ -2,10 +2,13 @@
 
 from __future__ import annotations
 
+import math
 from typing import Any, Sequence
 
 from .errors import DescriptionError
 from .yamlnodes import PList, PMap
+
+MAX_MAGNITUDE = 1e6  # metres, radians, seconds, pixels: nothing in a description is larger
 
 
 class Fields:
@@ -47,10 +50,14 @@ class Fields:
             raise self.fail(key, f"expected a name, got {value!r}", f"write it as `{key}: {example}`")
         return value
 
-    def number(self, key: str, example: str, default: float | None = None, positive: bool = False) -> float:
+    def number(self, key: str, example: str, default: float | None = None, positive: bool = False,
+               maximum: float = MAX_MAGNITUDE) -> float:
         value = self.required(key, example) if default is None else self.node.get(key, default)
         if isinstance(value, bool) or not isinstance(value, (int, float)):
             raise self.fail(key, f"expected a number, got {value!r}", f"write it as `{key}: {example}`")
+        if not math.isfinite(value) or abs(value) > maximum:
+            raise self.fail(key, f"{value} is not a finite number of sensible size (|x| <= {maximum:g})",
+                            f"write it as `{key}: {example}`")
         if positive and value <= 0:
             raise self.fail(key, f"must be positive, got {value}", f"use a value > 0 such as {example}")
         return float(value)
@@ -61,6 +68,9 @@ class Fields:
             value = self.required(key, example) if default is None else self.node.get(key, default)
         if not isinstance(value, (list, tuple)) or any(isinstance(v, bool) or not isinstance(v, (int, float)) for v in value):
             raise self.fail(key, f"expected a list of numbers, got {value!r}", f"write it as `{key}: {example}`")
+        if any(not math.isfinite(v) or abs(v) > MAX_MAGNITUDE for v in value):
+            raise self.fail(key, f"every value must be a finite number of sensible size (|x| <= {MAX_MAGNITUDE:g})",
+                            f"write it as `{key}: {example}`")
         if n is not None and len(value) != n:
             raise self.fail(key, f"expected {n} numbers, got {len(value)}", f"give exactly {n} values, e.g. `{key}: {example}`")
         if positive and any(v <= 0 for v in value):

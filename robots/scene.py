@@ -10,7 +10,7 @@ import math
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from .description import RobotDescription, available_robots, load_robot, resolve_asset
+from .description import ROBOTS_DIR, RobotDescription, available_robots, confined_asset, load_robot, robot_path
 from .errors import DescriptionError
 from .fields import Fields
 from .person import POSTURE_JOINTS, BodyPoint, Posture, person_geometry
@@ -135,12 +135,11 @@ def _points(f: Fields) -> tuple[BodyPoint, ...]:
     return tuple(out)
 
 
-def _vocabulary(f: Fields, scene_path: Path, points: tuple[BodyPoint, ...]) -> Vocabulary:
+def _vocabulary(f: Fields, scene_path: Path, points: tuple[BodyPoint, ...], allow: bool) -> Vocabulary:
     """The default (or ``reactions_file:``) vocabulary, extended and overridden by ``reactions:`` (degrees)."""
     vocab = default_vocabulary()
     if "reactions_file" in f.node:
-        path = Path(f.string("reactions_file", "people/reactions.yaml"))
-        path = path if path.is_absolute() else scene_path.parent / path
+        path = confined_asset(f, "reactions_file", "people/reactions.yaml", scene_path, allow)
         if not path.is_file():
             raise f.fail("reactions_file", f"reactions file not found: {path}", "give a path relative to scene.yaml")
         vocab = load_vocabulary(path)
@@ -150,7 +149,7 @@ def _vocabulary(f: Fields, scene_path: Path, points: tuple[BodyPoint, ...]) -> V
     return vocab
 
 
-def _object(file: str, name: str, node: object, scene_path: Path, parent: Fields) -> ObjectSpec:
+def _object(file: str, name: str, node: object, scene_path: Path, parent: Fields, allow: bool) -> ObjectSpec:
     if not isinstance(node, PMap):
         raise parent.fail(name, f"expected a mapping for object '{name}'", "write `{shape: box, size: [0.1, 0.1, 0.1], pose: {xyz: [0, 0, 0]}}`")
     f = Fields(file, node, f"objects.{name}")
@@ -162,7 +161,7 @@ def _object(file: str, name: str, node: object, scene_path: Path, parent: Fields
         raise f.fail(None, "give exactly one of `shape` (box, cylinder, sphere) or `urdf`",
                      "add `shape: box` with `size: [x, y, z]`, or `urdf: pybullet_data/table/table.urdf`")
     if "urdf" in node:
-        path = resolve_asset(f.string("urdf", "pybullet_data/table/table.urdf"), scene_path)
+        path = confined_asset(f, "urdf", "pybullet_data/table/table.urdf", scene_path, allow)
         if not path.exists():
             raise f.fail("urdf", f"URDF not found: {path}", "give a path relative to scene.yaml or pybullet_data/<file>")
         return ObjectSpec(name, pose, urdf=path, scale=f.number("scale", "1.0", default=1.0, positive=True),
@@ -176,13 +175,18 @@ def _object(file: str, name: str, node: object, scene_path: Path, parent: Fields
     return ObjectSpec(name, pose, shape=shape, size=size, color=color, movable=movable)
 
 
+MAX_PIXELS = 4096  # a snapshot's width or height
 def load_scene(path: str | Path, robot_override: str | None = None) -> SceneSpec:
     """Load and check a scene file; ``robot_override`` replaces its ``robot:`` line (e.g. for a benchmark)."""
     path = Path(path)
     file = str(path)
     f = Fields(file, load_yaml(path, "scene file"))
-    f.unknown_keys(("robot", "robot_base", "person", "objects", "workspaces", "camera", "person_margin", "scene_margin"))
+    f.unknown_keys(("robot", "robot_base", "person", "objects", "workspaces", "camera", "person_margin", "scene_margin",
+                    "allow_outside_paths"))
+    allow = f.node.get("allow_outside_paths") is True
     robot_name = robot_override or f.string("robot", "panda")
+    if robot_override is None and robot_path(robot_name) != ROBOTS_DIR / f"{robot_name}.yaml":  # a path, not a name
+        robot_name = str(confined_asset(f, "robot", "panda", path, allow))
     try:
         robot = load_robot(robot_name)
     except DescriptionError as exc:
@@ -196,9 +200,9 @@ def load_scene(path: str | Path, robot_override: str | None = None) -> SceneSpec
         pf.unknown_keys(PERSON_KEYS)
         points = _points(pf)
         person = PersonSpec(_pose(pf, "pose"), _posture(pf), pf.number("seat_height", "0.45", default=0.45, positive=True),
-                            points, _vocabulary(pf, path, points))
+                            points, _vocabulary(pf, path, points, allow))
     objs = f.mapping("objects", "{shoe: {shape: box, size: [0.24, 0.09, 0.08], pose: {xyz: [0.3, 0.4, 0.35]}}}", required=False)
-    objects = tuple(_object(file, str(k), v, path, objs) for k, v in objs.node.items()) if objs else ()
+    objects = tuple(_object(file, str(k), v, path, objs, allow) for k, v in objs.node.items()) if objs else ()
     spaces = []
     wf = f.mapping("workspaces", "{fitting: {center: [0.5, 0, 0.3], size: [0.4, 0.4, 0.4]}}", required=False)
     if wf is not None:
@@ -215,8 +219,8 @@ def load_scene(path: str | Path, robot_override: str | None = None) -> SceneSpec
         camera = CameraSpec(cf.vector("target", 3, "[0.4, 0, 0.3]", default=camera.target),
                             cf.number("distance", "1.9", default=camera.distance, positive=True),
                             cf.number("yaw", "50", default=camera.yaw), cf.number("pitch", "-30", default=camera.pitch),
-                            int(cf.number("width", "480", default=camera.width, positive=True)),
-                            int(cf.number("height", "360", default=camera.height, positive=True)))
+                            int(cf.number("width", "480", default=camera.width, positive=True, maximum=MAX_PIXELS)),
+                            int(cf.number("height", "360", default=camera.height, positive=True, maximum=MAX_PIXELS)))
     names = [o.name for o in objects]
     if len(set(names)) != len(names):
         raise f.fail("objects", "object names must be unique", "rename the duplicate object")
@@ -232,4 +236,4 @@ def load_person_vocabulary(path: str | Path) -> Vocabulary:
     pf = f.mapping("person", "{pose: {xyz: [0.8, 0, 0], yaw: 180}}", required=False)
     if pf is None:
         return default_vocabulary()
-    return _vocabulary(pf, path, _points(pf))
+    return _vocabulary(pf, path, _points(pf), f.node.get("allow_outside_paths") is True)

@@ -1,7 +1,8 @@
 """Safe YAML loading that keeps (line, column) of every mapping value and list item.
 
-Only plain data is constructed (a ``yaml.SafeLoader`` subclass); positions live on
-:class:`PMap` / :class:`PList` so checks can point at the offending value.
+Only plain data is constructed (:class:`safeio.PlainLoader`, a ``yaml.SafeLoader`` with limits on
+size, nesting, aliases and integers); positions live on :class:`PMap` / :class:`PList` so checks
+can point at the offending value.
 """
 
 from __future__ import annotations
@@ -10,6 +11,9 @@ from pathlib import Path
 from typing import Any
 
 import yaml
+
+from safeio import LIMITS, InputProblem, PlainLoader, read_text
+from safeio.yamlcore import PlainDataError
 
 from .errors import DescriptionError
 
@@ -50,7 +54,7 @@ class PList(list):
         return self.item_pos[index]
 
 
-class _Loader(yaml.SafeLoader):
+class _Loader(PlainLoader):
     pass
 
 
@@ -89,13 +93,15 @@ def load_yaml(path: str | Path, what: str) -> PMap:
     """Parse a YAML mapping file; any problem is a :class:`DescriptionError` naming the place."""
     path = Path(path)
     try:
-        text = path.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise DescriptionError(str(path), None, None, f"{what} not found", "check the path or the name") from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise DescriptionError(str(path), None, None, f"cannot read {what}: {exc}", "save it as UTF-8 YAML text") from None
+        text = read_text(path, what, LIMITS.max_text_bytes)
+    except InputProblem as exc:
+        raise DescriptionError(exc.file, exc.line, exc.column, exc.message,
+                               "check the path or the name" if "not found" in exc.message else exc.fix) from None
     try:
         data = yaml.load(text, Loader=_Loader)  # noqa: S506 - _Loader is a SafeLoader subclass
+    except PlainDataError as exc:
+        line, col = _p(exc.problem_mark)
+        raise DescriptionError(str(path), line, col, exc.problem, exc.fix) from None
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None)
         line, col = _p(mark) if mark is not None else (None, None)

@@ -13,7 +13,7 @@ from typing import Callable
 
 from .errors import InputError
 from .sdk import Domain, DomainKind
-from .yamlsource import YMap, load_file
+from .yamlsource import YMap, check_finite, load_file
 
 ENTRY_POINT_GROUP = "tamp.domain_kinds"
 _registered: dict[str, Callable[[], DomainKind]] = {}
@@ -61,7 +61,7 @@ def load_domain(path: str | Path) -> Domain:
     path = Path(path)
     if path.is_dir():
         path = path / "domain.yaml"
-    node = load_file(path, "domain file")
+    node = load_file(path, "domain file", finite=False)  # a kind reports its own fields first
     if not isinstance(node, YMap):
         raise InputError.at(path, 1, 1, "a domain file must be a mapping (keys such as domain:, kind:, actions:)",
                             "start the file with 'domain: <name>' and 'kind: symbolic'")
@@ -72,6 +72,10 @@ def load_domain(path: str | Path) -> Domain:
         if looks:
             raise InputError.at(path, 1, 1, f"this is {looks}, not a domain file",
                                 "give the domain.yaml (scenarios run with 'tamp test'; users go with --user)")
+    allow = node.pop("allow_outside_paths", False)  # read by tamp.yamlsource.inside_domain; no kind needs it
+    if not isinstance(allow, bool):
+        raise InputError.at(path, *(node.where() or (None, None)), "allow_outside_paths: must be true or false",
+                            "write 'allow_outside_paths: true' to let this domain name files outside its folder")
     kind_name = node.get("kind", "symbolic")
     if not isinstance(kind_name, str):
         pos = node.where("kind")
@@ -88,11 +92,14 @@ def load_domain(path: str | Path) -> Domain:
         raise InputError.at(path, *(node.where("kind") or (None, None)), str(exc),
                             "reinstall the package that provides this kind (pip install -e . for the built-in ones)") from None
     try:
-        return kind.load(node, path)
+        domain = kind.load(node, path)
     except InputError:
         raise
     except Exception as exc:  # a kind's bug on this file: say which kind, keep the exit code of bad input
+        check_finite(node, path)  # a NaN or infinity the kind did not check is the likelier cause
         where = type(kind).__module__.split(".")[0]
         raise InputError.at(path, None, None, f"kind '{kind_name}' failed to read this file: {type(exc).__name__}: {exc}",
                             f"this is a bug in the kind's package ({where}) unless the file is at fault; "
                             "kinds report bad input with tamp.errors.InputError.at(file, line, column, message, fix)") from exc
+    check_finite(node, path)  # every number a kind accepted without a per-field check must still be finite
+    return domain

@@ -27,7 +27,7 @@ from primitives.persistence import FORMAT_VERSION
 from . import artifacts
 from .errors import InputError, Problem
 from .sdk import Progress
-from .yamlsource import YMap, load_file
+from .yamlsource import YMap, load_file, inside_domain
 
 log = logging.getLogger(__name__)
 
@@ -73,13 +73,14 @@ def _demo_dir(domain_dir: Path, name: str, spec: Mapping) -> Path:
     if model not in MODELS:
         raise _spec_error(domain_dir, spec, "model", f"primitive {name}: unknown model {model!r}",
                           f"use one of {', '.join(MODELS)}")
-    return (domain_dir / str(spec["demos"])).resolve()
+    where = spec.where("demos") if isinstance(spec, YMap) else None
+    return inside_domain(str(spec["demos"]), domain_dir / "domain.yaml", where, f"primitive {name}: demos")
 
 
 def _load(demo_dir: Path) -> DemoSet:
     """Load demonstrations, turning file problems into InputErrors with manifest line numbers."""
     mpath = demo_dir / MANIFEST
-    manifest = load_file(mpath, "demonstration manifest") if mpath.exists() else None
+    manifest = load_file(mpath, "demonstration manifest", finite=True) if mpath.exists() else None
     try:
         return load_demos(demo_dir, manifest)
     except DemoFileError as exc:

@@ -42,7 +42,7 @@ from .errors import Collector, InputError, did_you_mean
 from .executive import Episode, run_episode
 from .kinds import load_domain
 from .profiles import ProfileStore, recall, remember
-from .yamlsource import YList, YMap, load_file
+from .yamlsource import YList, YMap, domain_folder, inside_domain, load_file
 
 _TOP = ("name", "description", "domain", "user", "world", "seed", "events", "expect", "max_steps", "max_replans", "adapt",
         "visits", "expect_first", "slow")  # slow: true -> pytest deselects it by default (conftest.py); CI runs it with -m slow
@@ -90,7 +90,7 @@ def _bounds_ok(value: Any) -> bool:
 
 def load_scenario(path: str | Path) -> Scenario:
     path = Path(path)
-    node = load_file(path, "scenario file")
+    node = load_file(path, "scenario file", finite=True)
     problems = Collector(path)
     if not isinstance(node, YMap):
         raise InputError.at(path, 1, 1, "a scenario must be a mapping", "start with 'name:', 'domain:', 'expect:'")
@@ -116,6 +116,8 @@ def load_scenario(path: str | Path) -> Scenario:
     problems.raise_if_errors()
 
     for key in ("domain", "user"):
+        if key in node and (domain_folder(path) / "domain.yaml").is_file():  # a scenario of a domain stays in it
+            inside_domain(node[key], path, node.where(key), key)
         if key in node and not (path.parent / str(node[key])).exists():
             raise InputError.at(path, *(node.where(key) or (None, None)),
                                 f"{key}: {node[key]} does not exist (paths are relative to this scenario file)",

@@ -30,7 +30,7 @@ _PLOTTABLE = ("goal", "steps", "replans", "failed_steps", "preempted_steps", "si
 
 def load_sweep(path: str | Path) -> Sweep:
     path = Path(path)
-    node = load_file(path, "sweep file")
+    node = load_file(path, "sweep file", finite=True)
     problems = Collector(path)
     if not isinstance(node, YMap):
         raise InputError.at(path, 1, 1, "a sweep file is a mapping (domain:, users:, seeds:, grid:, ...)",

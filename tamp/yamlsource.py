@@ -2,8 +2,11 @@
 
 Mappings load as :class:`YMap` and sequences as :class:`YList`; both record the
 1-based (line, column) of each key and value, and strings load as :class:`YStr`
-which carries its own position. Only the safe subset of YAML is accepted: a
-``!!python/...`` tag is reported as an error and never constructed.
+which carries its own position. Reading and parsing go through :mod:`safeio`: regular files
+only, a size limit, alias-expansion and nesting limits, bounded integers, tagged values checked;
+a ``!!python/...`` tag is reported as an error and never constructed. Numbers must be finite:
+:func:`load_file` checks it when asked (``finite=True``), :func:`tamp.kinds.load_domain` after the kind's
+own per-field checks (:func:`check_finite`).
 """
 
 from __future__ import annotations
@@ -11,11 +14,20 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
+import functools
+import logging
+import math
+import os
+
 import yaml
+
+from safeio import LIMITS, InputProblem, PlainLoader, confined, read_bytes
+from safeio.yamlcore import PlainDataError
 
 from .errors import InputError
 
 Pos = tuple[int, int]
+log = logging.getLogger(__name__)
 
 
 class YStr(str):
@@ -77,7 +89,7 @@ def position_of(value: Any, container: Any = None, key: Any = None) -> Pos | Non
     return None
 
 
-class _Loader(yaml.SafeLoader):
+class _Loader(PlainLoader):
     """SafeLoader that builds YMap / YList / YStr with positions."""
 
 
@@ -133,6 +145,8 @@ def _problem_position(exc: yaml.YAMLError) -> Pos | None:
 def _describe(exc: yaml.YAMLError) -> tuple[str, str]:
     """A readable message and a fix for a YAML-level error."""
     text = getattr(exc, "problem", None) or str(exc)
+    if isinstance(exc, PlainDataError):
+        return text, exc.fix
     if isinstance(exc, yaml.reader.ReaderError):
         return (
             f"the file is not readable text ({exc.reason}: byte 0x{exc.character:02x} at offset {exc.position})"
@@ -174,18 +188,14 @@ def load_text(text: str, source: str | Path) -> Any:
     return data
 
 
-def load_file(path: str | Path, what: str = "file") -> Any:
-    """Read and parse a YAML file. Empty files and unreadable files are errors."""
+def load_file(path: str | Path, what: str = "file", finite: bool = False) -> Any:
+    """Read and parse a YAML file. Empty, unreadable, oversized and special files are errors;
+    with ``finite`` every number must be finite (without, the caller checks numbers per field)."""
     path = Path(path)
     try:
-        raw = path.read_bytes()
-    except FileNotFoundError:
-        raise InputError.at(path, None, None, f"{what} not found", "check the path") from None
-    except IsADirectoryError:
-        raise InputError.at(path, None, None, f"expected a {what}, found a directory",
-                            "give the path of a .yaml file") from None
-    except OSError as exc:
-        raise InputError.at(path, None, None, f"cannot read {what}: {exc.strerror}", "check the path and permissions") from None
+        raw = read_bytes(path, what, LIMITS.max_text_bytes)
+    except InputProblem as exc:
+        raise InputError.at(exc.file, exc.line, exc.column, exc.message, exc.fix) from None
     if b"\x00" in raw:
         raise InputError.at(path, 1, 1, "the file contains NUL bytes: it is binary, not YAML",
                             "give the path of a YAML text file")
@@ -198,4 +208,69 @@ def load_file(path: str | Path, what: str = "file") -> Any:
     data = load_text(text, path)
     if data is None:
         raise InputError.at(path, 1, 1, f"the {what} is empty", f"write the {what}'s content (see README, authoring guide)")
+    if finite:
+        check_finite(data, path)
     return data
+
+
+def check_finite(node: Any, source: str | Path) -> None:
+    """Raise :class:`InputError` at the first NaN or infinite number in a loaded document."""
+    stack: list[tuple[Any, Pos | None, str]] = [(node, getattr(node, "pos", None), "")]
+    seen: set[int] = set()
+    while stack:
+        value, pos, where = stack.pop()
+        if isinstance(value, float) and not math.isfinite(value):
+            raise InputError.at(source, *(pos or (None, None)), f"{where or 'a value'}: {value} is not a finite number",
+                                "write a finite number")
+        if id(value) in seen or not isinstance(value, (YMap, YList)):
+            continue
+        seen.add(id(value))
+        if isinstance(value, YMap):
+            stack += [(v, value.where(k), f"{where}.{k}" if where else str(k)) for k, v in value.items()]
+        else:
+            stack += [(v, value.where(i), f"{where}[{i}]") for i, v in enumerate(value)]
+
+
+# ---------------------------------------------------------------------------------- paths in files
+def domain_folder(source: str | Path) -> Path:
+    """The domain folder a file belongs to: the nearest of its folder and two above that holds a domain.yaml."""
+    folder = Path(source).parent
+    for candidate in (folder, folder.parent, folder.parent.parent):
+        if (candidate / "domain.yaml").is_file():
+            return candidate
+    return folder
+
+
+def allows_outside_paths(folder: Path) -> bool:
+    """Whether ``folder``'s domain.yaml says ``allow_outside_paths: true``."""
+    try:
+        info = os.stat(folder / "domain.yaml")
+    except OSError:
+        return False
+    return _allows_outside(str(folder / "domain.yaml"), info.st_mtime_ns, info.st_size)
+
+
+@functools.lru_cache(maxsize=64)
+def _allows_outside(path: str, mtime_ns: int, size: int) -> bool:
+    try:
+        node = load_file(path, "domain file")
+    except InputError:
+        return False
+    return isinstance(node, YMap) and node.get("allow_outside_paths") is True
+
+
+def inside_domain(value: Any, source: str | Path, pos: Pos | None, what: str) -> Path:
+    """The path ``value`` written in ``source`` (relative to its folder), which must resolve inside the
+    domain folder; with the domain's ``allow_outside_paths: true`` a path outside is a logged warning."""
+    folder = domain_folder(source)
+    try:
+        path, warning = confined(value, Path(source).parent, source, pos, what, allows_outside_paths(folder), folder)
+    except InputProblem as exc:
+        raise InputError.at(exc.file, exc.line, exc.column, exc.message, exc.fix) from None
+    if warning and (str(source), warning) not in _warned:  # once per process, not on every load
+        _warned.add((str(source), warning))
+        log.warning("%s: %s (allowed by allow_outside_paths)", source, warning)
+    return path
+
+
+_warned: set[tuple[str, str]] = set()

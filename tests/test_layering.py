@@ -3,7 +3,7 @@
 - no cycle between packages: a package is a top-level subpackage of tamp (``tamp.symbolic``,
   ``tamp.request_mdp``, ``tamp.sdk``, ...), the modules directly in ``tamp/`` (package ``tamp``),
   ``primitives`` and ``robots``;
-- ``robots`` and ``primitives`` import nothing of ``tamp``;
+- ``robots`` and ``primitives`` import nothing of ``tamp``; ``safeio`` (the safe file readers) nothing of ours;
 - ``primitives`` imports neither ``robots`` nor pybullet / scikit-learn.
 
 Every import counts: module level, inside functions, under ``if TYPE_CHECKING:``.
@@ -15,7 +15,7 @@ import ast
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
-TOP = ("tamp", "primitives", "robots")
+TOP = ("tamp", "primitives", "robots", "safeio")
 
 
 def _modules() -> dict[str, Path]:
@@ -161,6 +161,11 @@ def test_robots_and_primitives_import_nothing_of_tamp():
     bad = [ex for (a, b), exs in _edges().items() if a in ("robots", "primitives") and b.split(".")[0] == "tamp"
            for ex in exs]
     assert not bad, "robots/ and primitives/ must not import tamp:\n" + "\n".join(bad)
+
+
+def test_safeio_imports_nothing_of_ours():
+    bad = [ex for (a, b), exs in _edges().items() if a == "safeio" for ex in exs]
+    assert not bad, "safeio/ is the bottom layer (the safe readers every package uses):\n" + "\n".join(bad)
 
 
 def test_primitives_import_neither_robots_nor_pybullet_nor_sklearn():

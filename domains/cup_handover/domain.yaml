@@ -7,6 +7,7 @@ description: >
   the motions reuse the shoe-fitting demonstrations (a grasp from above, and the same motion to
   lower the cup into the hand).
 scene: scene.yaml
+allow_outside_paths: true   # the motions reuse ../shoe_fitting/demos (a warning says so)
 
 types: [cup, spot]
 objects:

@@ -13,7 +13,7 @@ from ..errors import InputError
 from ..sdk import (Budget, Domain, DomainInfo, Expected, Learnable, Limits, Personal, Planner, PlanResult, PlanStats,
                    PlanStatus, Policy, PolicyRow, Progress, SceneChecked, Step, StepResult, Tabulated, UserAdapter, UserInfo,
                    WorldSpec)
-from ..yamlsource import YList, YMap
+from ..yamlsource import YList, YMap, inside_domain
 from .layers import LABELS, Layers
 from .learner import Learner
 from .model import WAIT, AssistiveModel
@@ -210,7 +210,7 @@ class AssistiveDomain(Domain, Learnable, Personal, SceneChecked):
             if not isinstance(n, int) or isinstance(n, bool) or n < 1:
                 raise InputError.at(source, *(ev.where("after_subtask") or pos), "after_subtask: must be a whole number >= 1",
                                     "write after_subtask: 2")
-            path = (Path(source).parent / str(ev["leader"])).resolve()
+            path = inside_domain(ev["leader"], source, ev.where("leader"), "leader")
             if not path.exists():
                 raise InputError.at(source, *(ev.where("leader") or pos), f"no worker file {ev['leader']}",
                                     "give the path of a worker file relative to the scenario")

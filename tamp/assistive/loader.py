@@ -12,7 +12,7 @@ from pathlib import Path
 from typing import Any
 
 from ..errors import Collector, InputError, did_you_mean
-from ..yamlsource import YMap
+from ..yamlsource import YMap, inside_domain
 from ..symbolic.actions_parse import Context
 from ..symbolic.conditions_parse import parse_atom_list, parse_condition
 from ..symbolic.loader import read_objects, read_predicates, read_types
@@ -52,7 +52,7 @@ def load_assistive(node: Any, source: Path) -> AssistiveModel:
     if "scene" in node:
         text = want_text(node["scene"], node.where("scene"), c, "scene:")
         if text is not None:
-            scene = (source.parent / text).resolve()
+            scene = inside_domain(text, source, node.where("scene"), "scene")
             if not scene.exists():
                 c.error(node.where("scene"), f"scene file '{text}' does not exist", "write the path of the scene file relative to the domain file")
     primitives = _primitives(node, c)

@@ -36,7 +36,7 @@ def read_sim_settings(model: AssistiveModel) -> SimSettings:
     path = Path(model.source).parent / "simulation.yaml"
     if not path.exists():
         return SimSettings()
-    node = load_file(path, "simulation file")
+    node = load_file(path, "simulation file", finite=True)
     if not isinstance(node, YMap):
         raise InputError.at(path, 1, 1, "the simulation file must be a mapping", "write tick:, ambiguity:, quality:")
     for key in ("quality", "postures", "tools"):

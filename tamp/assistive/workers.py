@@ -58,7 +58,7 @@ class Worker:
 
 def load_worker(path: Path, behaviours: tuple[str, ...], skills: tuple[str, ...]) -> Worker:
     path = Path(path)
-    node = load_file(path, "worker file")
+    node = load_file(path, "worker file", finite=True)
     c = Collector(path)
     if not isinstance(node, YMap):
         raise InputError.at(path, 1, 1, "a worker file must be a mapping", "start with 'worker: NAME'")

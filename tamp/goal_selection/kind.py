@@ -15,7 +15,7 @@ from tamp.sdk import (Budget, Domain, DomainInfo, DomainKind, Learnable, Limits,
                       UserInfo, WorldConfig, WorldSpec)
 from tamp.errors import Collector, InputError
 from tamp.errors import did_you_mean
-from tamp.yamlsource import YMap, load_file
+from tamp.yamlsource import YMap, load_file, inside_domain
 
 from .acquisition import acquire, held_out_scenes, select_goal
 from .features import feature_map
@@ -354,7 +354,7 @@ RULE_KEYS = ("objects", "near", "clustered", "within")
 
 
 def load_user(path: Path, scene: Scene, require_dataset: bool = True) -> SimUser:
-    node = load_file(path, "user file")
+    node = load_file(path, "user file", finite=True)
     c = Collector(path)
     if not isinstance(node, YMap):
         raise InputError.at(path, 1, 1, "a user file must be a mapping", "start with 'user: <name>'")
@@ -388,7 +388,7 @@ def load_user(path: Path, scene: Scene, require_dataset: bool = True) -> SimUser
         rules.append(Rule(str(objs), None if near is None else str(near), clustered, within))
     dataset = None
     if node.get("dataset") is not None:
-        dataset = (path.parent / str(node["dataset"])).resolve()
+        dataset = inside_domain(node["dataset"], path, node.where("dataset"), "dataset")
         if require_dataset and not dataset.is_file():
             c.error(node.where("dataset"), f"dataset '{node['dataset']}' not found",
                     "give a path relative to the user file, or remove dataset: to learn by interaction")

@@ -9,7 +9,7 @@ from typing import Any
 
 from tamp.errors import Collector
 from tamp.errors import did_you_mean
-from tamp.yamlsource import YList, YMap
+from tamp.yamlsource import YList, YMap, inside_domain
 
 from .annealing import AnnealConfig
 from .model import Grid, ObjectSpec, Scene, TidyState, corner_landmarks
@@ -231,13 +231,13 @@ def parse_domain(node: YMap, source: Path) -> DomainParts:
     lconf = LearningConfig(_int(c, le, "interactions", 13), _int(c, le, "test_scenes", 15), _int(c, le, "seed", 0, 0))
     commands = None
     if "commands" in node:
-        commands = (source.parent / str(node["commands"])).resolve()
+        commands = inside_domain(node["commands"], source, node.where("commands"), "commands")
         if not commands.is_file():
             c.error(node.where("commands"), f"commands test set '{node['commands']}' not found",
                     "give a path relative to the domain file, e.g. data/commands.yaml")
     scene_path = None
     if "scene" in node:
-        scene_path = (source.parent / str(node["scene"])).resolve()
+        scene_path = inside_domain(node["scene"], source, node.where("scene"), "scene")
         if not isinstance(node["scene"], str) or not scene_path.is_file():
             c.error(node.where("scene"), f"scene file '{node['scene']}' not found",
                     "give a path relative to the domain file, e.g. scene: scene.yaml")

@@ -7,7 +7,7 @@ from pathlib import Path
 from typing import Any
 
 from ..errors import Collector, did_you_mean
-from ..yamlsource import YList, YMap
+from ..yamlsource import YList, YMap, inside_domain
 
 TOP_KEYS = ("domain", "kind", "description", "scene", "frame", "hand", "groups", "basis", "latent_dim", "costs",
             "learning", "demos", "tracking_noise", "robot", "users", "default_user")
@@ -173,7 +173,7 @@ def parse_spec(node: YMap, source: Path, c: Collector) -> Spec:
                       str(r.get("mobile_robot", "panda_rail")))
     if robot.base_range[1] < robot.base_range[0]:
         c.error(r.where("base_range"), "base_range: the upper end is below the lower", "write base_range: [0.0, 0.8]")
-    demos = base / str(node.get("demos", "demos/handover.npz"))
+    demos = inside_domain(node.get("demos", "demos/handover.npz"), base / "domain.yaml", node.where("demos"), "demos")
     if not demos.exists():
         c.error(node.where("demos"), f"demonstrations not found: {demos}",
                 "generate them: python -m primitives.handover.teacher --out " + str(demos))

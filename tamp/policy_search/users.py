@@ -61,7 +61,7 @@ def parse_condition(node: Any, c: Collector, where: Any) -> Condition:
 
 
 def load_user(path: Path) -> HandoverUser:
-    node = load_file(path, "user file")
+    node = load_file(path, "user file", finite=True)
     if not isinstance(node, YMap):
         raise InputError.at(path, 1, 1, "a user file must be a mapping", "write 'name: subject1' and arm_length: 0.66")
     c = Collector(path)

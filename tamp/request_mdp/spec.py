@@ -8,7 +8,7 @@ from typing import Any
 
 from ..errors import Collector
 from ..errors import did_you_mean
-from ..yamlsource import YList, YMap
+from ..yamlsource import YList, YMap, inside_domain
 
 TOP_KEYS = ("domain", "kind", "description", "state", "requests", "execute", "cost", "discount", "features",
             "learning", "models", "data", "users", "default_user", "start", "scene")
@@ -157,7 +157,7 @@ class _Reader:
 
     def path(self, node: YMap, key: str, root: Path, default: str, must_exist: bool = True) -> Path:
         value = self.text(node, key, default, f"{key}: {default}")
-        path = (root / value).resolve()
+        path = inside_domain(value, root / "domain.yaml", node.where(key), key)
         if must_exist and not path.exists():
             self.c.error(node.where(key) if key in node else node.where(), f"{key}: {value} does not exist (looked in {root})",
                          "give a path relative to the domain file; `python -m tamp.request_mdp.datagen` writes the data")

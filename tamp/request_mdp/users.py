@@ -97,4 +97,4 @@ def parse_person(node: Any, source: Path, requests: tuple[str, ...]) -> Person:
 
 
 def load_person(path: Path, requests: tuple[str, ...]) -> Person:
-    return parse_person(load_file(path, "user file"), Path(path), requests)
+    return parse_person(load_file(path, "user file", finite=True), Path(path), requests)

@@ -13,7 +13,7 @@ from typing import Any
 
 from ..errors import Collector, InputError, Problem
 from ..errors import did_you_mean
-from ..yamlsource import YMap
+from ..yamlsource import YMap, inside_domain
 from .actions_parse import Context, read_action
 from .conditions_parse import NAME, Scope, parse_atom, parse_atom_list, parse_condition, parse_literal  # noqa: F401 (re-export)
 from .dump import dump_symbolic  # noqa: F401 (re-export)
@@ -30,7 +30,7 @@ __all__ = ["load_symbolic", "load_user", "parse_atom", "parse_literal", "parse_c
 log = logging.getLogger(__name__)
 
 TOP_KEYS = ("domain", "kind", "description", "scene", "types", "objects", "predicates", "preferences", "primitives",
-            "actions", "sensing", "init", "goal", "limits")
+            "actions", "sensing", "init", "goal", "limits", "allow_outside_paths")
 REQUIRED = {
     "domain": "domain: my_domain",
     "types": "types: [shoe, foot]",
@@ -281,6 +281,8 @@ def _primitives(node: YMap, source: Path, c: Collector) -> list[tuple[str, Any]]
         spec = want_map(spec, raw.where(key), c, f"the learning spec of primitive '{key}'", "{demos: demos/<name>, model: tp-hsmm, states: 6}")
         if pname is not None and spec is not None and _primitive_spec_ok(pname, spec, c):
             demos = spec.get("demos")
+            if isinstance(demos, str):
+                inside_domain(demos, source, spec.where("demos"), f"primitive {pname}: demos")
             if isinstance(demos, str) and not (source.parent / demos).is_dir():  # the symbolic world needs none
                 c.warning(spec.where("demos"), f"primitive {pname}: no demonstration folder {demos} next to the domain "
                           f"file ({(source.parent / demos).resolve()}), so the sim world cannot run",
@@ -374,7 +376,7 @@ def _scene(node: YMap, source: Path, c: Collector) -> Path | None:
     text = want_text(node["scene"], node.where("scene"), c, "scene:")
     if text is None:
         return None
-    path = source.parent / text
+    path = inside_domain(text, source, node.where("scene"), "scene")
     if not path.is_file():
         c.error(node.where("scene"), f"scene: names '{text}', which does not exist next to the domain file ({path})",
                 "write the scene file, fix the path (it is relative to the domain file), or drop scene: to run "

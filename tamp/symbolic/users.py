@@ -18,7 +18,7 @@ USER_KEYS = ("name", "description", "speed", "verbosity", "adapt", "responses")
 def load_user(path: Path, domain: SymbolicDomain) -> UserModel:
     """Read and check a user file against ``domain`` (levels, action and outcome names, distributions)."""
     path = Path(path)
-    node = load_file(path, "user file")
+    node = load_file(path, "user file", finite=True)
     return read_user(node, path, domain)
 
 
