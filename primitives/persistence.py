@@ -8,6 +8,8 @@ demonstration hash the learning cache checks) and the model's arrays. No pickles
 from __future__ import annotations
 
 import json
+import os
+import tempfile
 from pathlib import Path
 from typing import Any, Mapping
 
@@ -58,24 +60,43 @@ def save_model(model: Model, path: str | Path, extra: Mapping[str, Any] | None =
         meta.update(promp=_promp_meta(model))
     else:
         raise TypeError(f"cannot save a {type(model).__name__}")
-    tmp = path.with_name(path.name + ".tmp.npz")
-    np.savez_compressed(tmp, format_version=np.array(FORMAT_VERSION), kind=np.array(model.kind),
-                        meta=np.array(json.dumps(meta)), **arrays)
-    tmp.replace(path)  # never leave a half-written model behind
+    # a temporary name of its own in the target folder, then one rename: concurrent savers never share a
+    # temporary file and a reader sees the old model or the whole new one, never a part
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    try:
+        with os.fdopen(fd, "wb") as f:
+            np.savez_compressed(f, format_version=np.array(FORMAT_VERSION), kind=np.array(model.kind),
+                                meta=np.array(json.dumps(meta)), **arrays)
+        umask = os.umask(0)
+        os.umask(umask)
+        os.chmod(tmp, 0o666 & ~umask)  # mkstemp makes 0600; the model is an ordinary file
+        os.replace(tmp, path)
+    finally:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
     return path
 
 
 def read_meta(path: str | Path) -> tuple[int, str, dict]:
     """(format_version, kind, meta) without building the model."""
+    z = _arrays(path)
+    if "format_version" not in z or "kind" not in z or "meta" not in z:
+        raise ModelFormatError(f"{path}: not a primitive model file (no format_version / kind / meta)")
     try:
-        with np.load(Path(path), allow_pickle=False) as z:
-            if "format_version" not in z.files or "kind" not in z.files:
-                raise ModelFormatError(f"{path}: not a primitive model file (no format_version / kind)")
-            return int(z["format_version"]), str(z["kind"]), json.loads(str(z["meta"]))
-    except (OSError, ValueError) as exc:
-        if isinstance(exc, ModelFormatError):
-            raise
+        meta = json.loads(str(z["meta"]))
+        return int(z["format_version"]), str(z["kind"]), meta if isinstance(meta, dict) else {}
+    except (ValueError, TypeError) as exc:
         raise ModelFormatError(f"{path}: cannot read model file ({exc})") from None
+
+
+def _arrays(path: str | Path) -> dict[str, np.ndarray]:
+    """Every array of a model file, read safely (no pickles, headers and finiteness checked)."""
+    from safeio import ArraySpec, InputProblem, read_npz  # here: safeio brings pyyaml, the numeric core needs numpy only
+
+    try:
+        return read_npz(path, "model file", default=ArraySpec(text=True))
+    except InputProblem as exc:
+        raise ModelFormatError(f"{path}: cannot read model file ({exc.message})") from None
 
 
 def load_model(path: str | Path) -> Model:
@@ -84,8 +105,7 @@ def load_model(path: str | Path) -> Model:
     if version != FORMAT_VERSION:
         raise ModelFormatError(f"{path}: model format_version {version} is not supported (this code reads "
                                f"{FORMAT_VERSION}); refit it (tamp learn --force)")
-    with np.load(Path(path), allow_pickle=False) as z:
-        a = {k: z[k] for k in z.files}
+    a = _arrays(path)
     try:
         if kind == "tp-hsmm":
             h = meta["hyper"]

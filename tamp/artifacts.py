@@ -192,17 +192,21 @@ def write_npz(arrays: Mapping[str, Any]) -> Callable[[Path], None]:
 
 
 def read_npz(keys: Iterable[str] = ()) -> Callable[[Path], dict]:
-    """A ``read`` for :func:`load`: every array of the file (``allow_pickle=False``); the ``keys``
-    must all be there, else :class:`ArtifactError`."""
-    import numpy as np
+    """A ``read`` for :func:`load`: every array of the file through :func:`safeio.read_npz` (no pickles,
+    headers, dtypes and finiteness checked); the ``keys`` must all be there, else :class:`ArtifactError`."""
+    from safeio import ArraySpec, InputProblem
+    from safeio import read_npz as safe_read_npz
 
     need = tuple(keys)
 
     def read(path: Path) -> dict:
-        with np.load(path, allow_pickle=False) as z:
-            missing = [k for k in need if k not in z.files]
-            if missing:
-                raise ArtifactError(f"the cache has no array {missing[0]!r}")
-            return {k: z[k] for k in z.files}
+        try:
+            arrays = safe_read_npz(path, "cache", default=ArraySpec(text=True))
+        except InputProblem as exc:
+            raise ArtifactError(exc.message) from None
+        missing = [k for k in need if k not in arrays]
+        if missing:
+            raise ArtifactError(f"the cache has no array {missing[0]!r}")
+        return arrays
 
     return read

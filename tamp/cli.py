@@ -1,7 +1,8 @@
 """The ``tamp`` command line: validate, plan, run, test, learn, bench.
 
 Exit codes: 0 success, 1 the task failed (goal not reached, a scenario failed),
-2 bad input (a message naming file and line, never a traceback).
+2 bad input (a message naming file and line, never a traceback), 3 an internal error (a bug:
+one line asking for a report; ``-v`` adds the traceback).
 """
 
 from __future__ import annotations
@@ -12,6 +13,7 @@ import logging
 import math
 import os
 import sys
+import traceback
 from pathlib import Path
 from typing import Sequence
 
@@ -19,7 +21,8 @@ from . import __version__
 from .artifacts import write_text_atomic
 from .errors import InputError
 
-EXIT_OK, EXIT_FAILED, EXIT_BAD_INPUT = 0, 1, 2
+EXIT_OK, EXIT_FAILED, EXIT_BAD_INPUT, EXIT_INTERNAL = 0, 1, 2, 3
+MAX_NAME_BYTES = 255  # one component of a path, on common file systems
 
 
 class _Parser(argparse.ArgumentParser):
@@ -43,6 +46,23 @@ def _count(minimum: int):
     return parse
 
 
+def _output_path(text: str) -> Path:
+    """An argparse type for a path tamp writes: no NUL byte, no over-long name (checked before any work)."""
+    if "\x00" in text:
+        raise argparse.ArgumentTypeError("the path contains a NUL byte")
+    long = [part for part in Path(text).parts if len(part.encode()) > MAX_NAME_BYTES]
+    if long:
+        raise argparse.ArgumentTypeError(f"a name in the path has {len(long[0].encode())} bytes; the limit is {MAX_NAME_BYTES}")
+    return Path(text)
+
+
+def _input_path(text: str) -> Path:
+    """An argparse type for a path tamp reads: no NUL byte (a file of that name cannot exist)."""
+    if "\x00" in text:
+        raise argparse.ArgumentTypeError("the path contains a NUL byte")
+    return Path(text)
+
+
 def _world_help(full: bool) -> str:
     text = "the world to run in (default: the domain's first, the simulator when it has a scene)"
     if not full:  # listing the worlds imports every kind: only worth it when help is shown
@@ -62,48 +82,48 @@ def build_parser(help_requested: bool = True) -> argparse.ArgumentParser:
     common.add_argument("-v", "--verbose", action="store_true", default=argparse.SUPPRESS, help=argparse.SUPPRESS)
 
     p = sub.add_parser("validate", parents=[common], help="check domain, user and scenario files")
-    p.add_argument("paths", nargs="+", type=Path)
+    p.add_argument("paths", nargs="+", type=_input_path)
 
     p = sub.add_parser("plan", parents=[common], help="solve a domain from its initial state and show the policy")
-    p.add_argument("path", type=Path)
-    p.add_argument("--user", type=Path)
+    p.add_argument("path", type=_input_path)
+    p.add_argument("--user", type=_input_path)
     p.add_argument("--json", action="store_true", help="print the policy as JSON")
 
     p = sub.add_parser("run", parents=[common], help="plan and execute a domain in a world")
-    p.add_argument("path", type=Path)
-    p.add_argument("--user", type=Path)
+    p.add_argument("path", type=_input_path)
+    p.add_argument("--user", type=_input_path)
     p.add_argument("--world", help=_world_help(help_requested))
     p.add_argument("--seed", type=_count(0), default=0)
     p.add_argument("--gui", action="store_true", help="open the pybullet window (sim world)")
-    p.add_argument("--trace", type=Path, help="write one JSON line per step to this file")
-    p.add_argument("--snapshots", type=Path, help="write PNG scene snapshots here (sim world)")
+    p.add_argument("--trace", type=_output_path, help="write one JSON line per step to this file")
+    p.add_argument("--snapshots", type=_output_path, help="write PNG scene snapshots here (sim world)")
     p.add_argument("--max-steps", type=_count(1))
     p.add_argument("--max-replans", type=_count(0))
     p.add_argument("--no-adapt", action="store_true", help="never change the user model during the run")
     p.add_argument("--json", action="store_true", help="print the trace lines and summary as JSON")
     p.add_argument("--person", help="who the person is: start from what earlier runs learned about them, and keep what this one learns")
-    p.add_argument("--profile-dir", type=Path, help="where person profiles live (default $TAMP_PROFILE_DIR or ~/.tamp/profiles)")
+    p.add_argument("--profile-dir", type=_output_path, help="where person profiles live (default $TAMP_PROFILE_DIR or ~/.tamp/profiles)")
 
     p = sub.add_parser("profile", parents=[common], help="show or forget what the robot learned about a person")
     p.add_argument("action", choices=("show", "reset", "list"))
     p.add_argument("person", nargs="?")
-    p.add_argument("--profile-dir", type=Path, help="where person profiles live (default $TAMP_PROFILE_DIR or ~/.tamp/profiles)")
+    p.add_argument("--profile-dir", type=_output_path, help="where person profiles live (default $TAMP_PROFILE_DIR or ~/.tamp/profiles)")
 
     p = sub.add_parser("test", parents=[common], help="run scenario regression tests")
-    p.add_argument("paths", nargs="*", type=Path)
+    p.add_argument("paths", nargs="*", type=_input_path)
     p.add_argument("--workers", type=_count(1), default=1, help="run scenarios in N local processes (same lines, same order)")
 
     p = sub.add_parser("sweep", parents=[common], help="run a sweep file: users x worlds x parameter grid x seeds")
-    p.add_argument("file", type=Path)
+    p.add_argument("file", type=_input_path)
     p.add_argument("--backend", choices=("serial", "processes", "ray"), default="serial")
     p.add_argument("--workers", type=_count(1), help="worker processes (default: the local cores; ray: the cluster's CPUs)")
     p.add_argument("--address", help="ray: a cluster's head address, or 'auto' (default: a local Ray instance)")
-    p.add_argument("--out", type=Path, help="JSON-lines records (default out/sweeps/<sweep name>.jsonl)")
+    p.add_argument("--out", type=_output_path, help="JSON-lines records (default out/sweeps/<sweep name>.jsonl)")
     p.add_argument("--resume", action="store_true", help="continue the --out file: run only the jobs not in it")
-    p.add_argument("--plot", type=Path, help="write the sweep's figure (its plot: y against x) as a PNG")
+    p.add_argument("--plot", type=_output_path, help="write the sweep's figure (its plot: y against x) as a PNG")
 
     p = sub.add_parser("learn", parents=[common], help="fit (and cache) what a domain learns from its data")
-    p.add_argument("path", type=Path)
+    p.add_argument("path", type=_input_path)
     p.add_argument("--plot", action="store_true", help="write PNGs of demonstrations and models")
     p.add_argument("--force", action="store_true", help="refit even when the cache is up to date")
 
@@ -133,6 +153,31 @@ def main(argv: Sequence[str] | None = None) -> int:
     except BrokenPipeError:  # `tamp plan ... | head`: the reader left; not an error of ours
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
         return EXIT_OK
+    except Exception as exc:  # noqa: BLE001 - the last line of defence: bad input of a lower layer, else a bug
+        if _is_input_error(exc):
+            print(str(exc), file=sys.stderr)
+            return EXIT_BAD_INPUT
+        if args.verbose:
+            traceback.print_exc()
+        print(f"tamp: internal error ({type(exc).__name__}: {_one_line(exc)}); this is a bug in tamp: please report it "
+              f"with the command line that caused it (-v shows the traceback)", file=sys.stderr)
+        return EXIT_INTERNAL
+
+
+def _is_input_error(exc: BaseException) -> bool:
+    """Errors of the lower layers that describe a bad file (robots, primitives and safeio have their own types)."""
+    from safeio import InputProblem
+    from robots.errors import DescriptionError
+
+    if isinstance(exc, (InputProblem, DescriptionError)):
+        return True
+    demos = sys.modules.get("primitives.demos")  # only loaded when demonstrations were read
+    return demos is not None and isinstance(exc, demos.DemoFileError)
+
+
+def _one_line(exc: BaseException) -> str:
+    text = " ".join(str(exc).split())
+    return text if len(text) <= 200 else text[:197] + "..."
 
 
 def write_atomically(path: Path, text: str) -> None:
