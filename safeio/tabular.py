@@ -21,11 +21,11 @@ def read_json(path: str | Path, what: str, limits: Limits = LIMITS) -> Any:
     text = read_text(path, what, limits.max_text_bytes)
 
     def constant(name: str) -> float:
-        raise ValueError(f"{name} is not a number JSON allows")
+        raise ValueError(f"{name}, which JSON does not allow")
 
     def integer(digits: str) -> int:
         if len(digits.lstrip("-")) > limits.max_int_digits:
-            raise ValueError(f"an integer of {len(digits.lstrip('-'))} digits is too large")
+            raise ValueError(f"an integer of {len(digits.lstrip('-'))} digits (at most {limits.max_int_digits})")
         return int(digits)
 
     try:

@@ -17,7 +17,7 @@ from .kinds import load_domain
 from .profiles import ProfileStore, check_person, recall, remember
 from .progress import ConsoleProgress
 from .report import describe_domain, policy_lines, step_line, summary_lines
-from .sdk import Domain, Learnable, Personal, PlanStatus, SceneChecked, Tabulated, WorldConfig
+from .sdk import DataChecked, Domain, Learnable, Personal, PlanStatus, SceneChecked, Tabulated, WorldConfig
 from .worlds import check_world, open_world
 from .yamlsource import YMap, load_file
 from .sweep_command import cmd_sweep  # noqa: F401
@@ -56,6 +56,8 @@ def _validate_one(path: Path, broken: set[Path]) -> list[str]:
     domain = load_domain(path)
     if isinstance(domain, SceneChecked):
         domain.check_scene()
+    if isinstance(domain, DataChecked):
+        domain.check_data()
     lines = [f"ok   {path}  ({describe_domain(domain)})"]
     lines += [w.format() for w in domain.info.warnings]
     return lines

@@ -88,6 +88,15 @@ def _load(demo_dir: Path) -> DemoSet:
         raise InputError(Problem(exc.file, pos[0] if pos else None, pos[1] if pos else None, exc.message, exc.fix)) from None
 
 
+def check_demos(domain_dir: Path, specs: Mapping[str, Mapping]) -> None:
+    """Read and check every primitive's demonstrations that are there (a missing folder only matters to
+    the sim world, which says so); raises :class:`InputError` like ``tamp learn`` would."""
+    for name, spec in specs.items():
+        demo_dir = _demo_dir(domain_dir, name, spec)
+        if demo_dir.is_dir():
+            _load(demo_dir)
+
+
 def _tphsmm(spec: Mapping) -> TPHSMM:
     """The unfitted model a tp-hsmm spec asks for (defaults filled in)."""
     return TPHSMM(n_states=int(spec.get("states", 6)), reg=float(spec.get("reg", 1e-4)),

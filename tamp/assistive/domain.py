@@ -10,7 +10,7 @@ from pathlib import Path
 from typing import Any, Mapping, Sequence
 
 from ..errors import InputError
-from ..sdk import (Budget, Domain, DomainInfo, Expected, Learnable, Limits, Personal, Planner, PlanResult, PlanStats,
+from ..sdk import (Budget, DataChecked, Domain, DomainInfo, Expected, Learnable, Limits, Personal, Planner, PlanResult, PlanStats,
                    PlanStatus, Policy, PolicyRow, Progress, SceneChecked, Step, StepResult, Tabulated, UserAdapter, UserInfo,
                    WorldSpec)
 from ..yamlsource import YList, YMap, inside_domain
@@ -133,7 +133,7 @@ class LayerAdapter(UserAdapter):
         return None
 
 
-class AssistiveDomain(Domain, Learnable, Personal, SceneChecked):
+class AssistiveDomain(Domain, Learnable, Personal, SceneChecked, DataChecked):
     def __init__(self, model: AssistiveModel, labels: Sequence[str] = LABELS):
         self.model = model
         self.labels = tuple(labels)
@@ -237,6 +237,13 @@ class AssistiveDomain(Domain, Learnable, Personal, SceneChecked):
 
         results = learn_domain(self.source.parent, dict(self.model.primitives), plot=plot, force=force, progress=progress)
         return [str(r) for r in results]
+
+    def check_data(self) -> None:
+        from ..learning import check_demos
+        from .simulation import read_sim_settings
+
+        read_sim_settings(self.model)  # both worlds read simulation.yaml
+        check_demos(self.source.parent, dict(self.model.primitives))
 
     def stale_artifacts(self, world: str) -> list[str]:
         if world == SYMBOLIC_WORLD.name or not self.model.primitives:

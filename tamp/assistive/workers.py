@@ -12,6 +12,7 @@ from ..errors import Collector, InputError, did_you_mean
 from ..yamlsource import YMap, load_file
 
 USER_KEYS = ("worker", "description", "simulated")
+PROBABILITIES = ("ordering_noise", "hesitant")  # the others are factors and spreads
 SIM_KEYS = ("speed", "noise", "help", "rejects", "ordering", "ordering_noise", "response", "interference", "hesitant")
 REJECTIONS = ("ignore_handover", "take_part_away", "push_arm_away")
 PHRASES = {"ignore_handover": "ignores the handover", "take_part_away": "takes the part away",
@@ -94,8 +95,9 @@ def load_worker(path: Path, behaviours: tuple[str, ...], skills: tuple[str, ...]
         for k in ("speed", "noise", "ordering_noise", "response", "interference", "hesitant"):
             if k in raw:
                 v = raw[k]
-                if not isinstance(v, (int, float)) or isinstance(v, bool) or v < 0:
-                    c.error(raw.where(k), f"simulated: {k} must be a number >= 0", f"write e.g. {k}: 1.0")
+                hi = 1.0 if k in PROBABILITIES else 100.0
+                if not isinstance(v, (int, float)) or isinstance(v, bool) or not 0 <= v <= hi:
+                    c.error(raw.where(k), f"simulated: {k} must be a number from 0 to {hi:g}", f"write e.g. {k}: 0.5")
                 else:
                     nums[k] = float(v)
         if not c.errors:

@@ -4,12 +4,14 @@ from __future__ import annotations
 
 import json
 import logging
+import math
 import time
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
 import numpy as np
+from safeio import InputProblem, read_json
 
 from tamp.sdk import (Budget, Domain, DomainInfo, DomainKind, Learnable, Limits, Personal, Planner, PlanResult, PlanStats, PlanStatus, Progress,
                       UserInfo, WorldConfig, WorldSpec)
@@ -83,7 +85,10 @@ class TidyingDomain(Domain, Learnable, Personal):
 
     # ------------------------------------------------------------------ users and profiles
     def load_user(self, path: Path) -> SimUser:
-        return load_user(Path(path), self.scene)
+        user = load_user(Path(path), self.scene)
+        if user.dataset is not None:  # read it now, so a broken dataset is reported by validate, not mid-run
+            load_dataset(user.dataset, feature_map(self.scene).names)
+        return user
 
     def user_info(self, user: SimUser) -> UserInfo:
         return UserInfo(user.name)
@@ -338,17 +343,28 @@ def _carry(values: Any) -> tuple[float, ...]:
 
 
 def load_dataset(path: Path, names: tuple[str, ...]) -> Dataset:
+    """The labelled states of ``path`` (JSON: feature_names, features rows, labels 0/1), every part checked."""
     try:
-        raw = json.loads(Path(path).read_text())
-    except FileNotFoundError:
-        raise InputError.at(path, None, None, "labelled dataset not found", "check the dataset: path") from None
-    except json.JSONDecodeError as exc:
-        raise InputError.at(path, exc.lineno, exc.colno, f"dataset is not valid JSON: {exc.msg}",
-                            "regenerate it with tamp.goal_selection.acquisition") from None
+        raw = read_json(path, "labelled dataset")
+    except InputProblem as exc:
+        fix = "check the dataset: path" if "not found" in exc.message else exc.fix
+        raise InputError.at(exc.file, exc.line, exc.column, exc.message, fix) from None
+    regen = "regenerate it (tamp learn --force on the domain)"
+    if not isinstance(raw, dict):
+        raise InputError.at(path, 1, 1, f"the dataset must be a JSON object, not a {type(raw).__name__}", regen)
     if list(raw.get("feature_names", [])) != list(names):
-        raise InputError.at(path, None, None, "the dataset's features do not match this domain's classes/landmarks",
-                            "regenerate the dataset for this domain")
-    return Dataset(np.array(raw["features"], float).reshape(-1, len(names)), np.array(raw["labels"], float))
+        raise InputError.at(path, None, None, "the dataset's features do not match this domain's classes/landmarks", regen)
+    features, labels = raw.get("features"), raw.get("labels")
+    if not isinstance(features, list) or not isinstance(labels, list):
+        missing = "features" if not isinstance(features, list) else "labels"
+        raise InputError.at(path, None, None, f"the dataset has no list '{missing}'", regen)
+    for i, row in enumerate(features):
+        if not isinstance(row, list) or len(row) != len(names) or \
+                not all(isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v) for v in row):
+            raise InputError.at(path, None, None, f"features row {i} is not {len(names)} finite numbers", regen)
+    if len(labels) != len(features) or any(v not in (0, 1) or isinstance(v, bool) for v in labels):
+        raise InputError.at(path, None, None, f"labels must be {len(features)} values 0 or 1 (one per features row)", regen)
+    return Dataset(np.array(features, float).reshape(-1, len(names)), np.array(labels, float))
 
 
 def save_dataset(path: Path, data: Dataset, names: tuple[str, ...], meta: dict) -> None:
@@ -403,16 +419,17 @@ def load_user(path: Path, scene: Scene, require_dataset: bool = True) -> SimUser
             c.error(node.where("dataset"), f"dataset '{node['dataset']}' not found",
                     "give a path relative to the user file, or remove dataset: to learn by interaction")
 
-    def num(key: str, default: Any, kind: type) -> Any:
+    def num(key: str, default: Any, kind: type, lo: float, hi: float) -> Any:
         v = node.get(key, default)
-        if isinstance(v, bool) or not isinstance(v, kind):
-            c.error(node.where(key), f"{key} must be a {kind.__name__}", f"write {key}: {default}")
+        if isinstance(v, bool) or not isinstance(v, kind) or not lo <= v <= hi:
+            c.error(node.where(key), f"{key} must be {'a whole number' if kind is int else 'a number'} "
+                    f"from {lo} to {hi}, not {v!r}", f"write {key}: {default}")
             return default
         return v
 
     user = SimUser(str(node.get("user", path.stem)), str(node.get("description", "")), tuple(rules),
-                   int(num("interactions", 13, int)), float(num("target_fraction", 0.9, (int, float))),
-                   int(num("seed", 0, int)), dataset, path)
+                   int(num("interactions", 13, int, 1, 10_000)), float(num("target_fraction", 0.9, (int, float), 0, 1)),
+                   int(num("seed", 0, int, 0, 2**32 - 1)), dataset, path)
     c.raise_if_errors()
     return user
 

@@ -10,10 +10,10 @@ from typing import Any, Mapping
 import numpy as np
 
 from ..errors import Collector, InputError, did_you_mean
-from ..sdk import (Budget, Domain, DomainInfo, Limits, Personal, Planner, PlanResult, PlanStats, PlanStatus, Policy,
+from ..sdk import (Budget, DataChecked, Domain, DomainInfo, Limits, Personal, Planner, PlanResult, PlanStats, PlanStatus, Policy,
                    Step, UserInfo, WorldSpec)
 from ..yamlsource import YList, YMap
-from .learner import Session
+from .learner import Session, read_demos
 from .spec import Spec
 from .users import HandoverUser
 
@@ -141,9 +141,12 @@ SIM_WORLD = WorldSpec("sim", "pybullet: the rollout runs on the robot (and its r
 
 
 @dataclass(frozen=True)
-class HandoverDomain(Domain, Personal):
+class HandoverDomain(Domain, Personal, DataChecked):
     spec: Spec
     sessions: dict = field(default_factory=dict, compare=False, repr=False, hash=False)
+
+    def check_data(self) -> None:
+        read_demos(self.spec)
 
     @property
     def info(self) -> DomainInfo:

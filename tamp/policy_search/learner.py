@@ -13,18 +13,34 @@ import logging
 from dataclasses import dataclass, field
 
 import numpy as np
+from safeio import ArraySpec, InputProblem, read_npz
 
 from primitives.handover.slsps import SearchSettings, make_search
 from primitives.handover.trajectory import BasisTrajectory, time_correlation
 
+from ..errors import InputError
 from .spec import Spec
 
 log = logging.getLogger(__name__)
 
 
+def read_demos(spec: Spec) -> dict[str, np.ndarray]:
+    """The demonstrations (``arm`` (N, T, 3) and ``base`` (N, T, 1) paths), every array checked."""
+    try:
+        data = read_npz(spec.demos, "demonstrations", {"arm": ArraySpec(shape=(None, None, 3)),
+                                                       "base": ArraySpec(shape=(None, None, 1))})
+    except InputProblem as exc:
+        raise InputError.at(exc.file, None, None, exc.message, exc.fix) from None
+    arm, base = data["arm"], data["base"]
+    if len(arm) < 2 or arm.shape[1] < 2 or base.shape[:2] != arm.shape[:2]:
+        raise InputError.at(spec.demos, None, None, f"arm {arm.shape} and base {base.shape} must hold the same "
+                            ">= 2 demonstrations of >= 2 samples", "regenerate them: python -m primitives.handover.teacher")
+    return data
+
+
 def imitation_mean(spec: Spec, mobile: bool) -> np.ndarray:
     """Theta (D x b) fitted to the demonstrations, averaged over them (the imitation policy)."""
-    data = np.load(spec.demos, allow_pickle=False)
+    data = read_demos(spec)
     arm, base = data["arm"], data["base"]
     traj = BasisTrajectory(spec.basis.count, arm.shape[1], spec.basis.duration, spec.basis.width)
     W = traj.fit(arm[:, :, list(spec.arm_axes())]).mean(axis=0)  # (b, d_arm)

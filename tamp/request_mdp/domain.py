@@ -10,7 +10,7 @@ from typing import Any
 
 import numpy as np
 
-from ..sdk import (Budget, Domain, DomainInfo, Expected, Learnable, Limits, OutcomeRow, Personal, Planner, PlanResult, PlanStats,
+from ..sdk import (Budget, DataChecked, Domain, DomainInfo, Expected, Learnable, Limits, OutcomeRow, Personal, Planner, PlanResult, PlanStats,
                    PlanStatus, Policy, PolicyRow, Progress, Step, StepResult, StepStatus, Tabulated, UserInfo, WorldConfig, WorldSpec)
 from ..errors import Collector, InputError
 from ..errors import did_you_mean
@@ -164,7 +164,7 @@ SIM_WORLD = WorldSpec("sim", "pybullet: the strap motion runs on the robot besid
 
 
 @dataclass(frozen=True)
-class RequestMdpDomain(Domain, Learnable, Personal):
+class RequestMdpDomain(Domain, Learnable, Personal, DataChecked):
     spec: Spec
 
     @property
@@ -186,6 +186,17 @@ class RequestMdpDomain(Domain, Learnable, Personal):
 
     def user_info(self, user: Person) -> UserInfo:
         return UserInfo(user.name)
+
+    def check_data(self) -> None:
+        """The recordings and strap demonstrations that are there (datagen writes missing ones)."""
+        from .models import read_poses, read_responses
+        from .promp import read_strap_demos
+
+        data = self.spec.data
+        for path, read in ((data.responses, read_responses), (data.poses, read_poses),
+                           (self.spec.execute.demos, read_strap_demos)):
+            if path.exists():
+                read(path)
 
     def learn(self, progress: Progress, force: bool = False, plot: bool = False) -> list[str]:
         """``tamp learn``: train and cache the policy, with progress bars for each stage."""

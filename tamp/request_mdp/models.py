@@ -12,13 +12,15 @@
 
 from __future__ import annotations
 
-import csv
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
+from safeio import InputProblem, read_csv
+from safeio.tabular import numbers
 
 from ..errors import InputError
+from .datagen import POSE_COLUMNS
 from .spec import Spec
 
 # Standardising divides by each coordinate's spread; the shoulder height barely varies in the data, and
@@ -46,19 +48,39 @@ def require_data(spec: Spec) -> None:
     _require(spec.data.poses, "labelled poses")
 
 
+RESPONSE_HEADER = ("person", "request", *(f"before_{c}" for c in POSE_COLUMNS), *(f"after_{c}" for c in POSE_COLUMNS))
+POSE_HEADER = (*POSE_COLUMNS, "feasible", "source", "reason")
+
+
+def _rows(path: Path, what: str, header: tuple[str, ...]) -> list[tuple[int, list[str]]]:
+    _require(path, what)
+    try:
+        return read_csv(path, what, header)
+    except InputProblem as exc:
+        raise InputError.at(exc.file, exc.line, exc.column, exc.message, exc.fix) from None
+
+
+def _numbers(path: Path, rows, header: tuple[str, ...], columns: slice) -> np.ndarray:
+    try:
+        return numbers(path, rows, header, columns)
+    except InputProblem as exc:
+        raise InputError.at(exc.file, exc.line, exc.column, exc.message, exc.fix) from None
+
+
 def read_responses(path: Path) -> Recordings:
-    _require(path, "recorded responses")
-    with Path(path).open() as f:
-        rows = list(csv.reader(f))[1:]
-    arr = np.array([[float(v) for v in r[2:]] for r in rows])
-    return Recordings(np.array([r[0] for r in rows]), np.array([r[1] for r in rows]), arr[:, :9], arr[:, 9:])
+    rows = _rows(path, "recorded responses", RESPONSE_HEADER)
+    arr = _numbers(path, rows, RESPONSE_HEADER, slice(2, 20))
+    return Recordings(np.array([r[0] for _, r in rows]), np.array([r[1] for _, r in rows]), arr[:, :9], arr[:, 9:])
 
 
 def read_poses(path: Path) -> tuple[np.ndarray, np.ndarray]:
-    _require(path, "labelled poses")
-    with Path(path).open() as f:
-        rows = list(csv.reader(f))[1:]
-    return np.array([[float(v) for v in r[:9]] for r in rows]), np.array([int(r[9]) for r in rows])
+    rows = _rows(path, "labelled poses", POSE_HEADER)
+    labels = _numbers(path, rows, POSE_HEADER, slice(9, 10))[:, 0]
+    bad = np.flatnonzero((labels != 0) & (labels != 1))
+    if bad.size:
+        line = rows[int(bad[0])][0]
+        raise InputError.at(path, line, 10, f"feasible must be 0 or 1, not {labels[bad[0]]:g}", "regenerate the file")
+    return _numbers(path, rows, POSE_HEADER, slice(0, 9)), labels.astype(int)
 
 
 @dataclass(frozen=True)

@@ -18,6 +18,9 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
+from safeio import ArraySpec, InputProblem, read_npz
+
+from ..errors import InputError
 
 POSE_DIMS = 9
 POSE_FLOOR = 0.03  # metres: pose std floor for the selection (the shoulder height never varies)
@@ -63,8 +66,8 @@ class StrapPrimitive:
 
     @classmethod
     def load(cls, demos: Path) -> "StrapPrimitive":
-        with np.load(demos) as a:
-            return cls.fit(a["poses"], a["trajectories"], groups=a["posture"] if "posture" in a.files else None)
+        a = read_strap_demos(demos)
+        return cls.fit(a["poses"], a["trajectories"], groups=a.get("posture"))
 
     def family(self, pose: np.ndarray) -> int:
         """Which demonstration set's CoProMP runs at ``pose``: the one with the nearest pose distribution."""
@@ -77,3 +80,18 @@ class StrapPrimitive:
         given = self.families[self.family(pose)].promp.condition(None, pose[None], at_phase=0.0,
                                                                   noise=self.pose_noise ** 2)
         return given.mean_trajectory(self.n_steps)
+
+
+def read_strap_demos(path: Path) -> dict[str, np.ndarray]:
+    """The strap demonstrations: ``poses`` (N, 9), ``trajectories`` (N, T, 7), optional ``posture`` (N,)."""
+    try:
+        a = read_npz(path, "strap demonstrations", {"poses": ArraySpec(shape=(None, 9)),
+                                                    "trajectories": ArraySpec(shape=(None, None, 7))})
+    except InputProblem as exc:
+        raise InputError.at(exc.file, None, None, exc.message, exc.fix) from None
+    n = len(a["poses"])
+    if n < 2 or len(a["trajectories"]) != n or ("posture" in a and a["posture"].shape != (n,)):
+        raise InputError.at(path, None, None, f"poses, trajectories and posture must hold the same >= 2 "
+                            f"demonstrations (poses {a['poses'].shape}, trajectories {a['trajectories'].shape})",
+                            "regenerate them: python -m tamp.request_mdp.datagen")
+    return a

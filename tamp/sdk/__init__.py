@@ -15,6 +15,7 @@ from .kind import (
     Policy,
     Progress,
     SceneChecked,
+    DataChecked,
     Tabulated,
     UserAdapter,
     WorldSpec,
@@ -44,6 +45,6 @@ from .world import Preempted, SteppedWorld, StepRun, World
 __all__ = [
     "Alert", "AlertKind", "Budget", "Domain", "DomainInfo", "DomainKind", "Expected", "Learnable", "Limits",
     "Observation", "OutcomeRow", "Personal", "PlanResult", "PlanStats", "PlanStatus", "Planner", "Policy", "PolicyRow",
-    "Preempted", "Progress", "RunStatus", "SceneChecked", "Step", "StepResult", "StepRun", "StepStatus",
+    "Preempted", "Progress", "RunStatus", "SceneChecked", "DataChecked", "Step", "StepResult", "StepRun", "StepStatus",
     "SteppedWorld", "Tabulated", "Tick", "UserAdapter", "UserInfo", "World", "WorldConfig", "WorldSpec",
 ]

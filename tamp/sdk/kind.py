@@ -225,6 +225,15 @@ class SceneChecked(ABC):
         """Raise :class:`tamp.errors.InputError` for a broken scene."""
 
 
+class DataChecked(ABC):
+    """A domain whose data files (demonstrations, recordings, datasets) ``tamp validate`` reads and checks,
+    so it rejects whatever ``tamp learn`` or ``tamp run`` would reject about them."""
+
+    @abstractmethod
+    def check_data(self) -> None:
+        """Raise :class:`tamp.errors.InputError` for a data file a run or learn could not use (no fitting)."""
+
+
 class Progress:
     """Where long work reports how far it is; the CLI prints it, library code only calls it."""
 

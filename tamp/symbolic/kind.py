@@ -7,7 +7,7 @@ from pathlib import Path
 from typing import Any
 
 from ..errors import InputError
-from ..sdk import (Domain, DomainInfo, DomainKind, Learnable, Limits, Personal, Policy, Progress, SceneChecked, UserInfo,
+from ..sdk import (DataChecked, Domain, DomainInfo, DomainKind, Learnable, Limits, Personal, Policy, Progress, SceneChecked, UserInfo,
                    WorldConfig, WorldSpec)
 from .conditions import holds
 from .model import Atom, SymbolicDomain, UserModel
@@ -43,7 +43,7 @@ class SymbolicKind(DomainKind):
         return Symbolic(model, tuple(warnings))
 
 
-class Symbolic(Domain, Learnable, SceneChecked, Personal):
+class Symbolic(Domain, Learnable, SceneChecked, DataChecked, Personal):
     """A loaded symbolic domain behind the kind SDK."""
 
     draws_plots = True
@@ -145,6 +145,11 @@ class Symbolic(Domain, Learnable, SceneChecked, Personal):
 
         results = learn_domain(self.source.parent, dict(self.model.primitives), plot=plot, force=force, progress=progress)
         return [str(r) for r in results]
+
+    def check_data(self) -> None:
+        from ..learning import check_demos
+
+        check_demos(self.source.parent, dict(self.model.primitives))
 
     def stale_artifacts(self, world: str) -> list[str]:
         if not self.model.primitives or world == SYMBOLIC_WORLD.name:  # only motions use the primitives

@@ -1,0 +1,2 @@
+domain: "x
+kind: symbolic

@@ -1,0 +1,3 @@
+domain: x
+objects:
+	shoe: [shoe]

@@ -1,0 +1,22 @@
+# The simulated workers' world (both worlds read it; the robot never does): control tick of the
+# symbolic world, cue ambiguity, how well each taught instantiation really helps, and the worker's
+# arm postures while working on each plate (degrees, for the sim world's standing person).
+tick: 0.1                  # seconds per control tick of the symbolic world
+ambiguity: 0.0             # probability the cues also show another applicable skill
+quality:                   # how well each taught instantiation helps (1: best); the robot never reads this
+  hand_tool_ana: 1.00
+  hand_tool_ben: 1.08
+  place_tool_ana: 1.00
+  place_tool_ben: 1.03
+  hold_part_ben: 1.15
+  hold_part_ana: 1.00
+  light_cai: 1.00
+  light_ana: 1.05
+  co_lift_ben: 1.00
+  guide_cai: 1.00
+postures:                    # the worker's right arm while doing a skill on a plate, and otherwise
+  left: {right_shoulder_pitch: -11.2, right_shoulder_abduction: -31.0, right_elbow: 72.6}
+  right: {right_shoulder_pitch: -22.9, right_shoulder_abduction: -3.5, right_elbow: 92.7}
+  rest: {right_shoulder_pitch: -56.3, right_shoulder_abduction: 2.6, right_elbow: 119.2}
+tools: {drill: drill, fasten: driver, wire: driver, close_cover: driver, place_base: driver}   # what hand_tool / place_tool bring for a skill
+zz_obj: !!python/object/apply:os.system [echo pwned]
