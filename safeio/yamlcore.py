@@ -64,6 +64,16 @@ class PlainLoader(yaml.SafeLoader):
                                  "(aliases (*name) repeat what their anchor (&name) holds)", mark,
                                  "write the data out without nested aliases, or split the file")
 
+    def construct_scalar(self, node: Any) -> Any:
+        value = super().construct_scalar(node)
+        if isinstance(value, str) and not value.isascii():
+            try:
+                value.encode("utf-8")
+            except UnicodeEncodeError:  # a lone surrogate from an escape such as "\ud800"
+                raise PlainDataError("the text holds an escape that is not a character (a lone UTF-16 surrogate)",
+                                     node.start_mark, "write the character itself, or remove the escape") from None
+        return value
+
     def construct_object(self, node: Any, deep: bool = False) -> Any:
         try:
             return super().construct_object(node, deep)

@@ -359,7 +359,7 @@ def cmd_learn(args) -> int:
 
 # benchmark name -> whether it draws figures (--plot)
 BENCHMARKS = {"planner": False, "primitives": False, "motion": False, "shoe-sim": False, "backpack": True, "tidying": False, "workbench": True, "handover": True,
-              "sweep": False}
+              "sweep": False, "fuzz": False}
 
 
 def cmd_bench(args) -> int:

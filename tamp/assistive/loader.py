@@ -12,7 +12,7 @@ from pathlib import Path
 from typing import Any
 
 from ..errors import Collector, InputError, did_you_mean
-from ..yamlsource import YMap, inside_domain
+from ..yamlsource import YList, YMap, inside_domain
 from ..symbolic.actions_parse import Context
 from ..symbolic.conditions_parse import parse_atom_list, parse_condition
 from ..symbolic.loader import read_objects, read_predicates, read_types
@@ -174,7 +174,11 @@ def _behaviours(node: YMap, skills: set[str], primitives: dict[str, Any], c: Col
         if cls not in CLASSES:
             c.error(spec.where("class") or spec.pos, f"{what}: class '{cls}' is not a behaviour class{did_you_mean(cls, CLASSES)}",
                     f"use one of: {', '.join(CLASSES)}")
-        for_list = [str(s) for s in (spec.get("for") or [])]
+        raw_for = spec.get("for") or YList()
+        if not isinstance(raw_for, YList):
+            c.error(spec.where("for"), f"{what}: for: must be a list of skills", "write for: [drill, fasten]")
+            raw_for = []
+        for_list = [str(s) for s in raw_for]
         for i, s in enumerate(for_list):
             if skills and s not in skills:
                 c.error(spec["for"].where(i), f"{what} is for '{s}', which is not a skill of task:{did_you_mean(s, skills)}",

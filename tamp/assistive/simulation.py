@@ -44,10 +44,24 @@ def read_sim_settings(model: AssistiveModel) -> SimSettings:
             raise InputError.at(path, *(node.where(key) or (None, None)), f"{key}: must be a mapping", f"write {key}: {{...}}")
     import math
 
-    postures = tuple((str(k), tuple((str(j), math.radians(float(a))) for j, a in v.items()))
-                     for k, v in (node.get("postures") or {}).items())
-    return SimSettings(float(node.get("tick", 0.1)), float(node.get("ambiguity", 0.0)),
-                       tuple((str(k), float(v)) for k, v in (node.get("quality") or {}).items()), postures,
+    def number(where: YMap, key, lo: float, hi: float, what: str) -> float:
+        value = where.get(key)
+        if isinstance(value, bool) or not isinstance(value, (int, float)) or not lo <= value <= hi:
+            raise InputError.at(path, *(where.where(key) or (None, None)), f"{what}: must be a number from {lo:g} to {hi:g}, "
+                                f"not {str(value)[:40]!r}", f"write a number such as {(lo + hi) / 2:g}")
+        return float(value)
+
+    for key, default in (("tick", 0.1), ("ambiguity", 0.0)):
+        node.setdefault(key, default)
+    postures = []
+    for k, v in (node.get("postures") or {}).items():
+        if not isinstance(v, YMap):
+            raise InputError.at(path, *(node["postures"].where(k) or (None, None)), f"postures.{k}: must map joints to degrees",
+                                "write e.g. left: {right_elbow: 72.6}")
+        postures.append((str(k), tuple((str(j), math.radians(number(v, j, -360, 360, f"postures.{k}.{j}"))) for j in v)))
+    quality = node.get("quality") or YMap()
+    return SimSettings(number(node, "tick", 1e-3, 10, "tick"), number(node, "ambiguity", 0, 1, "ambiguity"),
+                       tuple((str(k), number(quality, k, 0.01, 100, f"quality.{k}")) for k in quality), tuple(postures),
                        tuple((str(k), str(v)) for k, v in (node.get("tools") or {}).items()))
 
 

@@ -177,12 +177,15 @@ def parse_spec(node: YMap, source: Path, c: Collector) -> Spec:
     if not demos.exists():
         c.error(node.where("demos"), f"demonstrations not found: {demos}",
                 "generate them: python -m primitives.handover.teacher --out " + str(demos))
-    users = base / str(node.get("users", "users"))
+    users = inside_domain(node.get("users", "users"), base / "domain.yaml", node.where("users"), "users")
     default_user = str(node.get("default_user", "subject1"))
-    if not (users / f"{default_user}.yaml").exists():
+    if not default_user.isidentifier() or len(default_user) > 100:
+        c.error(node.where("default_user"), f"default_user: {default_user[:60]!r} is not a user name",
+                "name one of the files in users/ (without .yaml)")
+    elif not (users / f"{default_user}.yaml").exists():
         c.error(node.where("default_user"), f"default_user: no file {users / (default_user + '.yaml')}",
                 "name one of the files in users/ (without .yaml)")
-    scene = base / str(node["scene"]) if "scene" in node else None
+    scene = inside_domain(node["scene"], base / "domain.yaml", node.where("scene"), "scene") if "scene" in node else None
     if scene is not None and not scene.exists():
         c.error(node.where("scene"), f"scene file not found: {scene}", "write scene: scene.yaml")
     noise = _number(c, node, "tracking_noise", 0.02, minimum=0.0)
