@@ -19,10 +19,10 @@ from .conditions_parse import NAME, Scope, parse_atom, parse_atom_list, parse_co
 from .dump import dump_symbolic  # noqa: F401 (re-export)
 from .conditions import holds
 from .effects import violated_invariants
-from .conditions_parse import format_condition, spellings
+from .conditions_parse import condition_text, spellings
 from .types_parse import read_type_hierarchy
 from .model import And, PreferenceAxis, SpeedPreference, SymbolicDomain, VerbosityPreference
-from .reachability import never_applicable, unreachable_goal_atoms
+from .reachability import analyse, never_applicable, unreachable_goal_atoms
 from .sensing_parse import read_sensing
 from .sections import (check_keys, freeze, misspelled, name_list, suggested_name, want_int, want_list, want_map,
                        want_name, want_number, want_text)
@@ -108,7 +108,7 @@ def load_symbolic(node: Any, source: Path) -> tuple[SymbolicDomain, list[Problem
         goal_reward=goal_reward, horizon=horizon, **limits,
     )
     for inv in violated_invariants(domain, domain.init):
-        c.error(node.where("invariants"), f"the initial state breaks the invariant {format_condition(inv)}",
+        c.error(node.where("invariants"), f"the initial state breaks the invariant {condition_text(inv)}",
                 "fix init: (or the invariant): every state, the first included, must satisfy invariants:")
     c.raise_if_errors()
     _warn_unreachable(domain, node, c)
@@ -447,11 +447,12 @@ def _warn_unreachable(domain: SymbolicDomain, node: YMap, c: Collector) -> None:
         c.warning(node.where("goal"), "the goal already holds in the initial state, so there is nothing to plan",
                   "check init: and goal:")
     actions = node.get("actions") if isinstance(node.get("actions"), YMap) else YMap()
-    for name in never_applicable(domain):
+    analysis = analyse(domain)  # once per load: both checks read the same fixpoint
+    for name in never_applicable(domain, analysis):
         c.warning(actions.where_key(name), f"action '{name}' can never be applied: no reachable state satisfies its pre: "
                                            "(even ignoring deletes)",
                   "check its pre: against init: and the other actions' add: effects")
-    missing = unreachable_goal_atoms(domain)
+    missing = unreachable_goal_atoms(domain, analysis)
     for atom in missing or []:
         c.warning(node.where("goal"), f"the goal needs {atom}, but no action can ever make it true (it is not in init: "
                                       "and no reachable outcome adds it, even ignoring deletes)",
