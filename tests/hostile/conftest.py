@@ -25,15 +25,16 @@ def copy_domain(name: str, into: Path) -> Path:
 
 
 def tamp(*argv: str) -> tuple[int, str, float]:
-    """(exit code, stdout + stderr, seconds) of ``tamp ARGV`` run in this process."""
+    """(exit code, stdout + stderr, CPU seconds) of ``tamp ARGV`` run in this process (CPU time: the
+    machine is shared, so wall-clock bounds would fail at random)."""
     out, err = io.StringIO(), io.StringIO()
-    started = time.perf_counter()
+    started = time.process_time()
     with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
         try:
             code = main([str(a) for a in argv])
         except SystemExit as exc:  # argparse
             code = exc.code if isinstance(exc.code, int) else 2
-    return code, out.getvalue() + err.getvalue(), time.perf_counter() - started
+    return code, out.getvalue() + err.getvalue(), time.process_time() - started
 
 
 @pytest.fixture

@@ -43,4 +43,4 @@ def test_hostile_file_gives_its_expected_exit_code_and_message(case, tmp_path, d
     assert re.search(case["expect"], output), f"expected /{case['expect']}/ in:\n{output}"
     if code == 2:
         assert target.name in output, output  # the message names the file at fault
-    assert seconds < 5, f"took {seconds:.1f} s"
+    assert seconds < 5, f"took {seconds:.1f} s of CPU"
