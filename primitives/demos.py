@@ -343,13 +343,32 @@ def save_demos(demos: DemoSet, folder: str | Path, extra: Mapping[str, Any] | No
             const = d.frames_constant
             arrays[f"A_{i}"] = d.A[:, 0] if const else d.A
             arrays[f"b_{i}"] = d.b[:, 0] if const else d.b
-    np.savez_compressed(folder / DATA, **arrays)
+    _write_atomic(folder / DATA, lambda f: np.savez_compressed(f, **arrays))
     man: dict[str, Any] = {"format": FORMAT, "format_version": FORMAT_VERSION}
     man.update({k: v for k, v in dict(demos.meta).items() if k not in ("format", "format_version", "data")})
     man.update(dict(extra or {}))
     man.update({"n_demos": len(demos), "fields": dict(demos.fields or (("state", demos.dim),)), "frames": list(demos.frame_names), "data": DATA})
-    (folder / MANIFEST).write_text(_dump_manifest(man), encoding="utf-8")
+    text = _dump_manifest(man).encode("utf-8")
+    _write_atomic(folder / MANIFEST, lambda f: f.write(text))  # after the data: a reader sees old or new, whole
     return folder
+
+
+def _write_atomic(path: Path, write: Any) -> None:
+    """``write(file)`` into a temporary file of its own in ``path``'s folder, then one rename onto ``path``."""
+    import os
+    import tempfile
+
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    try:
+        with os.fdopen(fd, "wb") as f:
+            write(f)
+        umask = os.umask(0)
+        os.umask(umask)
+        os.chmod(tmp, 0o666 & ~umask)
+        os.replace(tmp, path)
+    finally:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
 
 
 def _scalar(v: Any) -> str:

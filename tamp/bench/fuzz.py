@@ -7,7 +7,7 @@ delete a span, insert a line), writes it into a private copy of the domains and 
 command on it in this process: ``validate`` for most cases, ``plan``, ``run --world symbolic`` or
 ``learn`` for a sample. A case is fine when the command exits 0 or 1, or exits 2 with a message
 naming the file. Reported: counts by command and exit code, uncaught exceptions (an exception out
-of ``main`` or exit 3) with their first lines, hangs (a case stopped after 5 s), exit-2 messages
+of ``main`` or exit 3) with their first lines, hangs (a case stopped after 5 s of CPU, or 60 s of wall-clock time), exit-2 messages
 that do not name the file, and the peak memory of the process. The baseline, run in the same
 process first, is the same commands on the unmutated files (their time per case).
 """
@@ -29,7 +29,8 @@ from pathlib import Path
 import numpy as np
 
 DOMAINS = Path(__file__).resolve().parents[2] / "domains"
-HANG_SECONDS = 5.0
+HANG_SECONDS = 5.0  # of CPU time (the machine may be shared); a case blocked without using CPU stops after
+WALL_SECONDS = 60.0  # of wall-clock time
 # (domain, file, weight): cheap files are drawn more often, so 10,000 cases fit in a few minutes
 TARGETS = (
     ("shoe_fitting", "domain.yaml", 4), ("shoe_fitting", "users/default.yaml", 3),
@@ -158,8 +159,9 @@ def run_case(argv: list[str], hang_seconds: float = HANG_SECONDS) -> tuple[str, 
     def alarm(signum, frame):
         raise Hang()
 
-    previous = signal.signal(signal.SIGALRM, alarm)
-    signal.setitimer(signal.ITIMER_REAL, hang_seconds)
+    previous = signal.signal(signal.SIGPROF, alarm), signal.signal(signal.SIGALRM, alarm)
+    signal.setitimer(signal.ITIMER_PROF, hang_seconds)
+    signal.setitimer(signal.ITIMER_REAL, WALL_SECONDS)
     try:
         with contextlib.redirect_stdout(out), contextlib.redirect_stderr(out):
             code = main(argv)
@@ -171,8 +173,10 @@ def run_case(argv: list[str], hang_seconds: float = HANG_SECONDS) -> tuple[str, 
     except BaseException as exc:  # noqa: BLE001 - counting escapes is the point
         return "uncaught", None, out.getvalue() + f"\n{type(exc).__name__}: {exc}"
     finally:
+        signal.setitimer(signal.ITIMER_PROF, 0)
         signal.setitimer(signal.ITIMER_REAL, 0)
-        signal.signal(signal.SIGALRM, previous)
+        signal.signal(signal.SIGPROF, previous[0])
+        signal.signal(signal.SIGALRM, previous[1])
     return outcome, code, out.getvalue()
 
 
@@ -186,12 +190,14 @@ def fuzz(cases: int, seed: int = 0) -> dict:
         with tempfile.TemporaryDirectory(prefix="tamp-fuzz-") as tmp:
             box = Sandbox(Path(tmp))
             base_times = []
+            run_case(box.argv(*TARGETS[0][:2], "validate"), WALL_SECONDS)  # imports, outside the measurement
             for domain, file, _ in TARGETS:
                 started = time.process_time()
                 outcome, code, text = run_case(box.argv(domain, file, "validate"))
                 base_times.append(time.process_time() - started)
                 if outcome != "ok" or code != 0:
-                    raise RuntimeError(f"the unmutated {domain}/{file} does not validate: {text[-400:]}")
+                    raise RuntimeError(f"the unmutated {domain}/{file} does not validate ({outcome}, exit {code}): "
+                                       f"{text[-400:]}")
             started_all, times = time.process_time(), []
             for _ in range(cases):
                 domain, file, command, m = draw(rng)

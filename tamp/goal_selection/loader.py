@@ -54,12 +54,16 @@ def _check_keys(c: Collector, node: YMap, known: tuple[str, ...], what: str) -> 
     c.unknown_keys(node, known, what)
 
 
-def _int(c: Collector, node: YMap, key: str, default: int, lo: int = 1) -> int:
+def _int(c: Collector, node: YMap, key: str, default: int, lo: int = 1, hi: int = 2**32 - 1) -> int:
     v = node.get(key, default)
-    if isinstance(v, bool) or not isinstance(v, int) or v < lo:
-        c.error(node.where(key), f"'{key}' must be an integer >= {lo}, got {v!r}", f"write e.g. {key}: {default}")
+    if isinstance(v, bool) or not isinstance(v, int) or not lo <= v <= hi:
+        c.error(node.where(key), f"'{key}' must be an integer from {lo} to {hi:,}, got {v!r}", f"write e.g. {key}: {default}")
         return default
     return v
+
+
+MAX_CELLS = 10**6  # grid cells: features and the restricted search grow with them
+MAX_ANNEALING_STEPS = 10**8  # restarts x iterations of one unrestricted plan
 
 
 def _num(c: Collector, node: YMap, key: str, default: float, lo: float = 0.0, hi: float | None = None) -> float:
@@ -117,6 +121,9 @@ def parse_grid(c: Collector, node: YMap) -> Grid:
     g = _map(c, node, "grid", required=True)
     _check_keys(c, g, ("width", "height", "landmarks", "obstacles"), "grid")
     w, h = _int(c, g, "width", 9), _int(c, g, "height", 5)
+    if w * h > MAX_CELLS:
+        c.error(g.where(), f"this grid has {w * h:,} cells; the limit is {MAX_CELLS:,}", "use a smaller width and height")
+        w, h = 9, 5
     lm = g.get("landmarks", "corners")
     landmarks = corner_landmarks(w, h)
     probe = Grid(w, h, landmarks)
@@ -223,6 +230,9 @@ def parse_domain(node: YMap, source: Path) -> DomainParts:
                          t_start=_num(c, an, "t_start", 0.05), t_end=_num(c, an, "t_end", 0.0005),
                          shaping=_nonneg(c, an, "shaping", 0.0),
                          tie_tolerance=_nonneg(c, an, "tie_tolerance", 1e-3))
+    if aconf.restarts * aconf.iterations > MAX_ANNEALING_STEPS:
+        c.error(an.where(), f"annealing would take {aconf.restarts * aconf.iterations:,} steps (restarts x iterations); "
+                f"the limit is {MAX_ANNEALING_STEPS:,}", "lower restarts or iterations")
     plconf = PlannerConfig(method=str(method), threshold=_num(c, pl, "threshold", 0.5, 0.0, 1.0),
                            slack=_num(c, pl, "slack", 0.02, 0.0, 0.5), annealing=aconf,
                            max_states=_int(c, pl, "max_states", 200_000), seed=_int(c, pl, "seed", 0, lo=0))

@@ -192,9 +192,11 @@ class RequestMdpDomain(Domain, Learnable, Personal, DataChecked):
         from .models import read_poses, read_responses
         from .promp import read_strap_demos
 
-        data = self.spec.data
-        for path, read in ((data.responses, read_responses), (data.poses, read_poses),
-                           (self.spec.execute.demos, read_strap_demos)):
+        data, demos = self.spec.data, self.spec.execute.demos
+        if self.spec.scene is not None and not demos.exists():  # the sim world executes the strap motion from them
+            raise InputError.at(demos, None, None, "strap demonstrations not found (the sim world needs them)",
+                                f"record them: python -m tamp.request_mdp.datagen {self.spec.root}")
+        for path, read in ((data.responses, read_responses), (data.poses, read_poses), (demos, read_strap_demos)):
             if path.exists():
                 read(path)
 

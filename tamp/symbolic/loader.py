@@ -7,6 +7,8 @@ Warnings (an unreachable goal, an unused parameter, ...) are returned.
 
 from __future__ import annotations
 
+from collections import Counter
+
 import logging
 from pathlib import Path
 from typing import Any
@@ -84,7 +86,7 @@ def load_symbolic(node: Any, source: Path) -> tuple[SymbolicDomain, list[Problem
     actions = _actions(node, ctx, c)
     scope = ctx.scope({}, set(), "the domain's objects")
     init = parse_atom_list(node.get("init"), scope, c, "init:", node.where("init"))
-    for atom in {a for a in init if init.count(a) > 1}:
+    for atom in sorted((a for a, n in Counter(init).items() if n > 1), key=str):  # Counter: 10,000 atoms stay linear
         c.warning(node.where("init"), f"init: lists {atom} more than once", "list each atom once")
     goal = None
     if "goal" in node:
