@@ -72,6 +72,25 @@ def _world_help(full: bool) -> str:
     return text + "; by kind: " + "; ".join(f"{k}: {', '.join(w)}" for k, w in kind_worlds().items())
 
 
+def _budget_options(p: argparse.ArgumentParser) -> None:
+    """Overrides of the domain's solve budget (its limits:), for plan and run."""
+    p.add_argument("--method", choices=("auto", "vi", "search"),
+                   help="symbolic planner: value iteration, heuristic search (ILAO*), or auto (VI when small)")
+    p.add_argument("--time", type=_positive, help="wall-clock seconds per solve")
+    p.add_argument("--cpu-time", type=_positive, help="CPU seconds per solve (the same on a busy machine)")
+    p.add_argument("--max-states", type=_count(1), help="states a solve may enumerate or expand")
+
+
+def _positive(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"'{text}' is not a number of seconds") from None
+    if not value > 0:
+        raise argparse.ArgumentTypeError(f"{text} must be above 0")
+    return value
+
+
 def build_parser(help_requested: bool = True) -> argparse.ArgumentParser:
     parser = _Parser(prog="tamp", description="Task-and-motion planning for assistive human-robot interaction.")
     parser.add_argument("-v", "--verbose", action="store_true", help="log planner and world details")
@@ -87,7 +106,9 @@ def build_parser(help_requested: bool = True) -> argparse.ArgumentParser:
     p = sub.add_parser("plan", parents=[common], help="solve a domain from its initial state and show the policy")
     p.add_argument("path", type=_input_path)
     p.add_argument("--user", type=_input_path)
-    p.add_argument("--json", action="store_true", help="print the policy as JSON")
+    p.add_argument("--json", action="store_true", help="print the policy as JSON (each state once, by id)")
+    p.add_argument("--summary", action="store_true", help="only the statistics and counts (for large policies)")
+    _budget_options(p)
 
     p = sub.add_parser("run", parents=[common], help="plan and execute a domain in a world")
     p.add_argument("path", type=_input_path)
@@ -95,11 +116,16 @@ def build_parser(help_requested: bool = True) -> argparse.ArgumentParser:
     p.add_argument("--world", help=_world_help(help_requested))
     p.add_argument("--seed", type=_count(0), default=0)
     p.add_argument("--gui", action="store_true", help="open the pybullet window (sim world)")
+    p.add_argument("--dynamics", action="store_true",
+                   help="drive the arm by pybullet motor control with force limits instead of setting joint states (sim world)")
     p.add_argument("--trace", type=_output_path, help="write one JSON line per step to this file")
     p.add_argument("--snapshots", type=_output_path, help="write PNG scene snapshots here (sim world)")
     p.add_argument("--max-steps", type=_count(1))
     p.add_argument("--max-replans", type=_count(0))
     p.add_argument("--no-adapt", action="store_true", help="never change the user model during the run")
+    _budget_options(p)
+    p.add_argument("--anytime", action="store_true",
+                   help="when a solve runs out of budget, act on its best policy so far (replanning where it has no step)")
     p.add_argument("--json", action="store_true", help="print the trace lines and summary as JSON")
     p.add_argument("--person", help="who the person is: start from what earlier runs learned about them, and keep what this one learns")
     p.add_argument("--profile-dir", type=_output_path, help="where person profiles live (default $TAMP_PROFILE_DIR or ~/.tamp/profiles)")
@@ -129,15 +155,15 @@ def build_parser(help_requested: bool = True) -> argparse.ArgumentParser:
 
     p = sub.add_parser("import", parents=[common], help="translate a PPDDL domain and problem into a domain.yaml")
     p.add_argument("format", choices=("ppddl",), help="the file format (ppddl: the IPPC subset of PPDDL)")
-    p.add_argument("domain", type=Path)
-    p.add_argument("problem", type=Path)
-    p.add_argument("-o", "--out", type=Path, required=True, help="the domain.yaml to write")
+    p.add_argument("domain", type=_input_path)
+    p.add_argument("problem", type=_input_path)
+    p.add_argument("-o", "--out", type=_output_path, required=True, help="the domain.yaml to write")
 
     p = sub.add_parser("export", parents=[common], help="write a symbolic domain as PPDDL (domain.pddl, problem.pddl)")
     p.add_argument("format", choices=("ppddl",), help="the file format (ppddl: the IPPC subset of PPDDL)")
-    p.add_argument("path", type=Path)
-    p.add_argument("--user", type=Path, help="whose preferences price the motions (default: the domain's default user)")
-    p.add_argument("-o", "--out", type=Path, required=True, help="the folder to write")
+    p.add_argument("path", type=_input_path)
+    p.add_argument("--user", type=_input_path, help="whose preferences price the motions (default: the domain's default user)")
+    p.add_argument("-o", "--out", type=_output_path, required=True, help="the folder to write")
 
     p = sub.add_parser("bench", parents=[common], help="run benchmarks; prints one JSON object per benchmark")
     p.add_argument("names", nargs="*")
