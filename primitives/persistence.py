@@ -15,6 +15,7 @@ from typing import Any, Mapping
 
 import numpy as np
 
+from .checks import PrimitiveError
 from .hsmm import DurationModel
 from .promp import InteractionProMP, ProMP
 from .tphsmm import TPHSMM, Layout
@@ -23,7 +24,7 @@ from .tpgmm import TPGMMParams
 FORMAT_VERSION = 1
 
 
-class ModelFormatError(ValueError):
+class ModelFormatError(PrimitiveError):
     """A model file that this version cannot read (unknown version or kind, missing arrays)."""
 
 
