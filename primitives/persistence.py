@@ -95,7 +95,7 @@ def _arrays(path: str | Path) -> dict[str, np.ndarray]:
     from safeio import ArraySpec, InputProblem, read_npz  # here: safeio brings pyyaml, the numeric core needs numpy only
 
     try:
-        return read_npz(path, "model file", default=ArraySpec(text=True))
+        return read_npz(path, "model file", default=ArraySpec(text=True, finite=False))  # finiteness: load_model
     except InputProblem as exc:
         raise ModelFormatError(f"{path}: cannot read model file ({exc.message})") from None
 
@@ -107,6 +107,9 @@ def load_model(path: str | Path) -> Model:
         raise ModelFormatError(f"{path}: model format_version {version} is not supported (this code reads "
                                f"{FORMAT_VERSION}); refit it (tamp learn --force)")
     a = _arrays(path)
+    bad = next((k for k, v in a.items() if v.dtype.kind == "f" and not np.all(np.isfinite(v))), None)
+    if bad is not None:
+        raise ModelFormatError(f"array {bad} holds NaN or infinite values", str(path), "refit it (tamp learn --force)")
     try:
         if kind == "tp-hsmm":
             h = meta["hyper"]
