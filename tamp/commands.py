@@ -20,7 +20,7 @@ from .progress import ConsoleProgress
 from .plan_json import policy_json, policy_summary
 from .plan_json import summary_lines as policy_summary_lines
 from .report import describe_domain, policy_lines, step_line, summary_lines
-from .sdk import Budget, Domain, Learnable, Personal, PlanStatus, SceneChecked, Tabulated, WorldConfig
+from .sdk import Budget, DataChecked, Domain, Learnable, Personal, PlanStatus, SceneChecked, Tabulated, WorldConfig
 from .worlds import check_world, open_world
 from .yamlsource import YMap, load_file
 from .sweep_command import cmd_sweep  # noqa: F401
@@ -60,6 +60,8 @@ def _validate_one(path: Path, broken: set[Path]) -> list[str]:
     domain = load_domain(path)
     if isinstance(domain, SceneChecked):
         domain.check_scene()
+    if isinstance(domain, DataChecked):
+        domain.check_data()
     lines = [f"ok   {path}  ({describe_domain(domain)})"]
     lines += [w.format() for w in domain.info.warnings]
     return lines
@@ -387,7 +389,7 @@ def cmd_learn(args) -> int:
 
 # benchmark name -> whether it draws figures (--plot)
 BENCHMARKS = {"planner": False, "primitives": False, "motion": False, "shoe-sim": False, "backpack": True, "tidying": False, "workbench": True, "handover": True,
-              "sweep": False}
+              "sweep": False, "fuzz": False}
 
 
 LONG_BENCHMARKS = ("planner",)  # benchmarks with searches too long for the default run (--long)

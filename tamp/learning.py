@@ -33,7 +33,7 @@ from primitives.selection import AutoStates, Selection, support_warnings
 from . import artifacts
 from .errors import InputError, Problem
 from .sdk import Progress
-from .yamlsource import YMap, load_file
+from .yamlsource import YMap, load_file, inside_domain
 
 log = logging.getLogger(__name__)
 
@@ -84,18 +84,28 @@ def _demo_dir(domain_dir: Path, name: str, spec: Mapping) -> Path:
     if model not in MODELS:
         raise _spec_error(domain_dir, spec, "model", f"primitive {name}: unknown model {model!r}",
                           f"use one of {', '.join(MODELS)}")
-    return (domain_dir / str(spec["demos"])).resolve()
+    where = spec.where("demos") if isinstance(spec, YMap) else None
+    return inside_domain(str(spec["demos"]), domain_dir / "domain.yaml", where, f"primitive {name}: demos")
 
 
 def _load(demo_dir: Path) -> DemoSet:
     """Load demonstrations, turning file problems into InputErrors with manifest line numbers."""
     mpath = demo_dir / MANIFEST
-    manifest = load_file(mpath, "demonstration manifest") if mpath.exists() else None
+    manifest = load_file(mpath, "demonstration manifest", finite=True) if mpath.exists() else None
     try:
         return load_demos(demo_dir, manifest)
     except DemoFileError as exc:
         pos = manifest.where(exc.key) if isinstance(manifest, YMap) and exc.key in manifest else None
         raise InputError(Problem(exc.file, pos[0] if pos else None, pos[1] if pos else None, exc.message, exc.fix)) from None
+
+
+def check_demos(domain_dir: Path, specs: Mapping[str, Mapping]) -> None:
+    """Read and check every primitive's demonstrations that are there (a missing folder only matters to
+    the sim world, which says so); raises :class:`InputError` like ``tamp learn`` would."""
+    for name, spec in specs.items():
+        demo_dir = _demo_dir(domain_dir, name, spec)
+        if demo_dir.is_dir():
+            _load(demo_dir)
 
 
 AUTO = "auto"

@@ -8,6 +8,7 @@ description: >
   SPEC --out demos/NAME): a grasp from above, and the hand-over that lifts the cup, brings it over
   the open hand and lowers it onto the point above the palm.
 scene: scene.yaml
+allow_outside_paths: true   # the motions reuse ../shoe_fitting/demos (a warning says so)
 
 types: [cup, spot]
 objects:

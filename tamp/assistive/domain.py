@@ -10,10 +10,10 @@ from pathlib import Path
 from typing import Any, Mapping, Sequence
 
 from ..errors import InputError
-from ..sdk import (Budget, Domain, DomainInfo, Expected, Learnable, Limits, Personal, Planner, PlanResult, PlanStats,
+from ..sdk import (Budget, DataChecked, Domain, DomainInfo, Expected, Learnable, Limits, Personal, Planner, PlanResult, PlanStats,
                    PlanStatus, Policy, PolicyRow, Progress, SceneChecked, Step, StepResult, Tabulated, UserAdapter, UserInfo,
                    WorldSpec)
-from ..yamlsource import YList, YMap
+from ..yamlsource import YList, YMap, inside_domain
 from .layers import LABELS, Layers
 from .learner import Learner
 from .model import WAIT, AssistiveModel
@@ -133,7 +133,7 @@ class LayerAdapter(UserAdapter):
         return None
 
 
-class AssistiveDomain(Domain, Learnable, Personal, SceneChecked):
+class AssistiveDomain(Domain, Learnable, Personal, SceneChecked, DataChecked):
     def __init__(self, model: AssistiveModel, labels: Sequence[str] = LABELS):
         self.model = model
         self.labels = tuple(labels)
@@ -210,7 +210,7 @@ class AssistiveDomain(Domain, Learnable, Personal, SceneChecked):
             if not isinstance(n, int) or isinstance(n, bool) or n < 1:
                 raise InputError.at(source, *(ev.where("after_subtask") or pos), "after_subtask: must be a whole number >= 1",
                                     "write after_subtask: 2")
-            path = (Path(source).parent / str(ev["leader"])).resolve()
+            path = inside_domain(ev["leader"], source, ev.where("leader"), "leader")
             if not path.exists():
                 raise InputError.at(source, *(ev.where("leader") or pos), f"no worker file {ev['leader']}",
                                     "give the path of a worker file relative to the scenario")
@@ -237,6 +237,13 @@ class AssistiveDomain(Domain, Learnable, Personal, SceneChecked):
 
         results = learn_domain(self.source.parent, dict(self.model.primitives), plot=plot, force=force, progress=progress)
         return [str(r) for r in results]
+
+    def check_data(self) -> None:
+        from ..learning import check_demos
+        from .simulation import read_sim_settings
+
+        read_sim_settings(self.model)  # both worlds read simulation.yaml
+        check_demos(self.source.parent, dict(self.model.primitives))
 
     def stale_artifacts(self, world: str) -> list[str]:
         if world == SYMBOLIC_WORLD.name or not self.model.primitives:

@@ -10,7 +10,7 @@ from typing import Any
 
 import numpy as np
 
-from ..sdk import (Budget, Domain, DomainInfo, Expected, Learnable, Limits, OutcomeRow, Personal, Planner, PlanResult, PlanStats,
+from ..sdk import (Budget, DataChecked, Domain, DomainInfo, Expected, Learnable, Limits, OutcomeRow, Personal, Planner, PlanResult, PlanStats,
                    PlanStatus, Policy, PolicyRow, Progress, Step, StepResult, StepStatus, Tabulated, UserInfo, WorldConfig, WorldSpec)
 from ..errors import Collector, InputError
 from ..errors import did_you_mean
@@ -166,7 +166,7 @@ SIM_WORLD = WorldSpec("sim", "pybullet: the strap motion runs on the robot besid
 
 
 @dataclass(frozen=True)
-class RequestMdpDomain(Domain, Learnable, Personal):
+class RequestMdpDomain(Domain, Learnable, Personal, DataChecked):
     spec: Spec
 
     @property
@@ -188,6 +188,19 @@ class RequestMdpDomain(Domain, Learnable, Personal):
 
     def user_info(self, user: Person) -> UserInfo:
         return UserInfo(user.name)
+
+    def check_data(self) -> None:
+        """The recordings and strap demonstrations that are there (datagen writes missing ones)."""
+        from .models import read_poses, read_responses
+        from .promp import read_strap_demos
+
+        data, demos = self.spec.data, self.spec.execute.demos
+        if self.spec.scene is not None and not demos.exists():  # the sim world executes the strap motion from them
+            raise InputError.at(demos, None, None, "strap demonstrations not found (the sim world needs them)",
+                                f"record them: python -m tamp.request_mdp.datagen {self.spec.root}")
+        for path, read in ((data.responses, read_responses), (data.poses, read_poses), (demos, read_strap_demos)):
+            if path.exists():
+                read(path)
 
     def learn(self, progress: Progress, force: bool = False, plot: bool = False) -> list[str]:
         """``tamp learn``: train and cache the policy, with progress bars for each stage."""

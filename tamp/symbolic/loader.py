@@ -7,13 +7,15 @@ Warnings (an unreachable goal, an unused parameter, ...) are returned.
 
 from __future__ import annotations
 
+from collections import Counter
+
 import logging
 from pathlib import Path
 from typing import Any
 
 from ..errors import Collector, InputError, Problem
 from ..errors import did_you_mean
-from ..yamlsource import YMap
+from ..yamlsource import YMap, inside_domain
 from .actions_parse import Context, read_action
 from .conditions_parse import NAME, Scope, parse_atom, parse_atom_list, parse_condition, parse_literal  # noqa: F401 (re-export)
 from .dump import dump_symbolic  # noqa: F401 (re-export)
@@ -33,7 +35,7 @@ __all__ = ["load_symbolic", "load_user", "parse_atom", "parse_literal", "parse_c
 log = logging.getLogger(__name__)
 
 TOP_KEYS = ("domain", "kind", "description", "scene", "types", "objects", "predicates", "preferences", "primitives",
-            "actions", "sensing", "init", "goal", "goal_reward", "horizon", "invariants", "limits")
+            "actions", "sensing", "init", "goal", "goal_reward", "horizon", "invariants", "limits", "allow_outside_paths")
 REQUIRED = {
     "domain": "domain: my_domain",
     "types": "types: [shoe, foot]",
@@ -84,7 +86,7 @@ def load_symbolic(node: Any, source: Path) -> tuple[SymbolicDomain, list[Problem
     actions = _actions(node, ctx, c)
     scope = ctx.scope({}, set(), "the domain's objects")
     init = parse_atom_list(node.get("init"), scope, c, "init:", node.where("init"))
-    for atom in {a for a in init if init.count(a) > 1}:
+    for atom in sorted((a for a, n in Counter(init).items() if n > 1), key=str):  # Counter: 10,000 atoms stay linear
         c.warning(node.where("init"), f"init: lists {atom} more than once", "list each atom once")
     goal = None
     if "goal" in node:
@@ -323,6 +325,8 @@ def _primitives(node: YMap, source: Path, c: Collector) -> list[tuple[str, Any]]
         spec = want_map(spec, raw.where(key), c, f"the learning spec of primitive '{key}'", "{demos: demos/<name>, model: tp-hsmm, states: 6}")
         if pname is not None and spec is not None and _primitive_spec_ok(pname, spec, c, source):
             demos = spec.get("demos")
+            if isinstance(demos, str):
+                inside_domain(demos, source, spec.where("demos"), f"primitive {pname}: demos")
             if isinstance(demos, str) and not (source.parent / demos).is_dir():  # the symbolic world needs none
                 c.warning(spec.where("demos"), f"primitive {pname}: no demonstration folder {demos} next to the domain "
                           f"file ({(source.parent / demos).resolve()}), so the sim world cannot run",
@@ -434,7 +438,7 @@ def _scene(node: YMap, source: Path, c: Collector) -> Path | None:
     text = want_text(node["scene"], node.where("scene"), c, "scene:")
     if text is None:
         return None
-    path = source.parent / text
+    path = inside_domain(text, source, node.where("scene"), "scene")
     if not path.is_file():
         c.error(node.where("scene"), f"scene: names '{text}', which does not exist next to the domain file ({path})",
                 "write the scene file, fix the path (it is relative to the domain file), or drop scene: to run "
