@@ -18,6 +18,7 @@ class Limits:
     max_yaml_depth: int = 64  # nested lists / mappings
     max_int_digits: int = 18  # any integer in a text file (|n| < 10**18)
     max_csv_rows: int = 1_000_000
+    max_action_bindings: int = 10_000_000  # argument tuples of one symbolic action (objects per parameter, multiplied)
 
     @classmethod
     def from_environment(cls) -> "Limits":

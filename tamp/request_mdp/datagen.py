@@ -31,6 +31,7 @@ from pathlib import Path
 import numpy as np
 import yaml
 
+from ..artifacts import atomic_path, write_text_atomic
 from .person import RAISE, Person
 from .promp import StrapPrimitive
 from .spec import Spec
@@ -76,7 +77,7 @@ def generate(spec: Spec, seed: int = 0, command: str | None = None) -> dict:
     people = load_people(spec)
     requests = tuple(r.name for r in spec.requests)
     rows = record_responses(people, requests, spec.data.per_request, rng)
-    with spec.data.responses.open("w", newline="") as f:
+    with atomic_path(spec.data.responses) as tmp, tmp.open("w", newline="") as f:
         w = csv.writer(f)
         w.writerow(["person", "request"] + [f"before_{c}" for c in POSE_COLUMNS] + [f"after_{c}" for c in POSE_COLUMNS])
         for r in rows:
@@ -98,8 +99,8 @@ def generate(spec: Spec, seed: int = 0, command: str | None = None) -> dict:
                     postures.append(posture)
                     found += 1
         promp = StrapPrimitive.fit(np.array(demo_poses), np.array(demo_paths), groups=np.array(postures))
-        np.savez(spec.execute.demos, poses=np.array(demo_poses), trajectories=np.array(demo_paths),
-                 posture=np.array(postures))
+        with atomic_path(spec.execute.demos) as tmp:
+            np.savez(tmp, poses=np.array(demo_poses), trajectories=np.array(demo_paths), posture=np.array(postures))
         # every label comes from the motion the robot really executes (the ProMP-conditioned strap motion),
         # also at the demonstrations' poses: a demonstrated pose the primitive cannot reproduce is a failure
         labelled = []
@@ -112,7 +113,7 @@ def generate(spec: Spec, seed: int = 0, command: str | None = None) -> dict:
             labelled.append((pose, v.feasible, "random", v.reason))
     finally:
         scene.close()
-    with spec.data.poses.open("w", newline="") as f:
+    with atomic_path(spec.data.poses) as tmp, tmp.open("w", newline="") as f:
         w = csv.writer(f)
         w.writerow(POSE_COLUMNS + ["feasible", "source", "reason"])
         for pose, ok, src, why in labelled:
@@ -132,7 +133,7 @@ def generate(spec: Spec, seed: int = 0, command: str | None = None) -> dict:
                   "negative": len(labelled) - positives,
                   "label": "ProMP-conditioned strap motion is IK-feasible, collision-free and reaches the shoulder"},
     }
-    (data_dir / "manifest.yaml").write_text(yaml.safe_dump(manifest, sort_keys=False))
+    write_text_atomic(data_dir / "manifest.yaml", yaml.safe_dump(manifest, sort_keys=False))
     log.info("wrote %d responses, %d demos, %d labelled poses (%d feasible)", len(rows), len(demo_poses),
              len(labelled), positives)
     return manifest

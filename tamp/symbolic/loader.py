@@ -8,10 +8,12 @@ Warnings (an unreachable goal, an unused parameter, ...) are returned.
 from __future__ import annotations
 
 from collections import Counter
-
 import logging
+from math import prod
 from pathlib import Path
 from typing import Any
+
+from safeio import LIMITS
 
 from ..errors import Collector, InputError, Problem
 from ..errors import did_you_mean
@@ -112,6 +114,7 @@ def load_symbolic(node: Any, source: Path) -> tuple[SymbolicDomain, list[Problem
     for inv in violated_invariants(domain, domain.init):
         c.error(node.where("invariants"), f"the initial state breaks the invariant {condition_text(inv)}",
                 "fix init: (or the invariant): every state, the first included, must satisfy invariants:")
+    _check_grounding_size(domain, node, c)
     c.raise_if_errors()
     _warn_unreachable(domain, node, c)
     if scene is not None:
@@ -460,6 +463,21 @@ def _reactions(scene: Path | None, c: Collector) -> dict[str, str | None] | None
     except DescriptionError as exc:
         c.problems.append(Problem(exc.file, exc.line, exc.column, exc.message, exc.fix))
         return None
+
+
+def _check_grounding_size(domain: SymbolicDomain, node: YMap, c: Collector) -> None:
+    """Refuse, before anything is grounded, an action whose argument tuples alone would exhaust memory."""
+    actions = node.get("actions") if isinstance(node.get("actions"), YMap) else YMap()
+    limit = LIMITS.max_action_bindings
+    for act in domain.actions:
+        sizes = [len(domain.objects_of(t)) for _, t in act.params]
+        count = prod(sizes)
+        if count > limit:
+            c.error(actions.where_key(act.name),
+                    f"action '{act.name}' has {count:,} argument tuples ({' x '.join(map(str, sizes))} objects for its "
+                    f"parameters); the limit is {limit:,}",
+                    "use fewer objects or parameters (split the action, or give its parameters narrower types), "
+                    "or raise the limit with TAMP_LIMIT_MAX_ACTION_BINDINGS")
 
 
 def _warn_unreachable(domain: SymbolicDomain, node: YMap, c: Collector) -> None:

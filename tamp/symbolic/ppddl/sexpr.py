@@ -5,6 +5,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 from pathlib import Path
 
+from safeio import LIMITS, InputProblem, read_text
+
 from ...errors import InputError
 
 
@@ -31,9 +33,9 @@ Node = Sym | SList
 def parse_file(path: Path) -> list[Node]:
     """Every top-level expression of ``path``; unbalanced parentheses are an :class:`InputError`."""
     try:
-        text = path.read_text(encoding="utf-8")
-    except (OSError, UnicodeDecodeError) as exc:
-        raise InputError.at(path, None, None, f"cannot read the PPDDL file ({exc})", "give a readable UTF-8 .pddl file")
+        text = read_text(path, "PPDDL file", LIMITS.max_text_bytes)
+    except InputProblem as exc:
+        raise InputError.at(exc.file, exc.line, exc.column, exc.message, exc.fix) from None
     stack: list[tuple[list, int, int]] = [([], 1, 1)]
     line, col, i = 1, 1, 0
     while i < len(text):

@@ -1,0 +1,49 @@
+"""A domain whose actions would ground to more argument tuples than memory holds is refused at load."""
+
+import time
+
+import pytest
+
+from tamp.errors import InputError
+from tamp.symbolic.loader import load_symbolic
+from tamp.yamlsource import load_file
+
+
+def _domain(tmp_path, places: int):
+    names = ", ".join(f"p{i}" for i in range(places))
+    path = tmp_path / "domain.yaml"
+    path.write_text(f"""\
+domain: roads
+kind: symbolic
+types: [place]
+objects: {{place: [{names}]}}
+predicates: {{at: [place], road: [place, place, place]}}
+actions:
+  hop:
+    plain: true
+    params: {{a: place, b: place, c: place}}
+    pre: [at(a), "road(a, b, c)"]
+    outcomes:
+      - {{p: 1, add: [at(c)], del: [at(a)]}}
+    reward: -1
+init: [at(p0)]
+goal: [at(p1)]
+""")
+    return path
+
+
+def test_an_action_beyond_the_binding_limit_is_refused_with_the_numbers(tmp_path):
+    path = _domain(tmp_path, 400)  # 400^3 = 64 million argument tuples
+    start = time.process_time()
+    with pytest.raises(InputError) as err:
+        load_symbolic(load_file(path), path)
+    text = str(err.value)
+    assert "domain.yaml:7:3" in text and "64,000,000 argument tuples (400 x 400 x 400" in text
+    assert "TAMP_LIMIT_MAX_ACTION_BINDINGS" in text
+    assert time.process_time() - start < 5
+
+
+def test_a_domain_within_the_limit_loads(tmp_path):
+    path = _domain(tmp_path, 20)
+    domain, _ = load_symbolic(load_file(path), path)
+    assert domain.name == "roads"
