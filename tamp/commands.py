@@ -6,6 +6,7 @@ import dataclasses
 import importlib
 import os
 import sys
+import tempfile
 import time
 from pathlib import Path
 
@@ -201,9 +202,13 @@ def check_writable_folder(flag: str, folder: Path | None) -> None:
     if existing is not None and not existing.is_dir():
         raise InputError.at("<command line>", None, None, f"{flag}: {existing} is a file, so {folder} cannot be a folder",
                             f"give {flag} a path inside a folder")
-    if existing is not None and not os.access(existing, os.W_OK | os.X_OK):
-        raise InputError.at("<command line>", None, None, f"{flag}: cannot write in {existing}",
-                            f"give {flag} a path in a folder you can write")
+    try:  # really try: permission bits say nothing for root or for /proc-like file systems
+        folder.mkdir(parents=True, exist_ok=True)
+        with tempfile.TemporaryFile(dir=folder):
+            pass
+    except OSError as exc:
+        raise InputError.at("<command line>", None, None, f"{flag}: cannot write in {folder} ({exc.strerror or exc})",
+                            f"give {flag} a path in a folder you can write") from None
 
 
 def cmd_run(args) -> int:

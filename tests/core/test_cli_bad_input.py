@@ -25,6 +25,14 @@ def test_an_output_path_inside_a_file_is_refused_before_the_run(tmp_path, capsys
     assert "result:" not in out  # nothing ran
 
 
+def test_an_output_folder_that_cannot_be_created_is_refused_before_the_run(capsys):
+    # /proc refuses new folders even to root, whose permission bits would say yes
+    assert main(["run", str(SHOE / "domain.yaml"), "--world", "symbolic", "--trace", "/proc/no_such_folder/t.jsonl"]) == 2
+    out, err = capsys.readouterr()
+    assert "cannot write in /proc/no_such_folder" in err and "Traceback" not in err
+    assert "result:" not in out
+
+
 def test_a_kind_that_crashes_while_loading_is_bad_input(tmp_path, capsys):
     class Crashing:
         name = "crashing"
