@@ -68,15 +68,8 @@ def parse_person(node: Any, source: Path, requests: tuple[str, ...]) -> Person:
         else:
             c.error(node.where("start"), "start: must be a mapping", "write start: {x: [0.2, 0.75], y: [-0.2, 0.75], raised: 0.3}")
     responses: dict[str, RequestResponse] = {}
-    given = node.get("requests", YMap())
-    if not isinstance(given, YMap):
-        c.error(node.where("requests"), "requests: must be a mapping from request name to its response",
-                "write requests: {move_forward: {step: 0.12}}")
-        given = YMap()
-    for key in given:
-        if key not in requests:
-            c.error(given.where_key(key), f"unknown request '{key}'{did_you_mean(key, requests)}",
-                    f"the domain's requests are: {', '.join(requests)}")
+    given = _per_request(c, node, "requests", requests, "a mapping from request name to its response",
+                         "write requests: {move_forward: {step: 0.12}}")
     for req in requests:
         r = given.get(req, YMap())
         if not isinstance(r, YMap):
@@ -92,16 +85,10 @@ def parse_person(node: Any, source: Path, requests: tuple[str, ...]) -> Person:
             noise=math.radians(noise) if raise_arm else noise,
             direction_noise=math.radians(_number(c, r, "direction_noise", 10.0, 0.0, 90.0)))
     costs: list[tuple[str, float]] = []
-    given_costs = node.get("costs", YMap())
-    if not isinstance(given_costs, YMap):
-        c.error(node.where("costs"), "costs: must map request names to costs (multiples of C)",
-                "write costs: {raise_right_arm: 3}")
-        given_costs = YMap()
+    given_costs = _per_request(c, node, "costs", requests, "a mapping from request names to costs (multiples of C)",
+                               "write costs: {raise_right_arm: 3}")
     for key in given_costs:
-        if key not in requests:
-            c.error(given_costs.where_key(key), f"unknown request '{key}' in costs{did_you_mean(key, requests)}",
-                    f"the domain's requests are: {', '.join(requests)}")
-        else:
+        if key in requests:
             costs.append((str(key), _number(c, given_costs, key, 1.0, 0.0, 1000.0)))
     c.raise_if_errors()
     description = node.get("description", "")
@@ -110,3 +97,16 @@ def parse_person(node: Any, source: Path, requests: tuple[str, ...]) -> Person:
 
 def load_person(path: Path, requests: tuple[str, ...]) -> Person:
     return parse_person(load_file(path, "user file", finite=True), Path(path), requests)
+
+
+def _per_request(c: Collector, node: YMap, key: str, requests, what: str, example: str) -> YMap:
+    """The mapping under ``key`` whose keys must be request names (unknown ones reported); empty if absent."""
+    given = node.get(key, YMap())
+    if not isinstance(given, YMap):
+        c.error(node.where(key), f"{key}: must be {what}", example)
+        return YMap()
+    for name in given:
+        if name not in requests:
+            c.error(given.where_key(name), f"unknown request '{name}' in {key}:{did_you_mean(name, requests)}",
+                    f"the domain's requests are: {', '.join(requests)}")
+    return given
