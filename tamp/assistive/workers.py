@@ -9,7 +9,7 @@ from pathlib import Path
 from typing import Any, Mapping
 
 from ..errors import Collector, InputError, did_you_mean
-from ..yamlsource import YMap, load_file
+from ..yamlsource import YList, YMap, load_file
 
 USER_KEYS = ("worker", "description", "simulated")
 PROBABILITIES = ("ordering_noise", "hesitant")  # the others are factors and spreads
@@ -57,6 +57,14 @@ class Worker:
         return replace(self, memory=json.dumps(data, sort_keys=True))
 
 
+def _mapping(raw: YMap, key: str, c: Collector, example: str) -> YMap:
+    value = raw.get(key) or YMap()
+    if not isinstance(value, YMap):
+        c.error(raw.where(key), f"simulated: {key} must be a mapping", example)
+        return YMap()
+    return value
+
+
 def load_worker(path: Path, behaviours: tuple[str, ...], skills: tuple[str, ...]) -> Worker:
     path = Path(path)
     node = load_file(path, "worker file", finite=True)
@@ -71,14 +79,14 @@ def load_worker(path: Path, behaviours: tuple[str, ...], skills: tuple[str, ...]
     raw = node.get("simulated")
     if isinstance(raw, YMap):
         c.unknown_keys(raw, SIM_KEYS, "simulated:")
-        helps = raw.get("help") or YMap()
+        helps = _mapping(raw, "help", c, "write e.g. help: {hand_tool: 0.6}")
         for b, f in helps.items():
             if b not in behaviours:
                 c.error(helps.where_key(b), f"help: names '{b}', which is not a behaviour{did_you_mean(b, behaviours)}",
                         f"use one of: {', '.join(behaviours)}")
             if not isinstance(f, (int, float)) or isinstance(f, bool) or f <= 0:
                 c.error(helps.where(b), f"help: {b} must be a positive factor", "write e.g. hand_tool: 0.6")
-        rejects = raw.get("rejects") or YMap()
+        rejects = _mapping(raw, "rejects", c, "write e.g. rejects: {hand_tool: ignore_handover}")
         for b, how in rejects.items():
             if b not in behaviours:
                 c.error(rejects.where_key(b), f"rejects: names '{b}', which is not a behaviour{did_you_mean(b, behaviours)}",
@@ -86,7 +94,11 @@ def load_worker(path: Path, behaviours: tuple[str, ...], skills: tuple[str, ...]
             if how not in REJECTIONS:
                 c.error(rejects.where(b), f"rejects: {b}: '{how}' is not a way to reject{did_you_mean(how, REJECTIONS)}",
                         f"use one of: {', '.join(REJECTIONS)}")
-        order = [str(s) for s in (raw.get("ordering") or [])]
+        order = raw.get("ordering") or YList()
+        if not isinstance(order, YList):
+            c.error(raw.where("ordering"), "simulated: ordering must be a list of skills", "write e.g. ordering: [place_base, wire]")
+            order = YList()
+        order = [str(s) for s in order]
         for i, s in enumerate(order):
             if s.split("(")[0] not in skills:
                 c.error(raw["ordering"].where(i), f"ordering: '{s}' is not a skill{did_you_mean(s, skills)}",

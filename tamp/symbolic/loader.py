@@ -13,7 +13,7 @@ from math import prod
 from pathlib import Path
 from typing import Any
 
-from safeio import LIMITS
+from safeio import LIMITS, InputProblem, read_npz
 
 from ..errors import Collector, InputError, Problem
 from ..errors import did_you_mean
@@ -352,15 +352,12 @@ PRIMITIVE_KEYS = ("demos", "model", "states", "reg", "control_weight", "init", "
 
 
 def _demo_samples(folder: Path) -> int | None:
-    """The number of samples in a demonstration folder's arrays (None: unreadable; tamp learn says why).
-    numpy only, so validation stays light."""
-    import numpy as np
-
+    """The number of samples in a demonstration folder's arrays (None: unreadable; the data check says why)."""
     try:
-        with np.load(folder / "demos.npz", allow_pickle=False) as npz:
-            return sum(npz[k].shape[0] for k in npz.files if k.startswith("x_"))
-    except (OSError, ValueError, IndexError):
+        arrays = read_npz(folder / "demos.npz", "demonstration archive")
+    except InputProblem:
         return None
+    return sum(a.shape[0] for k, a in arrays.items() if k.startswith("x_") and a.ndim >= 1)
 
 
 def _primitive_spec_ok(name: str, spec: YMap, c: Collector, source: Path) -> bool:
