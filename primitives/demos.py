@@ -258,6 +258,8 @@ def load_demos(path: str | Path, manifest: Mapping[str, Any] | None = None) -> D
     mpath = path if path.suffix in (".yaml", ".yml") else folder / MANIFEST
     if not folder.is_dir():
         raise DemoFileError(folder, "demonstration folder not found", "check the demos: path in the domain")
+    if manifest is not None and not isinstance(manifest, Mapping):
+        raise DemoFileError(mpath, "manifest must be a mapping (key: value lines)", "see primitives.demos for the keys")
     man = dict(manifest) if manifest is not None else dict(_read_manifest(mpath))
     if man.get("format", FORMAT) != FORMAT:
         raise DemoFileError(mpath, f"format is {man.get('format')!r}, expected {FORMAT!r}", f"set format: {FORMAT}", "format")

@@ -17,7 +17,8 @@ from ..symbolic.actions_parse import Context
 from ..symbolic.conditions_parse import parse_atom_list, parse_condition
 from ..symbolic.loader import read_objects, read_predicates, read_types
 from ..symbolic.model import TRUE, Action, Outcome, Prob, SymbolicDomain
-from ..symbolic.sections import check_keys, misspelled, want_int, want_map, want_name, want_number, want_text
+from ..symbolic.sections import (check_keys, misspelled, want_int, want_list, want_map, want_name, want_number,
+                                 want_text)
 from ..symbolic.sensing_parse import read_sensing
 from .layers import LayerSettings
 from .model import CLASSES, AssistiveModel, Behaviour, Instantiation
@@ -94,9 +95,11 @@ def _task(node: YMap, source: Path, name: str, c: Collector) -> tuple[SymbolicDo
     predicates, broken_preds, preds_broken = read_predicates(node, types, c)
     cue_preds: set[str] = set()
     if "cues" in node:
-        for i, p in enumerate(node["cues"] or []):
+        cues_given = (want_list(node["cues"], node.where("cues"), c, "cues:", "cues: [reaching]")
+                      if node["cues"] is not None else None) or []
+        for i, p in enumerate(cues_given):
             if p not in predicates:
-                c.error(node["cues"].where(i), f"cue '{p}' is not a predicate{did_you_mean(p, predicates)}",
+                c.error(cues_given.where(i), f"cue '{p}' is not a predicate{did_you_mean(p, predicates)}",
                         "list predicates the robot sees the worker's intention by (declared under predicates:)")
             cue_preds.add(str(p))
     ctx = Context(tuple(types) if types is not None else None, predicates, objects, (), (), None,

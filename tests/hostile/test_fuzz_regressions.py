@@ -14,6 +14,9 @@ CASES = [  # (domain, file, mutation, file validated, words of the message)
     ("workbench", "users/ana.yaml", Mutation("value", 0.672, 0.131, "NaN"), "users/ana.yaml", "ordering must be a list"),
     ("shoe_fitting", "demos/grasp_shoe/demos.npz", Mutation("insert_line", 0.143, 0.003, "{}"), "domain.yaml",
      "cannot be read"),
+    ("shoe_fitting", "demos/grasp_shoe/manifest.yaml", Mutation("cut", 0.176, 0.147, "true"), "domain.yaml",
+     "manifest must be a mapping"),
+    ("workbench", "domain.yaml", Mutation("value", 0.180, 0.110, "true"), "domain.yaml", "cues: must be a list"),
 ]
 
 
