@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import io
 import math
+import tokenize
 import zipfile
 import zlib
 from dataclasses import dataclass
@@ -85,7 +86,8 @@ def _read_member(path, what, archive, member, name, spec: ArraySpec) -> np.ndarr
             array = np.lib.format.read_array(f, allow_pickle=False)
     except InputProblem:
         raise
-    except (ValueError, OSError, EOFError, zipfile.BadZipFile, zlib.error, RuntimeError, NotImplementedError) as exc:
+    except (ValueError, SyntaxError, tokenize.TokenError, OSError, EOFError, zipfile.BadZipFile, zlib.error, RuntimeError,
+            NotImplementedError) as exc:  # a mangled header fails numpy's literal parsing in these ways
         raise bad(f"cannot be read ({type(exc).__name__}: {exc})", "regenerate the file (it is truncated or corrupt)") from None
     if spec.ndim is not None and array.ndim != spec.ndim:
         raise bad(f"has {array.ndim} dimensions {array.shape}, expected {spec.ndim}")
