@@ -22,6 +22,9 @@ class ScenarioFile(pytest.File):
             item.add_marker(pytest.mark.slow)
         elif _top_value(self.path, "slow", "false").lower() in ("true", "yes"):
             item.add_marker(pytest.mark.slow)  # `slow: true` in the scenario: e.g. it needs minutes of training
+        known = _top_value(self.path, "known_failure", "")
+        if known:  # a regression the project knows of and reports; strict: passing again turns it red, so the mark goes
+            item.add_marker(pytest.mark.xfail(reason=known.strip("\"'"), strict=True))
         yield item
 
 

@@ -45,7 +45,7 @@ from .profiles import ProfileStore, recall, remember
 from .yamlsource import YList, YMap, domain_folder, inside_domain, load_file
 
 _TOP = ("name", "description", "domain", "user", "world", "seed", "events", "expect", "max_steps", "max_replans", "adapt",
-        "visits", "expect_first", "slow")  # slow: true -> pytest deselects it by default (conftest.py); CI runs it with -m slow
+        "visits", "expect_first", "slow", "known_failure")  # slow: true -> pytest deselects it by default (conftest.py); CI runs it with -m slow
 _EXPECT = ("goal", "status", "reason_contains", "actions_include", "actions_exclude", "outcomes_include", "speeds", "speeds_include",
            "informs", "replans", "steps", "user_updates", "preempted", "failed_steps")
 _BOUNDS = ("replans", "steps", "user_updates", "preempted", "failed_steps")

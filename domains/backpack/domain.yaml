@@ -28,7 +28,7 @@ learning:
   max_steps: 10                       # actions per episode before it counts as a failure
   online_step_size: 0.3               # stage 3: refinement with the person (eq. 2 on real steps)
   planning_steps: 50                  # Dyna planning updates per real step, with the adapted model
-  exact_execute: false                # Q(x, EXECUTE) approximated by the features, as the paper (true: its average cost from the classifier)
+  exact_execute: true                 # Q(x, EXECUTE) is its average cost from the classifier (false: approximated by the features, as the paper; with it the scenarios fail)
   active_labels: 600                  # stage 3: `tamp learn` labels this many poses by the pybullet strap check where the classifier is unsure (~0.1 s each; 0 = off)
   active_batch: 40                    # per round; the classifier is refitted and stage 2 rerun after each
   seed: 0

@@ -357,7 +357,8 @@ def _demo_samples(folder: Path) -> int | None:
         arrays = read_npz(folder / "demos.npz", "demonstration archive")
     except InputProblem:
         return None
-    return sum(a.shape[0] for k, a in arrays.items() if k.startswith("x_") and a.ndim >= 1)
+    total = sum(a.shape[0] for k, a in arrays.items() if k.startswith("x_") and a.ndim >= 1)
+    return total or None  # no demonstration arrays at all: the data check names what is missing
 
 
 def _primitive_spec_ok(name: str, spec: YMap, c: Collector, source: Path) -> bool:

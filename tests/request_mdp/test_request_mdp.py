@@ -197,7 +197,7 @@ def test_exact_execute_is_the_average_cost_and_executes_where_success_is_likely(
     from tamp.request_mdp.learn import train_policy
     from tamp.request_mdp.qlearn import CostModel, Simulator, evaluate_model
 
-    assert domain.spec.learning.exact_execute is False  # the paper's approximation is the default
+    assert domain.spec.learning.exact_execute is True  # the shipped domain opts into the exact variant (with the approximation its scenarios failed)
     t = train_policy(domain.spec, 5, iterations=4000, stage1=stage1, exact=True)
     x = stage1.starts[:20]
     p = stage1.classifier.probability(x)

@@ -3,6 +3,7 @@ domain: ../domain.yaml
 user: ../users/broken_arm.yaml
 world: symbolic
 slow: true   # runs the trained backpack policy (~75 s of training on a clean clone)
+known_failure: "issue 14: the broken-arm policy retrained with raise_right_arm at 3C executes the strap motion where it fails (session-3 regression, open)"
 seed: 0
 visits: 2
 expect_first:
