@@ -1,8 +1,10 @@
 """Stage 3 against pybullet by active learning: label poses where the classifier is unsure.
 
 The 96 stage-1 labels leave the feasibility boundary vague where it matters. Each round draws a
-pool of candidate poses, half where the current policy executes in the simulation model and half
-random poses of the training people with the arm raised and hanging in equal parts (start areas
+pool of candidate poses, half where the current policies execute in the simulation model (the
+domain's, and one per limitation a shipped person declares, e.g. the broken arm's costly raise: that
+policy executes with the arm hanging, where the feasible poses are small islands) and half random
+poses of the training people with the arm raised and hanging in equal parts (start areas
 widened by ``WIDEN``: requests take people beyond them); the ``batch`` candidates with the largest
 p (1 - p), spread out by farthest-point selection among the most uncertain, are labelled by the
 pybullet strap check; the classifier is refitted on every label so far (same grid search), and
@@ -61,13 +63,26 @@ def select(classifier: SuccessClassifier, candidates: np.ndarray, batch: int) ->
     return short[picked]
 
 
-def refine(spec: Spec, s1: Stage1, retrain: Callable[[Stage1], QFunction], labels: int, batch: int, seed: int,
+def declared_limitations(spec: Spec) -> list[dict[str, float]]:
+    """The distinct request costs the shipped people declare beyond the domain's (their limitations)."""
+    from .learn import declared_costs
+
+    out: list[dict[str, float]] = []
+    for person in load_people(spec).values():
+        costs = declared_costs(spec, dict(person.costs))
+        if costs and costs not in out:
+            out.append(costs)
+    return out
+
+
+def refine(spec: Spec, s1: Stage1, retrain: Callable[..., QFunction], labels: int, batch: int, seed: int,
            check, on_label: Callable[[int, int], None] | None = None) -> tuple[Stage1, QFunction, dict]:
     """``labels`` pybullet labels in rounds of ``batch``; returns the stage-1 models with the refitted
     classifier, the policy retrained on them, and a report. ``check.feasible_all(poses)`` labels poses;
-    ``retrain(stage1)`` runs stage 2."""
+    ``retrain(stage1, costs=None)`` runs stage 2 (with a person's declared ``costs``)."""
     rng = np.random.default_rng(seed)
     people = [p for name, p in load_people(spec).items() if name in spec.data.people]
+    limitations = declared_limitations(spec)
     poses, known = read_poses(spec.data.poses)
     poses, known = list(poses), list(known)
     q = retrain(s1)
@@ -77,8 +92,10 @@ def refine(spec: Spec, s1: Stage1, retrain: Callable[[Stage1], QFunction], label
     while done < labels:
         k = min(batch, labels - done)
         sim = Simulator.of(s1)
-        pool = np.concatenate([executed_poses(q, sim, POOL // 2, spec.learning.max_steps, rng),
-                               posture_poses(people, POOL // 2, rng, widen=WIDEN)])
+        policies = [q] + [retrain(s1, costs=c) for c in limitations]
+        share = POOL // 2 // len(policies)
+        pool = np.concatenate([executed_poses(qp, sim, share, spec.learning.max_steps, rng) for qp in policies]
+                              + [posture_poses(people, POOL // 2, rng, widen=WIDEN)])
         chosen = pool[select(s1.classifier, pool, k)]
         found = check.feasible_all(chosen)  # sweep jobs when a backend is current
         poses.extend(chosen)
@@ -91,6 +108,6 @@ def refine(spec: Spec, s1: Stage1, retrain: Callable[[Stage1], QFunction], label
                        "svm_gamma": clf.gamma, "cv_accuracy": round(clf.cv_accuracy, 3)})
         if on_label is not None:
             on_label(done, labels)
-    report = {"active_labels": done, "labels_total": len(known), "feasible_fraction_of_active": round(
+    report = {"active_labels": done, "candidates_from_limitations": limitations, "labels_total": len(known), "feasible_fraction_of_active": round(
         float(np.mean(known[-done:])) if done else 0.0, 3), "rounds": rounds}
     return s1, q, report

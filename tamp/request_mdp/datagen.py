@@ -1,6 +1,7 @@
 """Record the data the backpack domain learns from, with the simulated people and the pybullet check.
 
     python -m tamp.request_mdp.datagen domains/backpack [--seed 0]
+    python -m tamp.request_mdp.datagen domains/backpack --relabel   # poses.csv judged again by the current check
 
 writes into the domain's data/ folder:
 - responses.csv: for every simulated person and request, ``per_request`` recorded responses
@@ -14,8 +15,8 @@ writes into the domain's data/ folder:
   23 demonstrations; raised-arm demonstrations alone left a person who cannot raise the arm with no
   feasible strap motion anywhere.);
 - poses.csv: ``labelled`` poses with a feasibility label: the demonstrations' poses and random start
-  poses, all labelled by running the ProMP-conditioned strap motion in the sim check (IK-feasible,
-  collision-free, reaches the shoulder);
+  poses, all labelled by running the strap motion as executed in the sim check (IK-feasible,
+  collision-free, reaches the shoulder; the ProMP-seeded path, else the teacher's search);
 - manifest.yaml: how and when the files were made.
 """
 
@@ -63,11 +64,6 @@ def record_responses(people: dict[str, Person], requests: tuple[str, ...], per_r
     return rows
 
 
-def primitive_check(rig, promp: StrapPrimitive, pose: np.ndarray):
-    """The strap motion as executed: the ProMP conditioned on the pose seeds IK at every waypoint."""
-    return rig.primitive_check(promp, pose)
-
-
 def generate(spec: Spec, seed: int = 0, command: str | None = None) -> dict:
     from .strap import rig_for
 
@@ -105,19 +101,15 @@ def generate(spec: Spec, seed: int = 0, command: str | None = None) -> dict:
         # also at the demonstrations' poses: a demonstrated pose the primitive cannot reproduce is a failure
         labelled = []
         for pose in demo_poses:
-            v = primitive_check(scene, promp, pose)
+            v = scene.primitive_check(promp, pose)
             labelled.append((pose, v.feasible, "demonstration", v.reason))
         while len(labelled) < spec.data.labelled:  # random start poses, as the paper's users chose them
             pose = np.array(teacher.random_body(rng).pose())
-            v = primitive_check(scene, promp, pose)
+            v = scene.primitive_check(promp, pose)
             labelled.append((pose, v.feasible, "random", v.reason))
     finally:
         scene.close()
-    with atomic_path(spec.data.poses) as tmp, tmp.open("w", newline="") as f:
-        w = csv.writer(f)
-        w.writerow(POSE_COLUMNS + ["feasible", "source", "reason"])
-        for pose, ok, src, why in labelled:
-            w.writerow([f"{v:.5f}" for v in pose] + [int(ok), src, why])
+    _write_poses(spec.data.poses, labelled)
     positives = sum(1 for x in labelled if x[1])
     manifest = {
         "generated_by": command or f"python -m tamp.request_mdp.datagen domains/{spec.root.name} --seed {seed}",
@@ -139,15 +131,60 @@ def generate(spec: Spec, seed: int = 0, command: str | None = None) -> dict:
     return manifest
 
 
+def _write_poses(path: Path, labelled: list[tuple]) -> None:
+    with atomic_path(path) as tmp, tmp.open("w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(POSE_COLUMNS + ["feasible", "source", "reason"])
+        for pose, ok, src, why in labelled:
+            w.writerow([f"{v:.5f}" for v in pose] + [int(ok), src, why])
+
+
+def relabel(spec: Spec, command: str | None = None) -> dict:
+    """Judge the poses of poses.csv again with the current strap check (the motion the robot executes
+    now), keeping the poses and their sources; the manifest says how many labels changed. Labels made
+    by an older check are noise for the classifier (14 of the 96 shipped ones changed)."""
+    from .strap import rig_for
+
+    with spec.data.poses.open(newline="") as f:
+        rows = list(csv.DictReader(f))
+    promp = StrapPrimitive.load(spec.execute.demos)
+    scene = rig_for(spec)
+    try:
+        labelled = []
+        for row in rows:
+            pose = np.array([float(row[c]) for c in POSE_COLUMNS])
+            v = scene.primitive_check(promp, pose)
+            labelled.append((pose, v.feasible, row["source"], v.reason))
+    finally:
+        scene.close()
+    changed = sum(int(row["feasible"]) != int(ok) for row, (_p, ok, _s, _w) in zip(rows, labelled))
+    _write_poses(spec.data.poses, labelled)
+    manifest_path = spec.data.poses.parent / "manifest.yaml"
+    manifest = yaml.safe_load(manifest_path.read_text())
+    positives = sum(1 for x in labelled if x[1])
+    manifest["poses"].update({"positive": positives, "negative": len(labelled) - positives, "relabelled": {
+        "by": command or f"python -m tamp.request_mdp.datagen domains/{spec.root.name} --relabel",
+        "at": datetime.now(timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ"), "changed": changed}})
+    manifest["poses"]["label"] = ("the strap motion as executed is IK-feasible, collision-free and reaches the shoulder "
+                                  "(ProMP-seeded IK, else the teacher's search)")
+    write_text_atomic(manifest_path, yaml.safe_dump(manifest, sort_keys=False))
+    log.info("relabelled %d poses: %d changed, %d feasible", len(labelled), changed, positives)
+    return manifest
+
+
 def main(argv: list[str] | None = None) -> int:
     from ..kinds import load_domain
 
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("domain", type=Path)
     ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--relabel", action="store_true", help="only judge poses.csv again with the current strap check")
     args = ap.parse_args(argv)
     logging.basicConfig(level=logging.INFO, format="%(message)s")
     domain = load_domain(args.domain)
+    if args.relabel:
+        relabel(domain.spec, f"python -m tamp.request_mdp.datagen {args.domain} --relabel")
+        return 0
     generate(domain.spec, args.seed, f"python -m tamp.request_mdp.datagen {args.domain} --seed {args.seed}")
     return 0
 

@@ -18,6 +18,7 @@ from ..yamlsource import YList, YMap
 from .person import Person
 from .spec import Spec
 
+STATS_ROLLOUTS = 50  # model rollouts behind a solve's goal probability and expected steps
 BODY_FIELDS = ("x", "y", "elevation", "swing", "flexion")
 
 
@@ -154,11 +155,12 @@ class RequestPlanner(Planner):
         x = np.array(state.pose)
         cost_model = CostModel.of(spec, costs)
         value = float(Lookahead(s1.displacements, cost_model).values(q, x)[0].min())
-        # goal probability and expected steps: 200 greedy rollouts from this pose in the learned model
+        # goal probability and expected steps: greedy rollouts from this pose in the learned model (each
+        # decision's backup reads the classifier at ~500 poses: 200 rollouts cost ~5 CPU-s, most of an episode)
         sim = Simulator(s1.displacements, s1.classifier, x[None])
-        ev = evaluate_model(q, sim, cost_model, 200, spec.learning.max_steps, np.random.default_rng(0),
+        ev = evaluate_model(q, sim, cost_model, STATS_ROLLOUTS, spec.learning.max_steps, np.random.default_rng(0),
                             Lookahead(s1.displacements, cost_model))
-        stats = PlanStats(time.perf_counter() - t0, 200, value, float(ev.success.mean()), float(ev.actions.mean()),
+        stats = PlanStats(time.perf_counter() - t0, STATS_ROLLOUTS, value, float(ev.success.mean()), float(ev.actions.mean()),
                           "dyna-q, random Fourier features")
         learner = None
         if spec.learning.online_step_size > 0:

@@ -39,8 +39,11 @@ class Trained:
 
 def cache_key(spec: Spec, seed: int, p: int) -> str:
     require_data(spec)
+    from .active import declared_limitations  # stage 3 draws candidates where these people's policies execute
+
     settings = [asdict(spec.learning), asdict(spec.models), asdict(spec.cost), spec.discount,
-                spec.features.gamma, p, seed, list(spec.data.people), spec.actions]
+                spec.features.gamma, p, seed, list(spec.data.people), spec.actions,
+                declared_limitations(spec) if spec.learning.active_labels > 0 else []]
     return artifacts.input_key((Path(spec.data.responses), Path(spec.data.poses)), settings, CACHE_FORMAT)
 
 
@@ -106,7 +109,8 @@ def build(spec: Spec, progress: Progress | None = None) -> Trained:
     progress.say(f"stage 3: {labels} strap checks in pybullet where the classifier is unsure")
     check = StrapCheck(spec)
     try:
-        s1, q, report = refine(spec, trained.stage1, lambda s: train_policy(spec, spec.learning.seed, stage1=s).q,
+        s1, q, report = refine(spec, trained.stage1,
+                               lambda s, costs=None: train_policy(spec, spec.learning.seed, stage1=s, costs=costs).q,
                                labels, spec.learning.active_batch, spec.learning.seed + 7, check,
                                on_label=lambda done, total: progress.bar("stage 3 pybullet labels", done, total))
     finally:

@@ -206,7 +206,11 @@ def evaluate_model(q: QFunction, sim: Simulator, costs: CostModel, episodes: int
         idx = np.flatnonzero(active)
         if len(idx) == 0:
             break
-        a = q.greedy(x[idx]) if lookahead is None else lookahead.greedy(q, x[idx])
+        if lookahead is None:
+            a = q.greedy(x[idx])
+        else:  # the backup is costly: once per distinct pose (every rollout of a solve starts at one pose)
+            uniq, back = np.unique(x[idx], axis=0, return_inverse=True)
+            a = lookahead.greedy(q, uniq)[back.reshape(-1)]
         actions[idx] += 1
         run = idx[a == ex]
         p_exec[run] = sim.classifier.probability(x[run])

@@ -338,7 +338,6 @@ def test_strap_primitive_reproduces_the_shipped_demonstrations_in_pybullet(domai
     # one CoProMP per demonstrated posture (arm raised, arm hanging), each one motion family with one
     # gripper roll, so the primitive conditioned on a demonstrated pose runs a feasible strap motion there
     # (a single ProMP over both postures reproduced 16 of 23)
-    from tamp.request_mdp.datagen import primitive_check
     from tamp.request_mdp.promp import StrapPrimitive
     from tamp.request_mdp.strap import rig_for
 
@@ -347,7 +346,7 @@ def test_strap_primitive_reproduces_the_shipped_demonstrations_in_pybullet(domai
     promp = StrapPrimitive.load(domain.spec.execute.demos)
     scene = rig_for(domain.spec)
     try:
-        ok = np.array([primitive_check(scene, promp, p).feasible for p in poses])
+        ok = np.array([scene.primitive_check(promp, p, fallback=False).feasible for p in poses])  # the ProMP alone
     finally:
         scene.close()
     raised, hanging = posture == 0, posture == 1

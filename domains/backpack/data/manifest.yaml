@@ -25,7 +25,11 @@ demos:
 poses:
   file: poses.csv
   count: 96
-  positive: 61
-  negative: 35
-  label: ProMP-conditioned strap motion is IK-feasible, collision-free and reaches
-    the shoulder
+  positive: 69
+  negative: 27
+  label: the strap motion as executed is IK-feasible, collision-free and reaches the
+    shoulder (ProMP-seeded IK, else the teacher's search)
+  relabelled:
+    by: python -m tamp.request_mdp.datagen domains/backpack --relabel
+    at: '2026-12-15T11:15:52Z'
+    changed: 14
