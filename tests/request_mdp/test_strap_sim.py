@@ -85,6 +85,22 @@ def test_a_strap_motion_the_robot_cannot_carry_out_fails_with_its_reason(domain)
     assert not state.succeeded
 
 
+def test_where_the_primitive_seeded_path_fails_the_teachers_search_is_tried(domain):
+    from tamp.request_mdp.person import Body
+    from tamp.request_mdp.simrefine import StrapCheck
+    from tamp.request_mdp.strap import strap_poses
+
+    pose = np.array(Body(0.51, 0.18, 0.33, 0.39, 0.32).pose())  # arm hanging, in front of the robot
+    check = StrapCheck(domain.spec)
+    try:
+        alone = check.rig.primitive_check(check.promp, pose, fallback=False)
+        both = check.rig.primitive_check(check.promp, pose)
+    finally:
+        check.close()
+    assert not alone.feasible and "flip" in alone.reason
+    assert both.feasible and both.source == "teacher search" and len(both.joints) == len(strap_poses(pose))
+
+
 def test_during_events_are_checked_with_their_line(domain):
     from tamp.errors import InputError
 
