@@ -103,6 +103,12 @@ def build_parser(help_requested: bool = True) -> argparse.ArgumentParser:
     # -v also after the subcommand (`tamp run -v ...`); SUPPRESS keeps the top-level value otherwise
     common = argparse.ArgumentParser(add_help=False)
     common.add_argument("-v", "--verbose", action="store_true", default=argparse.SUPPRESS, help=argparse.SUPPRESS)
+    jobs = argparse.ArgumentParser(add_help=False)  # bench and learn: where their repeats run as sweep jobs
+    jobs.add_argument("--backend", choices=("serial", "processes", "ray"),
+                      help="where the repeats run as sweep jobs, the same results on every backend "
+                           "(default: serial; processes with --workers, ray with --address)")
+    jobs.add_argument("--workers", type=_count(1), help="worker processes (default: the local cores; ray: the cluster's CPUs)")
+    jobs.add_argument("--address", help="ray: a cluster's head address, or 'auto' (default: a local Ray instance)")
 
     p = sub.add_parser("validate", parents=[common], help="check domain, user and scenario files")
     p.add_argument("paths", nargs="+", type=_input_path)
@@ -142,6 +148,8 @@ def build_parser(help_requested: bool = True) -> argparse.ArgumentParser:
     p = sub.add_parser("test", parents=[common], help="run scenario regression tests")
     p.add_argument("paths", nargs="*", type=_input_path)
     p.add_argument("--workers", type=_count(1), default=1, help="run scenarios in N local processes (same lines, same order)")
+    p.add_argument("--against-serial", action="store_true",
+                   help="run the scenarios serially first, then check the lines are the same and print the speed-up")
 
     p = sub.add_parser("sweep", parents=[common], help="run a sweep file: users x worlds x parameter grid x seeds")
     p.add_argument("file", type=_input_path)
@@ -152,7 +160,7 @@ def build_parser(help_requested: bool = True) -> argparse.ArgumentParser:
     p.add_argument("--resume", action="store_true", help="continue the --out file: run only the jobs not in it")
     p.add_argument("--plot", type=_output_path, help="write the sweep's figure (its plot: y against x) as a PNG")
 
-    p = sub.add_parser("learn", parents=[common], help="fit (and cache) what a domain learns from its data")
+    p = sub.add_parser("learn", parents=[common, jobs], help="fit (and cache) what a domain learns from its data")
     p.add_argument("path", type=_input_path)
     p.add_argument("--plot", action="store_true", help="write PNGs of demonstrations and models")
     p.add_argument("--force", action="store_true", help="refit even when the cache is up to date")
@@ -175,7 +183,7 @@ def build_parser(help_requested: bool = True) -> argparse.ArgumentParser:
     p.add_argument("--user", type=_input_path, help="whose preferences price the motions (default: the domain's default user)")
     p.add_argument("-o", "--out", type=_output_path, required=True, help="the folder to write")
 
-    p = sub.add_parser("bench", parents=[common], help="run benchmarks; prints one JSON object per benchmark")
+    p = sub.add_parser("bench", parents=[common, jobs], help="run benchmarks; prints one JSON object per benchmark")
     p.add_argument("names", nargs="*")
     p.add_argument("--json", action="store_true", help="print only the JSON object")
     p.add_argument("--quick", action="store_true", help="small sizes (a smoke test)")
@@ -183,11 +191,6 @@ def build_parser(help_requested: bool = True) -> argparse.ArgumentParser:
                    help="planner: also triangle-tireworld beyond p10, the largest size solved in 60 and 600 CPU-s")
     p.add_argument("--plot", action="store_true", help="write the benchmark's figures")
     p.add_argument("--seed", type=_count(0), help="fuzz: the seed of its mutations (default 0; a fresh seed gives fresh cases)")
-    p.add_argument("--backend", choices=("serial", "processes", "ray"),
-                   help="where the benchmark's repeats run as sweep jobs, same figures on every backend "
-                        "(default: serial; processes with --workers, ray with --address)")
-    p.add_argument("--workers", type=_count(1), help="worker processes (default: the local cores; ray: the cluster's CPUs)")
-    p.add_argument("--address", help="ray: a cluster's head address, or 'auto' (default: a local Ray instance)")
     return parser
 
 

@@ -5,6 +5,7 @@ from __future__ import annotations
 import dataclasses
 import importlib
 import os
+import re
 import sys
 import tempfile
 import time
@@ -327,33 +328,61 @@ def cmd_test(args) -> int:
         where = _default_domains()
         print(f"running the scenarios of the shipped domains ({where}/*/scenarios)")
         paths = find_scenarios([where])
-    passed = failed = errors = 0
+    if args.against_serial:
+        serial = run_suite(paths, 1, echo=False)
+        print(f"serially: {len(paths)} scenarios in {serial.wall:.1f} s (lines not shown; the {args.workers}-worker run follows)")
+    suite = run_suite(paths, args.workers, echo=True)
+    if args.workers > 1:
+        print(f"{len(paths)} scenarios in {suite.wall:.1f} s on {args.workers} workers")
+    if args.against_serial:
+        same = untimed(serial.lines) == untimed(suite.lines)
+        print(f"against serial: {'the same lines in the same order' if same else 'DIFFERENT lines from the serial run'}; "
+              f"{serial.wall:.1f} s serially, {suite.wall:.1f} s on {args.workers} workers: "
+              f"{serial.wall / max(suite.wall, 1e-9):.2f}x faster")
+    if suite.errors:
+        print(f"{suite.errors} of the failed scenario files could not be loaded (ERROR above)")
+    print(f"{suite.passed} passed, {suite.failed} failed")
+    if suite.errors:
+        return EXIT_BAD_INPUT
+    if args.against_serial and not same:
+        return EXIT_FAILED
+    return EXIT_OK if suite.failed == 0 and suite.passed > 0 else EXIT_FAILED
+
+
+@dataclasses.dataclass
+class SuiteRun:
+    lines: list[str]
+    passed: int
+    failed: int
+    errors: int
+    wall: float
+
+
+def run_suite(paths: list[Path], workers: int, echo: bool) -> SuiteRun:
+    """Run scenario files on ``workers`` processes (1: here), their lines in file order (printed as they
+    become due when ``echo``)."""
     from .sweep.ordered import ordered_map
 
-    started, busy = time.perf_counter(), 0.0
-    workers = args.workers
+    run, started = SuiteRun([], 0, 0, 0, 0.0), time.perf_counter()
     for outcome in ordered_map(scenario_report, paths, workers):
-        status, lines, seconds = outcome.value or ("error", [f"ERROR {paths[outcome.index]}\n{outcome.error}"], 0.0)
-        busy += seconds
-        passed += status == "pass"
-        failed += status != "pass"
-        errors += status == "error"
-        for line in lines:
+        status, lines = outcome.value or ("error", [f"ERROR {paths[outcome.index]}\n{outcome.error}"])
+        run.passed += status == "pass"
+        run.failed += status != "pass"
+        run.errors += status == "error"
+        run.lines += lines
+        for line in lines if echo else ():
             print(line, flush=True)
-    if workers > 1:
-        wall = time.perf_counter() - started
-        print(f"{len(paths)} scenarios in {wall:.1f} s on {workers} workers; their run times add up to {busy:.1f} s "
-              f"({busy / max(wall, 1e-9):.2f}x)")
-    if errors:
-        print(f"{errors} of the failed scenario files could not be loaded (ERROR above)")
-    print(f"{passed} passed, {failed} failed")
-    if errors:
-        return EXIT_BAD_INPUT
-    return EXIT_OK if failed == 0 and passed > 0 else EXIT_FAILED
+    run.wall = time.perf_counter() - started
+    return run
 
 
-def scenario_report(path: Path) -> tuple[str, list[str], float]:
-    """Run one scenario file: ("pass" | "fail" | "error", the lines ``tamp test`` prints, seconds). Module-level:
+def untimed(lines: list[str]) -> list[str]:
+    """Scenario lines without their run times (which differ between runs)."""
+    return [re.sub(r", \d+ ms\)", ")", line) for line in lines]
+
+
+def scenario_report(path: Path) -> tuple[str, list[str]]:
+    """Run one scenario file: ("pass" | "fail" | "error", the lines ``tamp test`` prints). Module-level:
     ``tamp test --workers N`` runs it in worker processes."""
     from .scenarios import load_scenario, run_scenario
 
@@ -361,12 +390,11 @@ def scenario_report(path: Path) -> tuple[str, list[str], float]:
     try:
         result = run_scenario(load_scenario(path))
     except InputError as exc:
-        return "error", [f"ERROR {path}\n{exc}"], time.perf_counter() - started
-    seconds = time.perf_counter() - started
+        return "error", [f"ERROR {path}\n{exc}"]
     if result.passed:
         return "pass", [f"PASS  {path}  {result.scenario.name}  ({result.episode.steps} steps, "
-                        f"{result.episode.replans} replans, {seconds * 1000:.0f} ms)"], seconds
-    return "fail", [f"FAIL  {path}  {result.scenario.name}", *(f"        - {f}" for f in result.failures)], seconds
+                        f"{result.episode.replans} replans, {(time.perf_counter() - started) * 1000:.0f} ms)"]
+    return "fail", [f"FAIL  {path}  {result.scenario.name}", *(f"        - {f}" for f in result.failures)]
 
 
 def _default_domains() -> Path:
@@ -388,8 +416,9 @@ def cmd_learn(args) -> int:
                             "only kinds that learn from data (primitives, policies, profiles) take 'tamp learn'")
     if args.plot and not domain.draws_plots:
         raise InputError.at(domain.source, None, None, f"domain {domain.name} draws no learning plots", "drop --plot")
-    for line in domain.learn(ConsoleProgress(sys.stdout), force=args.force, plot=args.plot):
-        print(line)
+    with _jobs_backend(args):
+        for line in domain.learn(ConsoleProgress(sys.stdout), force=args.force, plot=args.plot):
+            print(line)
     return EXIT_OK
 
 
@@ -426,15 +455,15 @@ def cmd_bench(args) -> int:
             kwargs["plot"] = True
         if not args.json:
             _err(f"running benchmark {name} ...")
-        with _bench_backend(args) as backend:
+        with _jobs_backend(args) as backend:
             result = module.run(**kwargs)
             on = {} if backend.name == "serial" else {"backend": backend.name, "workers": backend.workers}
         print(dumps({"benchmark": name, **on, **result}, indent=None if args.json else 2))
     return EXIT_OK
 
 
-def _bench_backend(args):
-    """The backend a benchmark's repeats run on (``--backend``, ``--workers``, ``--address``), made current
+def _jobs_backend(args):
+    """The backend a benchmark's (or a learning loop's) repeats run on (``--backend``, ``--workers``, ``--address``), made current
     for :func:`tamp.sweep.distribute.map_jobs`. On a cluster every node needs this checkout, installed, at the
     same path: benchmarks name their domains and caches by absolute path, so nothing is shipped."""
     from .sweep.backends import make_backend

@@ -128,26 +128,42 @@ def sim_episode(item: tuple[str, int]) -> tuple:
 def variants_block(domain, s1, seeds) -> dict:
     """Frozen policies on the same pybullet seeds: the paper's variant (Q(EXECUTE) approximated), the
     exact one (its average cost), both stage 2 on the deployed stage-3 models, and executing at once."""
+    from ..sweep.distribute import map_jobs
+
+    users = sorted(domain.spec.users.glob("*.yaml"))
+    jobs = [VariantRun(s1, str(path), variant, tuple(seeds)) for path in users for variant in VARIANTS]
+    rows = iter(map_jobs(variant_run, jobs))  # one (person, variant) per job, in job order
+    return {path.stem: {variant: next(rows) for variant in VARIANTS} for path in users}
+
+
+VARIANTS = ("paper_approximated", "exact", "execute_at_once")
+
+
+@dataclass(frozen=True)
+class VariantRun:
+    """One person's frozen ``variant`` (one of VARIANTS) on the pybullet ``seeds``, stage 2 trained on ``stage1``."""
+
+    stage1: Any
+    user: str  # the person's file
+    variant: str
+    seeds: tuple[int, ...]
+
+
+def variant_run(run: VariantRun) -> dict:
+    """A sweep job: train the variant's stage-2 policy (none to execute at once) and run it frozen."""
     from ..request_mdp.learn import train_policy
     from ..request_mdp.qlearn import CostModel, Lookahead
-    from ..request_mdp.simrefine import StrapCheck
 
+    domain = _worker_domain()
     spec = domain.spec
-    check = StrapCheck(spec)
-    out: dict = {}
-    try:
-        for path in sorted(spec.users.glob("*.yaml")):
-            user = domain.load_user(path)
-            row = {}
-            look = Lookahead(s1.displacements, CostModel.of(spec, dict(user.costs)))
-            for name, exact in (("paper_approximated", False), ("exact", True)):
-                q = train_policy(spec, spec.learning.seed, stage1=s1, exact=exact, costs=dict(user.costs)).q
-                row[name] = _frozen(spec, q, user, seeds, check, look)
-            row["execute_at_once"] = _frozen(spec, None, user, seeds, check)
-            out[path.stem] = row
-    finally:
-        check.close()
-    return out
+    user = domain.load_user(Path(run.user))
+    check = _worker_check(spec)
+    if run.variant == "execute_at_once":
+        return _frozen(spec, None, user, run.seeds, check)
+    exact = run.variant == "exact"
+    q = train_policy(spec, spec.learning.seed, stage1=run.stage1, exact=exact, costs=dict(user.costs)).q
+    look = Lookahead(run.stage1.displacements, CostModel.of(spec, dict(user.costs)))
+    return _frozen(spec, q, user, run.seeds, check, look)
 
 
 def _frozen(spec, q, person, seeds, check, look=None) -> dict:
@@ -242,31 +258,39 @@ def fig4_run(run: Fig4Run) -> list[dict]:
 def second_visit_block(domain, episodes: int) -> dict:
     """The broken-arm person in pybullet: a first visit of ``episodes`` runs and a second of as many,
     each run recalling and remembering through the person-profile store (``tamp run --person``); the
-    same first visit without the declared limitation for comparison."""
-    from ..executive import run_seeded
-    from ..profiles import ProfileStore, recall, remember
+    same first visit without the declared limitation for comparison (the two are sweep jobs)."""
+    from ..sweep.distribute import map_jobs
 
-    spec = domain.spec
-    user = domain.load_user(spec.users / "broken_arm.yaml")
-
-    def visits(person, store, seed0: int) -> list[int]:
-        raises = []
-        for k in range(2 * episodes):
-            u = recall(store, "broken-arm-person", domain, person)
-            ep = run_seeded(domain, u, "sim", seed0 + k)
-            remember(store, "broken-arm-person", domain, ep.user, ep.policy)
-            raises.append(_episode_reward(spec, u, ep)[2])
-        return raises
-
-    with tempfile.TemporaryDirectory() as a, tempfile.TemporaryDirectory() as b:
-        declared = visits(user, ProfileStore(Path(a)), 5000)
-        undeclared = visits(replace(user, costs=()), ProfileStore(Path(b)), 5000)
+    declared, undeclared = map_jobs(two_visits, [(True, episodes), (False, episodes)])
     first, second = float(np.mean(declared[:episodes])), float(np.mean(declared[episodes:]))
     return {"episodes_per_visit": episodes, "seeds": "5000 on (never used elsewhere)",
             "raise_requests_per_episode": {"first_visit": round(first, 3), "second_visit": round(second, 3),
                                            "first_visit_without_declared_costs": round(float(np.mean(undeclared[:episodes])), 3),
                                            "second_visit_without_declared_costs": round(float(np.mean(undeclared[episodes:])), 3)},
             "ratio": round(second / first, 3) if first > 0 else None}
+
+
+def two_visits(item: tuple[bool, int]) -> list[int]:
+    """A sweep job: the broken-arm person's raise requests per episode over two visits of ``episodes`` runs
+    (seeds 5000 on) through a fresh profile store, with the limitation declared or not."""
+    from ..executive import run_seeded
+    from ..profiles import ProfileStore, recall, remember
+
+    declared, episodes = item
+    domain = _worker_domain()
+    spec = domain.spec
+    person = domain.load_user(spec.users / "broken_arm.yaml")
+    if not declared:
+        person = replace(person, costs=())
+    raises = []
+    with tempfile.TemporaryDirectory() as folder:
+        store = ProfileStore(Path(folder))
+        for k in range(2 * episodes):
+            u = recall(store, "broken-arm-person", domain, person)
+            ep = run_seeded(domain, u, "sim", 5000 + k)
+            remember(store, "broken-arm-person", domain, ep.user, ep.policy)
+            raises.append(_episode_reward(spec, u, ep)[2])
+    return raises
 
 
 def _claims(r: dict) -> dict:

@@ -2,11 +2,14 @@
 
 from __future__ import annotations
 
+import dataclasses
 import json
+import re
 
 import pytest
 
 from tamp.cli import main
+from tamp.commands import untimed
 from tamp.sweep import ProcessBackend, SerialBackend, comparable, run_sweep
 from tamp.sweep.faults import FAULT_ENV
 from tamp.sweep.overrides import apply, lookup, overridden_file
@@ -162,17 +165,41 @@ def test_bad_sweep_files_exit_2_with_file_line_and_fix(tmp_path, capsys, case):
 
 
 def test_tamp_test_on_two_workers_prints_the_serial_lines_in_order(capsys):
-    import re
-
     scenarios = sorted(SHOE.parent.glob("scenarios/pref_*.yaml"))[:4]
     args = ["test", *map(str, scenarios)]
     assert main(args) == 0
     serial = capsys.readouterr().out
     assert main([*args, "--workers", "2"]) == 0
     parallel = capsys.readouterr().out
-    untimed = lambda text: [re.sub(r", \d+ ms\)", ")", line) for line in text.splitlines() if "scenarios in" not in line]  # noqa: E731
-    assert untimed(parallel) == untimed(serial) and "4 passed, 0 failed" in serial
-    assert re.search(r"4 scenarios in [\d.]+ s on 2 workers; their run times add up to [\d.]+ s \([\d.]+x\)", parallel)
+    results = lambda text: untimed([line for line in text.splitlines() if "scenarios in" not in line])  # noqa: E731
+    assert results(parallel) == results(serial) and "4 passed, 0 failed" in serial
+    assert re.search(r"^4 scenarios in [\d.]+ s on 2 workers$", parallel, re.M)
+
+
+def test_tamp_test_against_serial_checks_the_lines_and_prints_the_measured_speed_up(capsys):
+    scenarios = sorted(SHOE.parent.glob("scenarios/pref_*.yaml"))[:3]
+    assert main(["test", *map(str, scenarios), "--workers", "2", "--against-serial"]) == 0
+    out = capsys.readouterr().out
+    assert re.search(r"^serially: 3 scenarios in [\d.]+ s \(lines not shown", out, re.M)
+    speed = re.search(r"against serial: the same lines in the same order; ([\d.]+) s serially, ([\d.]+) s on 2 workers: "
+                      r"([\d.]+)x faster", out)
+    assert speed and abs(float(speed[1]) / float(speed[2]) - float(speed[3])) < 0.02
+    assert out.count("PASS ") == 3  # only the parallel run's lines are printed
+
+
+def test_tamp_test_against_serial_fails_when_the_lines_differ(monkeypatch, capsys):
+    import tamp.commands as commands
+
+    real = commands.run_suite
+
+    def run_suite(paths, workers, echo):  # a parallel run that loses a line must not pass
+        run = real(paths, workers, echo)
+        return dataclasses.replace(run, lines=run.lines[:-1]) if workers > 1 else run
+
+    monkeypatch.setattr(commands, "run_suite", run_suite)
+    scenarios = sorted(SHOE.parent.glob("scenarios/pref_*.yaml"))[:2]
+    assert main(["test", *map(str, scenarios), "--workers", "2", "--against-serial"]) == 1
+    assert "DIFFERENT lines from the serial run" in capsys.readouterr().out
 
 
 def test_every_shipped_sweep_file_validates(capsys):
