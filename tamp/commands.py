@@ -337,7 +337,7 @@ def cmd_test(args) -> int:
     if args.against_serial:
         same = untimed(serial.lines) == untimed(suite.lines)
         print(f"against serial: {'the same lines in the same order' if same else 'DIFFERENT lines from the serial run'}; "
-              f"{serial.wall:.1f} s serially, {suite.wall:.1f} s on {args.workers} workers: "
+              f"{serial.wall:.2f} s serially, {suite.wall:.2f} s on {args.workers} workers: "
               f"{serial.wall / max(suite.wall, 1e-9):.2f}x faster")
     if suite.errors:
         print(f"{suite.errors} of the failed scenario files could not be loaded (ERROR above)")
