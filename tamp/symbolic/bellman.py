@@ -3,7 +3,7 @@
 Shared by value iteration and heuristic search so both break ties the same way:
 the first choice (file order of actions, then speed order, then verbosity order)
 whose Q value is within ``TIE`` of the best; giving up (None) only when no choice
-beats ``-penalty``.
+beats ``-penalty``. :func:`choose` applies the rule to one state, :func:`choose_rows` to many.
 """
 
 from __future__ import annotations
@@ -22,16 +22,39 @@ Expansion = Sequence[tuple[Choice, Sequence[tuple[float, int]]]]
 
 def backup(expansion: Expansion, value: Callable[[int], float], penalty: float) -> tuple[float, Choice | None]:
     """max(-penalty, max_c Q(c)) and the tie-broken greedy choice (None: give up)."""
-    best_q, best_c = -np.inf, None
+    qs = []
     for c, trans in expansion:
-        q = c.reward
+        acc = 0.0
         for p, s in trans:
-            q += p * value(s)
-        if best_c is None or q > best_q + TIE * max(1.0, abs(best_q)):
-            best_q, best_c = q, c
-    if best_c is None or best_q <= -penalty + TIE * max(1.0, penalty):
+            acc += p * value(s)
+        qs.append(c.reward + acc)
+    v, k = choose(qs, penalty)
+    return v, None if k is None else expansion[k][0]
+
+
+def choose(qs: Sequence[float], penalty: float) -> tuple[float, int | None]:
+    """The tie rule on Q values in tie-break order: (max(-penalty, max Q), index of the first Q within
+    ``TIE`` of the max), or (-penalty, None) when giving up is as good. :func:`choose_rows` is the same
+    rule on arrays; both sum a Q as ``reward + (p1 v1 + p2 v2 + ...)`` so they agree to the last bit."""
+    if not qs:
         return -penalty, None
-    return best_q, best_c
+    best = max(qs)
+    if best <= -penalty + TIE * max(1.0, penalty):
+        return -penalty, None
+    cut = best - TIE * max(1.0, abs(best))
+    return best, next(k for k, q in enumerate(qs) if q >= cut)
+
+
+def choose_rows(q: np.ndarray, starts: np.ndarray, penalty: float) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`choose` for many states at once: ``q`` holds their rows, state k's from ``starts[k]`` to the
+    next start (every state has a row); per state the value and the chosen row (-1: give up)."""
+    best = np.maximum.reduceat(q, starts)
+    cut = best - TIE * np.maximum(1.0, np.abs(best))
+    counts = np.diff(np.r_[starts, len(q)])
+    rows = np.arange(len(q))
+    first = np.minimum.reduceat(np.where(q >= np.repeat(cut, counts), rows, len(q)), starts)
+    give_up = best <= -penalty + TIE * max(1.0, penalty)
+    return np.where(give_up, -penalty, best), np.where(give_up, -1, first)
 
 
 def chain_stats(start: int, step: Callable[[int], Sequence[tuple[float, int]] | None],

@@ -16,6 +16,8 @@ import logging
 from dataclasses import dataclass
 from typing import Iterable, Mapping
 
+import numpy as np
+
 from .conditions import ObjectsOf, extend
 from .model import Action, And, Atom, Condition, Eq, Exists, Forall, Lit, Not, Or, Prob, SymbolicDomain
 
@@ -258,6 +260,10 @@ class Grounding:
 
 
 def bits(mask: int) -> list[int]:
+    """The indices of the set bits of ``mask``, ascending."""
+    if mask.bit_count() > 16:  # peeling bits off a big int costs O(size) each: unpack it in one go
+        raw = np.frombuffer(mask.to_bytes((mask.bit_length() + 7) // 8, "little"), dtype=np.uint8)
+        return np.flatnonzero(np.unpackbits(raw, bitorder="little")).tolist()
     out = []
     while mask:
         low = mask & -mask

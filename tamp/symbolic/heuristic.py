@@ -98,6 +98,10 @@ class HMax:
         h = self.cost(state)
         return -self.penalty if h == math.inf else max(-self.penalty, -h)
 
+    def many(self, states: list[int]) -> list[float]:
+        """h of several states (the search interns a batch of successors at a time)."""
+        return [self(s) for s in states]
+
 
 class HFF(HMax):
     """FF's relaxed-plan heuristic (Hoffmann & Nebel 2001) on the same all-outcomes determinisation.

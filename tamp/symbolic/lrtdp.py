@@ -23,42 +23,33 @@ import numpy as np
 from .clock import Deadline
 from .mdp import GroundMDP
 from .search import SearchGraph
-from .vi import StateLimit
 
 TRIAL_DEPTH = 100_000  # a trial stops here (a greedy loop that never reaches a solved state)
 
 
 class LRTDPGraph(SearchGraph):
-    """LRTDP's solved labels on top of the heuristic-search graph."""
+    """LRTDP's solved labels on top of the heuristic-search graph (nodes are the graph's ids)."""
 
     def __init__(self, mdp: GroundMDP, heuristic: Callable[[int], float],
                  reduce: Callable[[int], int] | None = None, bound: Callable[[int], float] | None = None,
-                 seed: int = 0):
-        super().__init__(mdp, heuristic, reduce, bound)
+                 reduce_many: Callable[[list[int]], list[int]] | None = None, seed: int = 0):
+        super().__init__(mdp, heuristic, reduce, bound, reduce_many)
         self.solved: set[int] = set()
         self.rng = np.random.default_rng(seed)
         self.trials = 0
-        self._limit: int | None = None
 
-    def _update(self, s: int) -> float:
-        """Expand s when needed, then back it up; its residual (inf when the greedy choice changed)."""
-        self._value(s)
-        if s in self.terminal:
+    def _update(self, i: int) -> float:
+        """Expand node i when needed, then back it up; its residual (inf when the greedy choice changed)."""
+        if self.terminal[i]:
             return 0.0
-        if s not in self.exp:
-            self.exp[s] = self._expand(s)
-            if self._limit is not None and len(self.exp) > self._limit:
-                raise StateLimit(f"LRTDP expanded more than {self._limit - self._base} states")
-            for _, trans in self.exp[s]:
-                for _, n in trans:
-                    self._value(n)
-        return self._backup(s, watch=True)
+        if self.first[i] < 0:
+            self._expand([i])
+        return self._backup(i, watch=True)
 
-    def _is_solved(self, s: int) -> bool:
-        self._value(s)  # files goals and relaxed dead ends under ``terminal``
-        return s in self.solved or s in self.terminal
+    def _is_solved(self, i: int) -> bool:
+        return i in self.solved or self.terminal[i]
 
-    def _sample(self, trans: list) -> int:
+    def _sample(self, trans: list[tuple[float, int]]) -> int:
         u = self.rng.random()
         acc = 0.0
         for p, n in trans:
@@ -69,26 +60,26 @@ class LRTDPGraph(SearchGraph):
 
     def _trial(self, start: int, tol: float, deadline: Deadline | None) -> None:
         visited = []
-        s = start
-        while not self._is_solved(s) and len(visited) < TRIAL_DEPTH:
-            visited.append(s)
-            self._update(s)
-            c, trans = self._greedy_node(s)
+        i = start
+        while not self._is_solved(i) and len(visited) < TRIAL_DEPTH:
+            visited.append(i)
+            self._update(i)
+            c, trans = self._greedy_node(i)
             if c is None:  # giving up is the best choice: nothing further to sample
                 break
-            s = self._sample(trans)
+            i = self._sample(trans)
             if deadline is not None:
                 deadline.check("LRTDP")
         while visited:
             if not self._check_solved(visited.pop(), tol, deadline):
                 break
 
-    def _check_solved(self, s: int, tol: float, deadline: Deadline | None) -> bool:
-        """Bonet & Geffner's CHECKSOLVED: label the greedy graph of s when it is tol-consistent."""
+    def _check_solved(self, i: int, tol: float, deadline: Deadline | None) -> bool:
+        """Bonet & Geffner's CHECKSOLVED: label the greedy graph of i when it is tol-consistent."""
         ok = True
-        open_, closed, seen = [], [], {s}
-        if not self._is_solved(s):
-            open_.append(s)
+        open_, closed, seen = [], [], {i}
+        if not self._is_solved(i):
+            open_.append(i)
         while open_:
             x = open_.pop()
             closed.append(x)
@@ -110,25 +101,25 @@ class LRTDPGraph(SearchGraph):
 
     def solve(self, start: int, tol: float = 1e-9, deadline: Deadline | None = None,
               max_sweeps: int = 1_000_000, max_states: int | None = None) -> list[int]:
-        """Trials from ``start`` until it is labelled solved; the states of its greedy graph.
+        """Trials from ``start`` until it is labelled solved; the node ids of its greedy graph.
 
         Raises ``TimeoutError`` past ``deadline`` and :class:`StateLimit` once this solve has
         expanded more than ``max_states`` states."""
-        start = self.reduce(start)
-        self._base = len(self.exp)
-        self._limit = None if max_states is None else self._base + max_states
+        root = self.node(self.reduce(start))
+        self._limit = None if max_states is None else self.expanded + max_states
+        self._max_states = max_states
         try:
-            while not self._is_solved(start):
+            while not self._is_solved(root):
                 self.trials += 1
-                self._trial(start, tol, deadline)
+                self._trial(root, tol, deadline)
                 if deadline is not None:
                     deadline.check("LRTDP")
         finally:
             self._limit = None
-        return self._greedy_graph(start)
+        return self._greedy_graph(root)
 
-    def _greedy_graph(self, start: int) -> list[int]:
-        order, seen = [start], {start}
+    def _greedy_graph(self, root: int) -> list[int]:
+        order, seen = [root], {root}
         k = 0
         while k < len(order):
             for n in self._children(order[k]):
