@@ -181,23 +181,32 @@ class Grounding:
         self._index_triggers()
 
     def _index_triggers(self) -> None:
-        """File each clause of each action under its rarest positive atom, so an applicability scan
-        only looks at actions one of whose trigger atoms holds (states hold few atoms)."""
+        """File each clause of each action under one of its positive atoms, so an applicability scan
+        only looks at actions one of whose trigger atoms holds. The trigger is an atom false in the
+        initial state where the clause has one (states a search visits resemble it: spare-in(l) holds in
+        most triangle-tireworld states, vehicle-at(l) in few), else its rarest atom among the clauses."""
         freq = [0] * len(self.atoms)
         for g in self.actions:
             for pos, _ in g.pre:
                 for i in bits(pos):
                     freq[i] += 1
+        init = 0
+        for atom in self.domain.init:
+            i = self.index.get(atom)
+            if i is not None:
+                init |= 1 << i
         self._always: list[int] = []
-        self._trigger: dict[int, list[int]] = {}
+        self._trigger: list[list[int]] = [[] for _ in self.atoms]
+        self._trigger_mask = 0
         for g in self.actions:
             for pos, _ in g.pre:
                 indices = bits(pos)
                 if not indices:
                     self._always.append(g.index)
                     continue
-                i = min(indices, key=lambda b: (freq[b], b))
-                bucket = self._trigger.setdefault(1 << i, [])
+                i = min(indices, key=lambda b: (init >> b & 1, freq[b], b))
+                bucket = self._trigger[i]
+                self._trigger_mask |= 1 << i
                 if not bucket or bucket[-1] != g.index:
                     bucket.append(g.index)
 
@@ -245,13 +254,8 @@ class Grounding:
         """Applicable ground actions in the fixed (file, binding) order."""
         cands = set(self._always)
         trig = self._trigger
-        m = state
-        while m:
-            low = m & -m
-            bucket = trig.get(low)
-            if bucket:
-                cands.update(bucket)
-            m ^= low
+        for i in bits(state & self._trigger_mask):
+            cands.update(trig[i])
         acts = self.actions
         return [acts[k] for k in sorted(cands) if acts[k].applicable(state)]
 

@@ -15,8 +15,11 @@ from __future__ import annotations
 import heapq
 import math
 
+import numpy as np
+
 from .grounding import bits
 from .mdp import GroundMDP
+from .relaxed import BATCH, MIN_BATCH, RelaxedClauses, to_matrix
 
 
 class HMax:
@@ -33,7 +36,9 @@ class HMax:
         self.clause_cost: list[float] = []
         self.clause_adds: list[list[int]] = []  # atoms added by any outcome
         self.clause_goal: list[bool] = []
+        self.clause_atoms: list[list[int]] = []  # positive atoms per clause
         self.watch: list[list[int]] = [[] for _ in range(self.n_atoms)]
+        self._batch: RelaxedClauses | None = None
         for ga in g.actions:
             cost = max(0.0, mdp.min_cost(ga))  # Dijkstra needs non-negative costs
             if cost == math.inf:
@@ -51,6 +56,7 @@ class HMax:
         self.clause_cost.append(cost)
         self.clause_adds.append(adds)
         self.clause_goal.append(is_goal)
+        self.clause_atoms.append(atoms)
         for i in atoms:
             self.watch[i].append(k)
 
@@ -99,8 +105,23 @@ class HMax:
         return -self.penalty if h == math.inf else max(-self.penalty, -h)
 
     def many(self, states: list[int]) -> list[float]:
-        """h of several states (the search interns a batch of successors at a time)."""
-        return [self(s) for s in states]
+        """h of several states (the search interns a batch of successors at a time): the same values as
+        ``self(s)``, by one array fixpoint per :data:`~tamp.symbolic.relaxed.BATCH` states."""
+        if len(states) < MIN_BATCH:
+            return [self(s) for s in states]
+        if self._batch is None:
+            self._batch = RelaxedClauses(self.n_atoms, self.clause_atoms, self.clause_adds, self.clause_cost)
+            self._goals = np.flatnonzero(self.clause_goal)
+        out: list[float] = []
+        for k in range(0, len(states), BATCH):
+            chunk = states[k:k + BATCH]
+            if not len(self._goals):
+                out += [-self.penalty] * len(chunk)
+                continue
+            _, val = self._batch.run(to_matrix(chunk, self.n_atoms), self._goals)
+            h = val[:, self._goals].min(axis=1)
+            out += [-self.penalty if x == math.inf else max(-self.penalty, -float(x)) for x in h]
+        return out
 
 
 class HFF(HMax):
@@ -115,19 +136,8 @@ class HFF(HMax):
 
     admissible = False
 
-    def __init__(self, mdp: GroundMDP):
-        super().__init__(mdp)
-        self.clause_atoms = [bits(p) for p in self._positives(mdp)]
-
-    @staticmethod
-    def _positives(mdp: GroundMDP) -> list[int]:
-        """The positive mask of every clause, in HMax's clause order."""
-        out = []
-        for ga in mdp.grounding.actions:
-            if max(0.0, mdp.min_cost(ga)) == math.inf:
-                continue
-            out += [pos for pos, _ in ga.pre]
-        return out + [pos for pos, _ in mdp.grounding.goal]
+    def many(self, states: list[int]) -> list[float]:
+        return [self(s) for s in states]  # a relaxed plan is traced per state: no batched form
 
     def cost(self, state: int) -> float:
         """h_FF(state): math.inf when the goal is relaxedly unreachable."""

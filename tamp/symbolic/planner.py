@@ -74,7 +74,8 @@ class _Context:
         if graph is None:
             h = self._heuristic(heuristic)
             bound = None if h.admissible else self._heuristic("hmax")
-            graph = (LRTDPGraph if method == "lrtdp" else SearchGraph)(self.mdp, h, self.relevance().reduce, bound)
+            rel = self.relevance()
+            graph = (LRTDPGraph if method == "lrtdp" else SearchGraph)(self.mdp, h, rel.reduce, bound, rel.reduce_many)
             self.graphs[(method, heuristic)] = graph
         return graph
 

@@ -12,14 +12,19 @@ driven past: the reachable space grows exponentially with the size, the reduced 
 
 from __future__ import annotations
 
+import numpy as np
+
 from .grounding import Grounding, bits
+from .relaxed import BATCH, MIN_BATCH, RelaxedClauses, gather, to_masks, to_matrix
 
 
 class Relevance:
     """``reduce(s)``: s without the atoms no reachable clause reads (cached per state)."""
 
     def __init__(self, grounding: Grounding, cache_limit: int = 2_000_000):
-        self.need: list[int] = []  # positive atoms per clause
+        self.n_atoms = len(grounding.atoms)
+        self.atoms: list[list[int]] = []  # positive atoms per clause
+        self.need: list[int] = []  # number of positive atoms per clause
         self.read: list[int] = []  # atoms a clause reads (positive and negative)
         self.adds: list[int] = []  # atoms its action may add
         watch: dict[int, list[int]] = {}
@@ -39,10 +44,12 @@ class Relevance:
         self.free = [k for k, n in enumerate(self.need) if n == 0]  # clauses with no positive atom
         self._cache: dict[int, int] = {}
         self._cache_limit = cache_limit
+        self._batch: RelaxedClauses | None = None
 
     def _clause(self, pos: int, read: int, adds: int, watch: dict[int, list[int]]) -> None:
         k = len(self.need)
         atoms = bits(pos)
+        self.atoms.append(atoms)
         self.need.append(len(atoms))
         self.read.append(read)
         self.adds.append(adds)
@@ -79,3 +86,29 @@ class Relevance:
             if len(self._cache) < self._cache_limit:
                 self._cache[state] = key
         return key
+
+    def reduce_many(self, states: list[int]) -> list[int]:
+        """``reduce`` of several states; the uncached ones by one array fixpoint per batch (the same masks)."""
+        todo = list(dict.fromkeys(s for s in states if s not in self._cache))
+        if len(todo) < MIN_BATCH:
+            return [self.reduce(s) for s in states]
+        if self._batch is None:
+            self._batch = RelaxedClauses(self.n_atoms, self.atoms, [bits(a) for a in self.adds], [0.0] * len(self.atoms))
+            self._read_ptr = np.cumsum([0] + [r.bit_count() for r in self.read])
+            self._read = np.fromiter((i for r in self.read for i in bits(r)), dtype=np.int64, count=int(self._read_ptr[-1]))
+            self._always = to_matrix([self.always_read], self.n_atoms)[0]
+        found: dict[int, int] = {}
+        for k in range(0, len(todo), BATCH):
+            chunk = todo[k:k + BATCH]
+            held = to_matrix(chunk, self.n_atoms)
+            _, val = self._batch.run(held)
+            fb, fk = np.nonzero(np.isfinite(val))  # the clauses that fire from each state
+            owner, atoms = gather(self._read_ptr, self._read, fk)
+            read = np.tile(self._always, (len(chunk), 1))
+            read[fb[owner], atoms] = True
+            found.update(zip(chunk, to_masks(held & read)))
+        for s, key in found.items():
+            if len(self._cache) >= self._cache_limit:
+                break
+            self._cache[s] = key
+        return [found[s] if s in found else self._cache[s] for s in states]

@@ -10,6 +10,12 @@ import pytest
 
 from tamp.sdk import Budget
 from tamp.symbolic.bellman import TIE, choose, choose_rows
+from tamp.symbolic.grounding import ground
+from tamp.symbolic.heuristic import HMax
+from tamp.symbolic.mdp import GroundMDP
+from tamp.symbolic.relevance import Relevance
+from tamp.symbolic.synthetic import random_domain
+from tamp.symbolic.vi import enumerate_space
 from tamp.symbolic.loader import load_symbolic
 from tamp.symbolic.model import UserModel
 from tamp.symbolic.planner import SymbolicPlanner
@@ -42,15 +48,27 @@ def test_vectorised_tie_rule_equals_the_scalar_rule(seed):
         assert rows[k] == (-1 if i is None else lo + i)
 
 
+@pytest.mark.parametrize("seed", range(40))
+def test_batched_h_max_and_relevance_equal_the_per_state_fixpoints(seed):
+    domain, user = random_domain(np.random.default_rng(seed))
+    mdp = GroundMDP(ground(domain), user)
+    states = enumerate_space(mdp, mdp.grounding.mask(domain.init), 2000).states * 3  # repeats hit the cache
+    h = HMax(mdp)
+    assert h.many(states) == [h(s) for s in states]
+    batched, single = Relevance(mdp.grounding), Relevance(mdp.grounding)
+    assert batched.reduce_many(states) == [single.reduce(s) for s in states]
+
+
 @pytest.mark.parametrize("problem", [pytest.param(p, marks=pytest.mark.slow) if _id(p) in SLOW else p
                                      for p in PROBLEMS], ids=[_id(p) for p in PROBLEMS])
 def test_search_values_equal_value_iteration_to_1e_9(problem: Path, tmp_path: Path):
     out = tmp_path / "domain.yaml"
     import_ppddl(problem.parent / "domain.pddl", problem, out)
     domain = load_symbolic(load_file(out, "domain file"), out)[0]
-    exact = SymbolicPlanner(domain, USER, method="vi").compute(domain.init, Budget(seconds=600, cpu_seconds=60))
+    budget = Budget(seconds=600, cpu_seconds=60)  # CPU, not the default wall budget: the machine may be loaded
+    exact = SymbolicPlanner(domain, USER, method="vi").compute(domain.init, budget)
     for method in ("search", "lrtdp"):
-        policy = SymbolicPlanner(domain, USER, method=method).compute(domain.init)
+        policy = SymbolicPlanner(domain, USER, method=method).compute(domain.init, budget)
         shared = [s for s in exact.states() if policy.covers(s)]
         assert domain.init in shared
         for s in shared:

@@ -87,9 +87,10 @@ def test_ippc_problem_imports_validates_and_round_trips_to_an_equal_domain(probl
 def test_ippc_problem_plans_to_the_value_of_value_iteration_before_and_after_the_round_trip(problem: Path, round_trip):
     first, second = round_trip(problem)
     # a CPU budget: the default 10 s of wall clock is not enough for VI on a loaded machine
-    exact = SymbolicPlanner(first, USER, method="vi").compute(first.init, Budget(seconds=600, cpu_seconds=60))
+    budget = Budget(seconds=600, cpu_seconds=60)
+    exact = SymbolicPlanner(first, USER, method="vi").compute(first.init, budget)
     for domain in (first, second):
-        search = SymbolicPlanner(domain, USER, method="search").compute(domain.init)
+        search = SymbolicPlanner(domain, USER, method="search").compute(domain.init, budget)
         assert search.value(domain.init) == pytest.approx(exact.value(first.init), abs=1e-6)
         assert search.goal_probability(domain.init) == pytest.approx(exact.goal_probability(first.init), abs=1e-6)
 
