@@ -56,6 +56,22 @@ Regenerate = Callable[[np.ndarray, float, np.ndarray, np.ndarray], "CartesianTra
 OnTick = Callable[[float], None]  # called inside every tick, after the simulator advanced, with the elapsed time
 
 
+def bridge_limits(limits: tuple, dq: np.ndarray, ddq: np.ndarray, robot: "Limits") -> tuple:
+    """Ruckig's limits for a bridge onto a reference state (``dq``, ``ddq``): ``limits`` (velocity,
+    acceleration, jerk: dynamics mode's command share), raised joint by joint to what that state needs,
+    never above the robot's own limits (None, None, None when even those cannot hold it). The reference
+    was timed within the robot's limits, not the command share, and ruckig refuses a target whose
+    velocity must run past its limit while the acceleration comes down (|dq| + ddq^2 / 2 jerk)."""
+    vmax, amax, jmax = (np.asarray(x, float) for x in limits)
+    dq, ddq = np.abs(np.asarray(dq, float)), np.abs(np.asarray(ddq, float))
+    v_need = (dq + ddq * ddq / (2.0 * jmax)) * 1.01
+    a_need = ddq * 1.01
+    v_top, a_top = np.asarray(robot.velocity, float), np.asarray(robot.acceleration, float)
+    if np.any(v_need > v_top) or np.any(a_need > a_top):
+        return None, None, None
+    return np.maximum(vmax, v_need), np.maximum(amax, a_need), jmax
+
+
 class MotionStatus(enum.Enum):
     """Where a :class:`Motion` is in its life: RUNNING until it ends one of the other ways."""
 
@@ -395,7 +411,11 @@ class Motion:
         lim = s.scene.robot.limits
         vmax, amax, jmax = np.asarray(lim.velocity), np.asarray(lim.acceleration), self._jmax
         if s.dynamics:
-            vmax, amax, jmax = command_limits(lim.velocity, lim.acceleration, self._jmax)
+            vmax, amax, jmax = bridge_limits(command_limits(lim.velocity, lim.acceleration, self._jmax),
+                                             new.dq[m], new.ddq[m], lim)
+            if vmax is None:
+                log.debug("regenerated motion declined: its bridge target is beyond the robot's limits")
+                return
         self._tracker = OnlineTracker(len(q), s.dt, vmax, amax, jmax)
         self._tracker.start(*self._state)
         self._tracker.retarget(new.q[m], new.dq[m], new.ddq[m], min_duration=BRIDGE_SECONDS)
