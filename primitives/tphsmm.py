@@ -95,6 +95,12 @@ def layout_of(demos: DemoSet | Sequence[Demonstration], n_pos: int | None = None
     return Layout(D, False)
 
 
+# the last sample's precision counts this many times (models with velocity, whose final state is the
+# demos' rest point; a position-only state's mean is its segment's average): the motion ends there. A
+# finite-horizon LQT that starts off the path (the rest regenerated after a frame moved) otherwise
+# stops where keeping the demonstrated end velocity (at rest, tight) is cheaper than closing the gap:
+# 4-8 mm (2.5 sigma) off for the shoe approach after the foot moved; a nominal end moves by 0.2 mm
+END_WEIGHT = 1e3
 COV_FLOOR = 1e-12  # (1 um)^2; the shipped sets' smallest reference eigenvalue is 4e-10
 
 
@@ -290,6 +296,9 @@ class TPHSMM:
             x0 = np.concatenate([x0, np.zeros(lay.n_extra)])
         # accelerations scale with 1 / duration_scale^2: weighting them by duration_scale^4 keeps the
         # tracking / effort trade-off, hence the path, the same at every speed
+        if lay.has_velocity:  # the final state holds the demos' end velocity: its mean is where they come to rest
+            prec = prec.copy()
+            prec[-1] = prec[-1] * END_WEIGHT
         xs, _ = lqt_riccati(sys, mean, prec, self.effort_weight(duration_scale), x0)
         n = lay.n_pos
         q = xs[:, 2 * n:2 * n + lay.n_extra] if lay.n_extra else None
@@ -323,12 +332,20 @@ class TPHSMM:
         return self._track(seq, mean, prec, self._initial_state(start, mean[0]), dt, duration_scale=duration_scale)
 
     def generate_online(self, frames: Sequence[Frame], current: np.ndarray, elapsed: float,
-                        duration_scale: float = 1.0, n_steps: int | None = None, dt: float | None = None) -> Trajectory:
+                        duration_scale: float = 1.0, n_steps: int | None = None, dt: float | None = None,
+                        on_schedule: bool = False) -> Trajectory:
         """The rest of a motion that started ``elapsed`` seconds ago, from the current state, for the
         (possibly moved) frames. The current HSMM state is re-estimated from the duration model's
         forward variable at the elapsed step and the likelihood of the current state; the time
         already spent in it gives the residual duration, and the sequence continues from there
-        (so a motion that was held up resumes where it is, not where the clock says)."""
+        (so a motion that was held up resumes where it is, not where the clock says).
+
+        ``on_schedule``: the caller knows the motion kept to its timing (it executed the reference on
+        its own clock), so the state comes from the forward variable alone. The likelihood of one
+        sample under the states' full Gaussians is overconfident (log-likelihood gaps of hundreds
+        against a prior's few units): a tool exactly on its reference just past a state boundary is
+        judged to be in the state before, and after a moved frame the rest ran 0.4 s over the
+        learned duration (shoe approach, foot moved 5 cm and turned 20 degrees half-way)."""
         self._check_fitted()
         self._check_call(frames, duration_scale, dt, n_steps)
         elapsed = float(checks.finite_array(elapsed, "elapsed", (), "pass the seconds since the motion started"))
@@ -343,7 +360,7 @@ class TPHSMM:
         lay = self.layout
         y = np.concatenate([x[:lay.n_pos], x[lay.n_pos:2 * lay.n_pos] if lay.has_velocity else [], x[2 * lay.n_pos:]])
         loglik = np.array([gauss_logpdf(y[None], mean[i], cov[i])[0] for i in range(self.n_states)])
-        post = np.log(prior + 1e-12) + loglik
+        post = np.log(prior + 1e-12) + (0.0 if on_schedule else loglik)
         state = int(np.argmax(post))
         spent = time_in_state(dm, k, state) if prior[state] > 1e-6 else 0
         moving = [f for f in frames if not isinstance(f, Frame)]

@@ -5,7 +5,10 @@ and ruckig bridges onto the new reference. Measured against the same primitive g
 scratch (from the motion's start) for the moved foot: the final position error, the final
 heading error (a parallel gripper: modulo 180 degrees), for a primitive learned with orientation the
 final orientation error of the tool and of the shoe it holds (to the from-scratch primitive's end), the executed path's RMSE to that
-primitive's path (over the whole motion and after the move), jerk-limit violations.
+primitive's path (nearest points, over the whole motion and after the move; time-aligned over the same
+window from the move on and from when the foot came to rest, and how long after that the tool stays
+more than 1 cm off), jerk-limit violations. The first half went toward the foot where it was, so the
+tool starts the regenerated rest off the from-scratch path (``gap_to_scratch_at_move_m``).
 """
 
 from __future__ import annotations
@@ -35,6 +38,13 @@ def _move_person(world, foot0: np.ndarray, base0, yaw0: float, s: float) -> None
 def _nearest_rmse(path: np.ndarray, ref: np.ndarray) -> float:
     d2 = np.min(np.sum((path[:, None, :] - ref[None, :, :]) ** 2, axis=2), axis=1)
     return float(np.sqrt(np.mean(d2)))
+
+
+def _aligned(path: np.ndarray, ref: np.ndarray, start: int) -> np.ndarray:
+    """Distance per tick from ``start`` on between the executed tool (``path[i]`` at t = (i + 1) dt) and the
+    from-scratch reference at the same time (its last sample once it has ended)."""
+    idx = np.minimum(np.arange(start, len(path)) + 1, len(ref) - 1)
+    return np.linalg.norm(path[start:] - ref[idx], axis=1)
 
 
 def moved_foot(domain, user, action: str, level: str = "medium") -> dict:
@@ -84,6 +94,9 @@ def moved_foot(domain, user, action: str, level: str = "medium") -> dict:
                                shoe, wanted @ tool0[:3, :3].T @ shoe0)), 3),
                            "foot_turned_deg": round(math.degrees(rotation_angle(foot[:3, :3], foot_R0)), 2)}
         m = res.motion
+        settled = moved_at + move_ticks  # the foot is at rest from here on
+        gap = _aligned(path, scratch, settled)
+        within = np.flatnonzero(gap > 0.01)
         return {"status": res.status.value, "foot_moved_m": round(float(np.linalg.norm(foot[:3, 3] - foot0)), 4),
                 "regenerations": m.get("regenerations"), "final_position_error_m": round(float(np.linalg.norm(final[:3, 3] - scratch[-1])), 4),
                 "final_heading_error_deg": round(heading_err, 2), **orientation,
@@ -92,6 +105,11 @@ def moved_foot(domain, user, action: str, level: str = "medium") -> dict:
                 # where the tool was when the foot began to move, from the from-scratch path: the
                 # executed first half went toward the old foot, so the rest starts this far off it
                 "gap_to_scratch_at_move_m": round(_nearest_rmse(path[moved_at:moved_at + 1], scratch), 4),
+                # the same time window for both, from the foot move on (time-aligned), and from when the
+                # foot came to rest: how fast the regenerated rest closes the gap the first half left
+                "aligned_rmse_after_move_m": round(float(np.sqrt(np.mean(_aligned(path, scratch, moved_at) ** 2))), 4),
+                "aligned_rmse_after_foot_rest_m": round(float(np.sqrt(np.mean(gap ** 2))), 4),
+                "seconds_to_within_1cm_after_foot_rest": round(float((within[-1] + 1 if within.size else 0) * s.dt), 2),
                 "jerk_violations": m.get("jerk_violations"), "safety_violations": len(m.get("violations", []) or []),
                 "duration_s": m.get("duration")}
     finally:

@@ -89,6 +89,23 @@ def test_online_regeneration_continues_from_the_current_state(reach):
     assert np.linalg.norm(rest2.x[-1] - m.generate(moved, d.x[0, :2]).x[-1]) < 0.01
 
 
+def test_online_on_schedule_resumes_the_state_the_clock_says(reach):
+    # just past every state boundary, a tool exactly on its reference: the rest is the reference's rest
+    m = TPHSMM(6).fit(reach)
+    d = reach[0]
+    full = m.generate(d.frames, d.x[0, :2])
+    moved = [d.frames[0], yaw_frame(d.frames[1].b[:2] + [0.03, 0.04], 0.35, 4)]
+    goal = m.generate(moved, d.x[0, :2]).x[-1]
+    for k in np.flatnonzero(np.diff(full.states))[1:-1] + 3:
+        state = np.r_[full.x[k], full.dx[k]]
+        rest = m.generate_online(d.frames, state, elapsed=full.t[k], on_schedule=True)
+        n = len(rest.t)  # the residual duration's expectation, rounded: within a few steps of the nominal
+        assert abs(n - (len(full.t) - k)) <= 3 and np.allclose(rest.x, full.x[k:k + n], atol=5e-3)
+        # the frame moved: the rest keeps the learned duration and ends where the from-scratch motion does
+        rest2 = m.generate_online(moved, state, elapsed=full.t[k], on_schedule=True)
+        assert len(rest2.t) == n and np.linalg.norm(rest2.x[-1] - goal) < 3e-3
+
+
 def test_fit_rejects_demos_without_frames():
     d = Demonstration(np.arange(10) * 0.1, np.zeros((10, 2)), ())
     with pytest.raises(ValueError, match="at least one task frame"):

@@ -247,13 +247,14 @@ class SteppedSim:
 
         def regenerate(moved: np.ndarray, elapsed: float, tool: np.ndarray, velocity: np.ndarray):
             """The rest of the primitive for the moved target frame, from the tool's current state."""
-            # the HSMM resumes from the state it is in (its residual durations); a foot still moving once
-            # the learned duration is over is not chased (the motion ends, sensing tells what happened)
+            # the HSMM resumes from the state it is in (its residual durations: the motion runs on the
+            # reference's own clock, so on schedule); a foot still moving once the learned duration is
+            # over is not chased (the motion ends, sensing tells what happened)
             if elapsed >= n * s.dt:
                 return None
             now = s.robot.tool_pose()
             rest = model.generate_online(targets.frames(moved), targets.state(now, velocity), elapsed,
-                                         duration_scale=factor, dt=s.dt)
+                                         duration_scale=factor, dt=s.dt, on_schedule=True)
             if len(rest.t) < 2:
                 return None
             return targets.cartesian(rest, moved, now[:3, :3], n)
