@@ -15,7 +15,7 @@
 - Model selection: leave-one-out RMSE of every fixed K in 3..12 against ``states: auto`` (whose
   K is chosen in each fold from the nine training demonstrations only, by cross-validated
   reproduction error), per shipped primitive and on synthetic two-frame 2-D position + velocity
-  sets (seed 7, and seed 2027 held out: written before the selection was tuned); BIC's choice for
+  sets (seed 7; seeds 2027 and 4242 held out, each fixed before its results were seen); BIC's choice for
   comparison.
 - Timings (medians): fit of 10 demos x 200 steps x 3 frames with K = 6, generation of 200 steps,
   ProMP conditioning; baselines: batch least-squares LQT, scikit-learn's GaussianMixture on the
@@ -181,6 +181,8 @@ def _model_selection(names: tuple[str, ...], held_out: bool) -> dict:
     sets["synthetic_2d_seed7"] = reach_2d(10, np.random.default_rng(7))
     if held_out:
         sets["synthetic_2d_seed2027_held_out"] = reach_2d(10, np.random.default_rng(2027))
+        # seed 2027 has been looked at since; 4242 was fixed before any of its results were seen (session 5)
+        sets["synthetic_2d_seed4242_held_out"] = reach_2d(10, np.random.default_rng(4242))
     rows = {name: _selection_row(demos) for name, demos in sets.items()}
     return {"criterion": "leave-one-out RMSE; auto picks K per fold from the training demos only",
             "per_set": rows, "pass": all(r["pass"] for r in rows.values()),
