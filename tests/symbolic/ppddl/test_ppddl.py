@@ -90,9 +90,15 @@ def test_ippc_problem_plans_to_the_value_of_value_iteration_before_and_after_the
     budget = Budget(seconds=600, cpu_seconds=60)
     exact = SymbolicPlanner(first, USER, method="vi").compute(first.init, budget)
     for domain in (first, second):
-        search = SymbolicPlanner(domain, USER, method="search").compute(domain.init, budget)
-        assert search.value(domain.init) == pytest.approx(exact.value(first.init), abs=1e-6)
-        assert search.goal_probability(domain.init) == pytest.approx(exact.goal_probability(first.init), abs=1e-6)
+        # ILAO* converges to VI's fixed point; LRTDP stops at a Bellman residual of 1e-9, which leaves up to
+        # ~1e-7 where a loop mixes slowly (4e-8 on the constructs problem)
+        for method, tol in (("search", 1e-9), ("lrtdp", 1e-6)):
+            policy = SymbolicPlanner(domain, USER, method=method).compute(domain.init, budget)
+            shared = [s for s in exact.states() if policy.covers(s)]
+            assert domain.init in shared
+            for s in shared:
+                assert policy.value(s) == pytest.approx(exact.value(s), abs=tol), (method, sorted(map(str, s)))
+            assert policy.goal_probability(domain.init) == pytest.approx(exact.goal_probability(first.init), abs=tol)
 
 
 def test_validate_accepts_an_imported_problem(tmp_path: Path):
