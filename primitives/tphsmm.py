@@ -95,11 +95,13 @@ def layout_of(demos: DemoSet | Sequence[Demonstration], n_pos: int | None = None
     return Layout(D, False)
 
 
-# the last sample's precision counts this many times (models with velocity, whose final state is the
-# demos' rest point; a position-only state's mean is its segment's average): the motion ends there. A
-# finite-horizon LQT that starts off the path (the rest regenerated after a frame moved) otherwise
-# stops where keeping the demonstrated end velocity (at rest, tight) is cheaper than closing the gap:
-# 4-8 mm (2.5 sigma) off for the shoe approach after the foot moved; a nominal end moves by 0.2 mm
+# in a regenerated rest (generate_online), the last sample's precision counts this many times (models
+# with velocity, whose final state is the demos' rest point; a position-only state's mean is its
+# segment's average): the motion ends there. A finite-horizon LQT that starts off the path (after a
+# frame moved) otherwise stops where keeping the demonstrated end velocity (at rest, tight) is cheaper
+# than closing the gap: 4-8 mm (2.5 sigma) off for the shoe approach after the foot moved. A nominal
+# motion starts on its path and is left as learned (weighting its end too moved it by 0.2 mm and
+# sharpened its last samples enough that a workbench descent after it was no longer time-parameterisable)
 END_WEIGHT = 1e3
 COV_FLOOR = 1e-12  # (1 um)^2; the shipped sets' smallest reference eigenvalue is 4e-10
 
@@ -286,8 +288,9 @@ class TPHSMM:
         return int(np.asarray(moving[0][1]).shape[0]) if moving else dm.expected_steps()
 
     def _track(self, seq: np.ndarray, mean: np.ndarray, prec: np.ndarray, x0: np.ndarray, dt: float,
-               t0: float = 0.0, duration_scale: float = 1.0) -> Trajectory:
-        """LQT along per-step references ``mean`` (T, D) with precisions ``prec`` (T, D, D)."""
+               t0: float = 0.0, duration_scale: float = 1.0, end_weight: float = 1.0) -> Trajectory:
+        """LQT along per-step references ``mean`` (T, D) with precisions ``prec`` (T, D, D); with velocity
+        in the state, the last sample's precision is multiplied by ``end_weight``."""
         lay = self.layout
         # a quaternion is tracked with its rate in the state (starting at rest): the orientation then
         # turns with a continuous angular velocity, which the arm's joints can follow
@@ -296,9 +299,9 @@ class TPHSMM:
             x0 = np.concatenate([x0, np.zeros(lay.n_extra)])
         # accelerations scale with 1 / duration_scale^2: weighting them by duration_scale^4 keeps the
         # tracking / effort trade-off, hence the path, the same at every speed
-        if lay.has_velocity:  # the final state holds the demos' end velocity: its mean is where they come to rest
+        if lay.has_velocity and end_weight != 1.0:  # the final state's mean is where the demos come to rest
             prec = prec.copy()
-            prec[-1] = prec[-1] * END_WEIGHT
+            prec[-1] = prec[-1] * end_weight
         xs, _ = lqt_riccati(sys, mean, prec, self.effort_weight(duration_scale), x0)
         n = lay.n_pos
         q = xs[:, 2 * n:2 * n + lay.n_extra] if lay.n_extra else None
@@ -367,7 +370,7 @@ class TPHSMM:
         rest = int(n_steps) - k if n_steps else (int(np.asarray(moving[0][1]).shape[0]) if moving else None)
         seq = resume_sequence(dm, state, spent, rest)
         ref_mean, ref_prec = self._references(frames, seq, duration_scale)
-        return self._track(seq, ref_mean, ref_prec, x, dt, t0=k * dt, duration_scale=duration_scale)
+        return self._track(seq, ref_mean, ref_prec, x, dt, t0=k * dt, duration_scale=duration_scale, end_weight=END_WEIGHT)
 
     def log_likelihood(self, demo: Demonstration) -> float:
         self._check_fitted()
