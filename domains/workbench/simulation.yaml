@@ -26,3 +26,6 @@ effects:                     # sim world: where a finished skill puts the parts 
   fasten: [{move: "screw_{p}", to: "{p}", offset: [0.0, 0.0, 0.008]}]          # ... driven flush
   wire: [{move: cable, to: base, offset: [0.0, 0.0, 0.022]}]
   close_cover: [{move: cover, to: base, offset: [0.0, 0.0, 0.036]}]
+set_down:                    # sim world: where the worker lays a tool down when the subtask is done (the robot returns it to the rack)
+  drill: [0.50, -0.28, 0.91]
+  driver: [0.52, 0.44, 0.94]

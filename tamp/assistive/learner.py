@@ -176,7 +176,7 @@ class Learner:
             beh = self.model.behaviour(att.behaviour)
             if skill_name not in beh.skills or (att.target and att.target != sub.skill):
                 continue  # it was meant for another skill (the belief was wrong): says nothing about this one
-            if att.outcome == "rejected":
+            if att.outcome in ("rejected", "failed"):  # a failed motion is evidence against it here, as a rejection is
                 after = True
                 if L.record_attempt(sub.leader, sub.skill, att.behaviour, True, att.seconds):
                     self.drops.append((sub.leader, sub.skill, att.behaviour))

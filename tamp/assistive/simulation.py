@@ -30,6 +30,7 @@ class SimSettings:
     postures: tuple[tuple[str, tuple[tuple[str, float], ...]], ...] = ()  # sim world: arm angles (rad) per plate
     tools: tuple[tuple[str, str], ...] = ()  # sim world: skill -> the tool object a retrieval brings
     effects: tuple[tuple[str, tuple["Effect", ...]], ...] = ()  # sim world: skill -> where its parts go when it is done
+    set_down: tuple[tuple[str, tuple[float, float, float]], ...] = ()  # sim world: tool -> where the worker lays it when done
 
 
 @dataclass(frozen=True)
@@ -64,7 +65,7 @@ def _read(path: Path) -> SimSettings:
     node = load_file(path, "simulation file", finite=True)
     if not isinstance(node, YMap):
         raise InputError.at(path, 1, 1, "the simulation file must be a mapping", "write tick:, ambiguity:, quality:")
-    for key in ("quality", "postures", "tools", "effects"):
+    for key in ("quality", "postures", "tools", "effects", "set_down"):
         if key in node and not isinstance(node[key], YMap):
             raise InputError.at(path, *(node.where(key) or (None, None)), f"{key}: must be a mapping", f"write {key}: {{...}}")
     import math
@@ -86,9 +87,15 @@ def _read(path: Path) -> SimSettings:
         postures.append((str(k), tuple((str(j), math.radians(number(v, j, -360, 360, f"postures.{k}.{j}"))) for j in v)))
     quality = node.get("quality") or YMap()
     effects = tuple((str(k), _effects(path, node["effects"], k)) for k in (node.get("effects") or {}))
+    set_down = []
+    for k, v in (node.get("set_down") or {}).items():
+        if not isinstance(v, list) or len(v) != 3 or not all(isinstance(x, (int, float)) and not isinstance(x, bool) for x in v):
+            raise InputError.at(path, *(node["set_down"].where(k) or (None, None)), f"set_down.{k}: must be [x, y, z] in metres",
+                                "write e.g. drill: [0.60, -0.33, 0.91]")
+        set_down.append((str(k), tuple(float(x) for x in v)))
     return SimSettings(number(node, "tick", 1e-3, 10, "tick"), number(node, "ambiguity", 0, 1, "ambiguity"),
                        tuple((str(k), number(quality, k, 0.01, 100, f"quality.{k}")) for k in quality), tuple(postures),
-                       tuple((str(k), str(v)) for k, v in (node.get("tools") or {}).items()), effects)
+                       tuple((str(k), str(v)) for k, v in (node.get("tools") or {}).items()), effects, tuple(set_down))
 
 
 def _effects(path: Path, node: YMap, skill) -> tuple[Effect, ...]:

@@ -11,7 +11,7 @@ class Attempt:
     behaviour: str
     instantiation: str
     seconds: float  # from the start of the attempt to its end (the subtask's end, or the rejection)
-    outcome: str  # helped | rejected | waited
+    outcome: str  # helped | rejected | waited | failed (its motion could not be planned or ended early)
     confidence: float = 0.0  # rejection confidence when it ended
     target: str = ""  # the ground skill the robot meant to help with (its belief)
 
@@ -38,7 +38,7 @@ class BenchState:
     atoms: frozenset[str]  # task-progress atoms
     cues: frozenset[str] = frozenset()  # what the robot sees of the worker's intention
     leader: str = ""
-    rejected: tuple[str, ...] = ()  # behaviours rejected so far in the current subtask
+    rejected: tuple[str, ...] = ()  # behaviours rejected (or failed) so far in the current subtask
     done: tuple[str, ...] = ()  # skills completed this episode, in order (the worker's T_pi so far)
     history: tuple[Subtask, ...] = ()
     clock: float = 0.0

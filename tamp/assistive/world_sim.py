@@ -122,6 +122,7 @@ class SimBench(SteppedWorld):
         self.sim = WorkerSim(model, config.user, config.rng, self.settings, tuple(config.events))
         self._models: dict = {}
         self._hold = None
+        self._closing: tuple | None = None  # set while the arm is free (see _worker_tick)
         self._stopped = False
         self.violations = 0
         self.min_distance = math.inf
@@ -237,19 +238,60 @@ class SimBench(SteppedWorld):
         self._tick()
         return self.sim.work_for(self.session.dt, factor)
 
+    def _worker_tick(self, dt: float, factor: float, hold_at_end: bool = False) -> bool:
+        """The worker's work during one tick of a robot motion; True once the subtask is done. While the arm is
+        free (``self._closing``: the attempt's behaviour, instantiation, confidence, target and the step's clock)
+        a finished subtask is closed at once and the worker goes on with the next, without help yet;
+        otherwise ``hold_at_end`` keeps the subtask just short of done (the step ends it after the motion)."""
+        sim = self.sim
+        if self._closing is not None and self._closing[-1]:  # closed: the next subtask, unhelped
+            factor, hold_at_end = 1.0, True
+        if sim.skill is None:
+            return False
+        if hold_at_end:
+            sim.progress = min(sim.progress + dt / (sim.work * factor), 0.999)
+            sim.elapsed += dt
+            sim.clock += dt
+            return False
+        done = sim.work_for(dt, factor)
+        if done and self._closing is not None:
+            b, inst, confidence, target, t, events, _ = self._closing
+            self._close_subtask(Attempt(b, inst, t[0], "helped" if b != WAIT else "waited", confidence, target), events)
+            self._closing = self._closing[:-1] + (True,)
+            return False
+        return done
+
+    def _free_arm(self, closing: tuple, factor: float, t: list, events: list) -> StepRun:
+        """The arm is free while the worker works (they have the tool, or nothing is helping): tools lying about
+        go back to the rack and the arm goes home. Returns (the motions' figures, whether the subtask closed)."""
+        self._closing = closing + (t, events, False)
+        try:
+            chores: list = []
+            yield from self._tidy(factor, t, chores, events)
+            home = yield from self._go_home(t, factor)
+            return [*chores, home] if home else chores, self._closing[-1]
+        finally:
+            self._closing = None
+
     def _moving(self, motion, factor: float, t: list) -> StepRun:
         """Follow ``motion`` tick by tick while the worker works; returns whether the subtask finished."""
         finished = False
-        while not motion.update().ended:
+        while not self._body_then(motion).ended:
             t[0] += self.session.dt
             if self._hold is not None:
                 self._hold.update(self.session.dt)
-            finished = self.sim.work_for(self.session.dt, factor) or finished
+            finished = self._worker_tick(self.session.dt, factor) or finished
             yield Tick(StepStatus.RUNNING, t[0], min(self.sim.progress, 0.99))
         res = motion.result
         self.violations += len(res.stats.violations)
         self.min_distance = min(self.min_distance, res.stats.min_person_distance)
         return finished
+
+    def _body_then(self, motion):
+        """One tick of a robot motion, the worker's body moving on meanwhile (toward its posture, or a reaction):
+        the safety check of the tick sees the body where it is now."""
+        self.person.advance(self.session.dt)
+        return motion.update()
 
     def _motion_to(self, pose: np.ndarray, inst: str):
         from primitives import yaw_frame
@@ -298,7 +340,9 @@ class SimBench(SteppedWorld):
         if motion.timed is None:
             return False, f"{what}: {motion.result.reason}"
         finished = yield from self._moving(motion, factor, t)
-        stats.append({**motion.result.stats.to_json(), "planner": motion.result.planner, "motion": what})
+        out = motion.result.stats.to_json()
+        out["violations"] = [f"{what}: {v}" for v in out.get("violations", [])]  # which motion, for the bench's list
+        stats.append({**out, "planner": motion.result.planner, "motion": what})
         if motion.result.status.name == "STOPPED":
             self._stopped = True
             return finished, f"{what}: {motion.result.reason}"
@@ -345,6 +389,58 @@ class SimBench(SteppedWorld):
         f2, why = yield from self._run(self._vertical(z0), f"place {tool} (rise)", factor, t, stats)
         return finished or f2, why
 
+    def _at_rest(self, tool: str) -> bool:
+        return tool not in self.session.held and tool not in self.session.carried_by_person and \
+            float(np.linalg.norm(self.session.object_pose(tool)[:3, 3] - self.tool_rest[tool][:3, 3])) < 0.01
+
+    def _put_back(self, tool: str, factor: float, t: list, stats: list) -> StepRun:
+        """Carry the held ``tool`` back to its rack place: transit to above it, descend, release, rise.
+        Returns (finished, why not)."""
+        from robots.cartesian import heading_of, tool_pose
+
+        s = self.session
+        self._checker_for(None)
+        goal = self.tool_rest[tool].copy()
+        goal[2, 3] += 0.005  # released just above the bench; it drops onto it
+        grip = goal @ np.linalg.inv(s.held[tool])  # the tool centre point that puts the tool there as it is held
+        heading = heading_of(grip)
+        q_above = self._ik(tool_pose(np.r_[grip[:2, 3], grip[2, 3] + PICK_HOVER], heading))
+        if q_above is None:
+            return False, f"return {tool}: no collision-free configuration above its rack place"
+        finished, why = yield from self._run(self.robot.transit_motion(q_above, DURATION_FACTOR), f"return {tool} (transit)",
+                                             factor, t, stats)
+        if why:
+            return finished, why
+        f2, why = yield from self._run(self._vertical(float(grip[2, 3])), f"return {tool} (descent)", factor, t, stats)
+        if why:
+            return finished or f2, why
+        self.robot.release(tool)
+        s.drop(tool)
+        self._checker_for(None)
+        f3, why = yield from self._run(self._vertical(float(grip[2, 3]) + PICK_HOVER), f"return {tool} (rise)", factor, t, stats)
+        return finished or f2 or f3, why
+
+    def _tidy(self, factor: float, t: list, stats: list, events: list) -> StepRun:
+        """While the arm is free: every tool the worker has laid down goes back to the rack (a real pick and
+        place, the worker working on at ``factor``)."""
+        for tool in self.tool_rest:
+            if self._closing is not None and self._closing[-1]:
+                break  # the worker is on the next skill: the arm goes home, ready to help with it
+            if self._at_rest(tool) or tool in self.session.carried_by_person:
+                continue
+            if tool not in self.session.held:
+                _, why = yield from self._pick(tool, factor, t, stats)
+                if why:
+                    log.warning("tidying: %s", why)
+                    events.append(f"the {tool} stays where it lies: {why}")
+                    continue
+            _, why = yield from self._put_back(tool, factor, t, stats)
+            if why:
+                log.warning("tidying: %s", why)
+                events.append(f"the {tool} is not back on the rack: {why}")
+                continue
+            events.append(f"returned the {tool} to the rack")
+
     def _press(self, part: str, factor: float, t: list, stats: list) -> StepRun:
         """Down onto ``part`` and hold it under HOLD_FORCE (pybullet contact forces). Returns (finished, why not)."""
         from robots.contact import PRESS_RANGE, ContactHold
@@ -359,14 +455,13 @@ class SimBench(SteppedWorld):
         surface[2, 3] += top - tip + 0.002  # the fingertips just above the part's top (2 mm)
         pressed = surface.copy()
         pressed[2, 3] -= PRESS_RANGE
-        q = []
+        q, here = [], s.robot.q()
         for pose in (surface, pressed):
-            res = self.robot.kin.ik(pose, rest=s.robot.q(), seed=s.robot.q(), restarts=0, rng=self.robot.rng)
+            res = self.robot.kin.ik(pose, rest=q[-1] if q else here, seed=q[-1] if q else here, restarts=0, rng=self.robot.rng)
+            s.robot.set_q(here)  # IK moved the model: the arm stays where the descent left it
             if not res.success:
-                s.robot.set_q(q[0] if q else s.robot.q())
                 return finished, f"hold {part}: no IK solution at the part's surface"
             q.append(res.q)
-        s.robot.set_q(s.robot.q())
         self._hold = ContactHold(self.robot, part, HOLD_FORCE, q[0], q[1])
         return finished, None
 
@@ -380,27 +475,50 @@ class SimBench(SteppedWorld):
 
     # ------------------------------------------------------------------ a step
     def _end_subtask(self, attempt: Attempt, t: list, events: list[str], stats: dict) -> StepRun:
-        """The worker's skill took effect: its parts are where the skill leaves them, the tool is put back on its
-        rack place (kinematically: the body model does not walk there), the worker turns to the next skill and
-        the robot goes back home meanwhile (OMPL transit), then the step ends."""
+        """The worker's skill took effect (:meth:`_close_subtask`), then the robot's way home (:meth:`_after_subtask`)."""
         contact = self._end_hold()
         if contact:
             stats = {**stats, "contact": contact}
+        self._close_subtask(attempt, events)
+        return (yield from self._after_subtask(t, events, stats))
+
+    def _close_subtask(self, attempt: Attempt, events: list[str]) -> None:
+        """The worker's skill took effect: its parts are where the skill leaves them, the tool in the worker's
+        hand is laid down (``set_down:``; the robot returns it to the rack when its arm is free), the worker
+        turns to the next skill."""
         done = self.sim.skill
         events += self.sim.finish_subtask(attempt)
         if done is not None:
             self._apply_effects(done)
-        for obj, rest in self.tool_rest.items():
-            if obj in self.session.carried_by_person or obj in self.session.held or \
-                    np.linalg.norm(self.session.object_pose(obj)[:3, 3] - rest[:3, 3]) > 1e-6:
-                self.session.carried_by_person.pop(obj, None)
-                self.session.held.pop(obj, None)
-                self.session.set_object_pose(obj, rest)
+        spots = dict(self.settings.set_down)
+        for tool in [o for o in self.session.carried_by_person if o in self.tool_rest]:
+            self._set_down(tool, spots)
         self._pose_for_skill()
+
+    def _after_subtask(self, t: list, events: list[str], stats: dict) -> StepRun:
+        """A tool still in the gripper goes back to the rack, the robot goes home while the worker starts the next
+        skill, the worker's arm reaches its posture; then the step ends."""
+        back: list = []
+        for tool in [o for o in self.session.held if o in self.tool_rest]:  # the subtask ended before it was given
+            _, why = yield from self._put_back(tool, 1.0, t, back)
+            events.append(f"returned the {tool} to the rack" if not why else f"the {tool} is not back on the rack: {why}")
+        if back:
+            stats = _merged(stats, *back)
         home = yield from self._go_home(t)
         yield from self._arm_settles(t)
         stats = {**_merged(stats, home), "sensing_match": self._sensed_atoms() == self.sim.observe().atoms}
         return StepResult(StepStatus.SUCCEEDED, t[0], tuple(events), stats)
+
+    def _set_down(self, tool: str, spots: dict) -> None:
+        """The worker lays the tool down when the subtask is done (their hands are kinematic, as in ``effects:``):
+        upright at its ``set_down:`` spot, or where it is when there is none."""
+        s = self.session
+        s.carried_by_person.pop(tool, None)
+        pose = self.tool_rest[tool].copy()
+        pose[:3, 3] = spots[tool] if tool in spots else s.object_pose(tool)[:3, 3]
+        s.set_object_pose(tool, pose)
+        if tool not in spots:
+            s.drop(tool)
 
     def _arm_settles(self, t: list, limit: float = 1.0) -> StepRun:
         """The worker's arm reaches the next skill's posture (the robot observes it after that)."""
@@ -415,8 +533,9 @@ class SimBench(SteppedWorld):
                 self.sim.clock += self.session.dt
             yield Tick(StepStatus.RUNNING, t[0], min(self.sim.progress, 0.99))
 
-    def _go_home(self, t: list) -> StepRun:
-        """Back to the home configuration while the worker goes on with the current subtask at their own pace."""
+    def _go_home(self, t: list, factor: float = 1.0) -> StepRun:
+        """Back to the home configuration while the worker goes on with the current subtask (at ``factor``:
+        with the help they have, e.g. the tool in hand)."""
         if np.max(np.abs(self.session.robot.q() - self.home)) < 1e-3:
             return {}
         self._checker_for(None)
@@ -424,15 +543,13 @@ class SimBench(SteppedWorld):
         if back.timed is None:
             log.warning("no way home: %s", back.result.reason)
             return {"home": back.result.reason}
-        while not back.update().ended:
+        while not self._body_then(back).ended:
             t[0] += self.session.dt
-            if self.sim.skill is not None:
-                self.sim.progress = min(self.sim.progress + self.session.dt / self.sim.work, 0.999)
-                self.sim.elapsed += self.session.dt
-                self.sim.clock += self.session.dt
+            self._worker_tick(self.session.dt, factor, hold_at_end=True)
             yield Tick(StepStatus.RUNNING, t[0], min(self.sim.progress, 0.99))
         self.violations += len(back.result.stats.violations)
         out = back.result.stats.to_json()
+        out["violations"] = [f"home: {v}" for v in out.get("violations", [])]
         out["home_duration"] = out.get("duration")
         return out
 
@@ -453,10 +570,20 @@ class SimBench(SteppedWorld):
         s.set_object_pose(tool, s.person.frames["right_hand"] @ rel)
         events.append(f"{self.sim.worker.name} takes the {tool}" + ("" if b.name == "hand_tool" else " from the tray"))
 
-    def _failed(self, t: list, events: list, stats: list, why: str) -> StepRun:
+    def _failed(self, t: list, events: list, stats: list, why: str, tried: Attempt) -> StepRun:
+        """A motion of the behaviour could not be planned or ended early: the arm goes back home (a planned
+        transit; the worker works on meanwhile) and the failure is evidence against the behaviour in this task
+        state, as a rejection is (``WorkerSim.reject``: tried in this subtask, then counted by the learner)."""
         self._end_hold()
-        home = yield from self._go_home(t)
         self._pose_for_skill()
+        back: list = []
+        for tool in [o for o in self.session.held if o in self.tool_rest]:
+            _, not_back = yield from self._put_back(tool, 1.0, t, back)
+            events.append(f"returned the {tool} to the rack" if not not_back else f"the {tool} is not back on the rack: {not_back}")
+        stats = list(stats) + back
+        home = yield from self._go_home(t)
+        self.sim.reject(replace(tried, seconds=t[0]))
+        events.append(f"{tried.behaviour} failed after {t[0]:.1f} s: {why}")
         merged = _merged(stats[0], *stats[1:], home) if stats else home
         status = StepStatus.STOPPED if self._stopped else StepStatus.FAILED
         return StepResult(status, t[0], tuple(events), merged, reason=why)
@@ -470,11 +597,16 @@ class SimBench(SteppedWorld):
         t, events = [0.0], []
         try:
             if behaviour == WAIT:
+                chores, closed = yield from self._free_arm((WAIT, WAIT, 0.0, target), 1.0, t, events)
+                stats = _merged(chores[0], *chores[1:]) if chores else {}
+                if closed:
+                    return (yield from self._after_subtask(t, events, stats))
                 while not self._work(1.0):
                     t[0] += dt
                     yield Tick(StepStatus.RUNNING, t[0], min(sim.progress, 0.99))
-                return (yield from self._end_subtask(Attempt(WAIT, WAIT, t[0], "waited", 0.0, target), t, events, {}))
+                return (yield from self._end_subtask(Attempt(WAIT, WAIT, t[0], "waited", 0.0, target), t, events, stats))
             b = self.model.behaviour(behaviour)
+            tried = Attempt(behaviour, inst, 0.0, "failed", 0.0, target)
             rejects = sim.rejects(behaviour, target)
             slow = sim.worker.simulated.interference if rejects else 1.0
             tool = dict(self.settings.tools).get(target.split("(")[0]) if b.cls == "retrieval" else None
@@ -483,7 +615,7 @@ class SimBench(SteppedWorld):
             if tool is not None:  # from wherever it lies, a real pick
                 finished, why = yield from self._pick(tool, slow, t, motions)
                 if why:
-                    return (yield from self._failed(t, events, motions, why))
+                    return (yield from self._failed(t, events, motions, why, tried))
                 events.append(f"picked the {tool}")
             self._checker_for(b)
             motion = self._motion_to(self._target(b), inst)
@@ -491,18 +623,18 @@ class SimBench(SteppedWorld):
             f2, why = yield from self._run(motion, inst, slow, t, motions)
             finished = finished or f2
             if why:
-                return (yield from self._failed(t, events, motions, why))
+                return (yield from self._failed(t, events, motions, why, tried))
             if tool is not None and b.name != "hand_tool":  # set down on the tray
                 f3, why = yield from self._place_on(tool, slow, t, motions)
                 finished = finished or f3
                 if why:
-                    return (yield from self._failed(t, events, motions, why))
+                    return (yield from self._failed(t, events, motions, why, tried))
                 events.append(f"placed the {tool} on the tray")
             if b.cls == "stabilisation":
                 f4, why = yield from self._press(b.target, slow, t, motions)
                 finished = finished or f4
                 if why:
-                    return (yield from self._failed(t, events, motions, why))
+                    return (yield from self._failed(t, events, motions, why, tried))
             stats = _merged(motions[main], *(m for k, m in enumerate(motions) if k != main))
             if len(motions) > 1:
                 stats["motions"] = [{k: m.get(k) for k in ("motion", "duration", "planner")} for m in motions]
@@ -531,18 +663,24 @@ class SimBench(SteppedWorld):
                     events.append(f"{behaviour} rejected: the worker {PHRASES.get(rejects, rejects)} (confidence {monitor.confidence:.2f} "
                                   f"after {in_phase:.1f} s in {b.phases[b.worker_phase].name})")
                     contact = self._end_hold()
-                    if tool is not None and tool in self.session.held:
-                        self.session.held.pop(tool, None)
-                        self.session.set_object_pose(tool, self.tool_rest[tool])
+                    self._pose_for_skill()  # the worker goes back to the work while the arm retreats
+                    back: list = []
+                    if tool is not None and tool in self.session.held:  # the tool nobody took goes back to the rack
+                        _, not_back = yield from self._put_back(tool, slow, t, back)
+                        events.append(f"returned the {tool} to the rack" if not not_back else
+                                      f"the {tool} is not back on the rack: {not_back}")
                     home = yield from self._go_home(t)
-                    self.person.target = self.person.body.posture
-                    self._pose_for_skill()
-                    out = _merged(stats, home)
+                    out = _merged(stats, *back, home)
                     if contact:
                         out["contact"] = contact
                     return StepResult(StepStatus.SUCCEEDED, t[0], tuple(events), out)
                 yield Tick(StepStatus.RUNNING, t[0], min(sim.progress, 0.99))
             factor = sim.help_factor(behaviour, inst, target)
+            if tool is not None:  # the worker has the tool: the arm is free to tidy and go home meanwhile
+                chores, closed = yield from self._free_arm((behaviour, inst, monitor.confidence, target), factor, t, events)
+                stats = _merged(stats, *chores)
+                if closed:
+                    return (yield from self._after_subtask(t, events, stats))
             while True:
                 # a stabilising hold helps only while its contact holds
                 if self._work(factor if self._hold is None or self._hold.in_contact() else 1.0):
@@ -619,9 +757,13 @@ def _sim_figures(results: list) -> dict:
            "failures": sorted({r.reason for r in results if r.status.value in ("failed", "stopped")})[:5],
            "min_person_distance": min((m["min_person_distance"] for m in motion if m.get("min_person_distance") is not None),
                                       default=None),
+           "violations": sorted({v for m in motion for v in m.get("violations", [])})[:10],
            "retrieval": {"picks": picks, "handed_over": sum(1 for r in results for e in r.events if " takes the " in e
                                                              and "tray" not in e),
-                         "set_on_tray": sum(1 for r in results for e in r.events if e.startswith("placed the "))},
+                         "set_on_tray": sum(1 for r in results for e in r.events if e.startswith("placed the ")),
+                         "returned_to_rack": sum(1 for r in results for e in r.events if e.startswith("returned the ")),
+                         "not_returned": sum(1 for r in results for e in r.events if " is not back on the rack" in e
+                                             or " stays where it lies" in e)},
            "sensing": {"subtasks_checked": len(checked), "sensed_equals_progress": int(sum(checked))}}
     if holds:
         means = [h["mean_force"] for h in holds]

@@ -55,6 +55,35 @@ def test_belief_cues_and_learned_orderings(domain):
     assert b[first] > 0.6  # ambiguous cues: the learned P(T_pi) decides
 
 
+def test_a_failed_motion_counts_against_the_behaviour_like_a_rejection(domain):
+    """The rule for failures (world_sim._failed): a behaviour whose motion failed is tried in this subtask (the
+    assistive SMDP moves on to the others) and, once the subtask ends, counts as a rejection there: acceptance
+    estimate, the time it lost, and dropped after ``drop_after`` in a row."""
+    from tamp.assistive.state import Attempt, Subtask
+
+    learner = domain.learner(replace(_user(domain, "cai"), name="cai_failures"))
+    task = domain.model.task
+    order = task.orderings[0]
+    state = BenchState(task.work_atoms(task.state_after(order, 6)), leader="cai_failures", done=order[:6])
+    assert order[6] == "close_cover()"
+    for _ in range(3):  # the light has helped (fast), waiting was slow
+        learner.absorb(Subtask("close_cover()", "cai_failures", (Attempt("light", "light_cai", 4.0, "helped", 0.0, "close_cover()"),), 4.0))
+        learner.absorb(Subtask("close_cover()", "cai_failures", (Attempt("wait", "wait", 10.0, "waited"),), 10.0))
+    first = learner.choose(state)[0].behaviour
+    assert first == "light"
+    after = replace(state, rejected=(first,))
+    assert learner.choose(after)[0].behaviour != first  # within the subtask it is not tried again
+    p0 = learner.layers.accept_probability("cai_failures", "close_cover()", first)
+    for k in range(3):
+        sub = Subtask("close_cover()", "cai_failures", (Attempt(first, "light_cai", 2.5, "failed", 0.0, "close_cover()"),
+                                                        Attempt("wait", "wait", 7.0, "waited")), 9.5)
+        learner.absorb(sub)
+        assert learner.layers.is_dropped("cai_failures", "close_cover()", first) == (k == 2)
+    assert learner.layers.accept_probability("cai_failures", "close_cover()", first) < p0
+    assert learner.layers.lost_value("cai_failures", "close_cover()", first, 99.0) == pytest.approx(-2.5)  # the time it took
+    assert learner.choose(state)[0].behaviour != first
+
+
 def test_episode_reaches_goal_and_learning_helps(domain):
     user = replace(_user(domain, "ben"))
     times = []
