@@ -5,7 +5,10 @@ from the gripper to the behaviour's target frame (the offer point at the worker'
 the spot above the workpiece) and followed with ``Robot.follow`` under the safety monitor, one Tick
 per control tick. Retrieval first picks the tool where it lies (an OMPL transit to above it, a
 collision-checked descent, the grasp, the lift), then hands it over (the worker takes it from the
-gripper: ``take_object``) or sets it down on the tray (the worker picks it up there).
+gripper: ``take_object``) or sets it down on the tray (the worker picks it up there). The worker lays a
+used tool down (``set_down:``) and the robot returns it to the rack by a real pick and place whenever its arm
+is free (the worker has the next tool, or it waits); the worker's body moves on during the arm's motions.
+A failed motion sends the arm home and counts against the behaviour like a rejection (:meth:`SimBench._failed`).
 Stabilisation presses the fingertips onto the part and holds it under a contact force measured
 in pybullet (:class:`robots.contact.ContactHold`); the worker's work goes faster only while that
 contact holds. Every atom the robot sees is sensed from the scene with the domain's ``sensing:``
