@@ -76,7 +76,8 @@ class AssistPolicy(Policy, Tabulated):
             return None
         choice, _ = self.learner.choose(state)
         self.last_choice = choice
-        return Step(choice.behaviour, (choice.instantiation, choice.target), motion=choice.behaviour != WAIT)
+        ahead = self.learner.anticipate(state, choice)  # what to prepare while the arm is free (the world may)
+        return Step(choice.behaviour, (choice.instantiation, choice.target, *(ahead or ())), motion=choice.behaviour != WAIT)
 
     def expected(self, state: BenchState, step: Step) -> Sequence[Expected]:
         choice, belief = self.learner.choose(state)

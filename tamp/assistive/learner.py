@@ -152,6 +152,24 @@ class Learner:
         why = f"{inst} for {skill.label} (belief {dict((s.label, round(p, 2)) for s, p in belief)}): {parts}{extra}"
         return Choice(behaviour, inst, skill.label, score, tuple(layers.items()), why), belief
 
+    def anticipate(self, state: BenchState, choice: Choice) -> tuple[str, str] | None:
+        """The retrieval the robot expects to give next, (behaviour, skill), so that it can prepare it while
+        its arm is free: the skill most likely to follow ``choice.target`` under the leader's learned orderings
+        P(T_pi) (at least even odds) and A_pi's choice there. None when that is not a retrieval."""
+        task = self.model.task
+        if choice.target not in {s.label for s in task.skills}:
+            return None
+        done = task.skill(choice.target)
+        after = BenchState(task.work_atoms(task.apply(task.mask(state.atoms), done)), leader=state.leader,
+                           done=state.done + (choice.target,))
+        belief = self.belief(after)
+        if not belief or belief[0][1] < 0.5:
+            return None
+        nxt, _ = self.choose(after)
+        if nxt.behaviour == WAIT or self.model.behaviour(nxt.behaviour).cls != "retrieval":
+            return None
+        return nxt.behaviour, nxt.target
+
     # ------------------------------------------------------------------ learning from a finished subtask
     def note_cues(self, state: BenchState, done: str) -> None:
         """The cues shown in ``state`` while the worker went on to do ``done``: evidence of their reliability."""

@@ -126,6 +126,7 @@ class SimBench(SteppedWorld):
         self._models: dict = {}
         self._hold = None
         self._closing: tuple | None = None  # set while the arm is free (see _worker_tick)
+        self._ready: str | None = None  # the tool prepared in the gripper for the retrieval expected next
         self._stopped = False
         self.violations = 0
         self.min_distance = math.inf
@@ -264,13 +265,23 @@ class SimBench(SteppedWorld):
             return False
         return done
 
-    def _free_arm(self, closing: tuple, factor: float, t: list, events: list) -> StepRun:
+    def _free_arm(self, closing: tuple, factor: float, t: list, events: list, prepare: str | None) -> StepRun:
         """The arm is free while the worker works (they have the tool, or nothing is helping): tools lying about
-        go back to the rack and the arm goes home. Returns (the motions' figures, whether the subtask closed)."""
+        go back to the rack, the tool of the retrieval the policy expects next (``prepare``) is picked, and the
+        arm goes home. Returns (the motions' figures, whether the subtask closed)."""
         self._closing = closing + (t, events, False)
         try:
             chores: list = []
-            yield from self._tidy(factor, t, chores, events)
+            yield from self._tidy(factor, t, chores, events, keep=prepare)
+            s = self.session
+            if prepare is not None and not self._closing[-1] and prepare not in s.carried_by_person and prepare not in s.held:
+                _, why = yield from self._pick(prepare, factor, t, chores)
+                if why:
+                    events.append(f"the {prepare} is not prepared: {why}")
+                else:
+                    events.append(f"prepared the {prepare}")
+            if prepare is not None and prepare in s.held:
+                self._ready = prepare
             home = yield from self._go_home(t, factor)
             return [*chores, home] if home else chores, self._closing[-1]
         finally:
@@ -423,13 +434,13 @@ class SimBench(SteppedWorld):
         f3, why = yield from self._run(self._vertical(float(grip[2, 3]) + PICK_HOVER), f"return {tool} (rise)", factor, t, stats)
         return finished or f2 or f3, why
 
-    def _tidy(self, factor: float, t: list, stats: list, events: list) -> StepRun:
+    def _tidy(self, factor: float, t: list, stats: list, events: list, keep: str | None = None) -> StepRun:
         """While the arm is free: every tool the worker has laid down goes back to the rack (a real pick and
         place, the worker working on at ``factor``)."""
         for tool in self.tool_rest:
             if self._closing is not None and self._closing[-1]:
                 break  # the worker is on the next skill: the arm goes home, ready to help with it
-            if self._at_rest(tool) or tool in self.session.carried_by_person:
+            if self._at_rest(tool) or tool in self.session.carried_by_person or tool == keep:
                 continue
             if tool not in self.session.held:
                 _, why = yield from self._pick(tool, factor, t, stats)
@@ -502,7 +513,7 @@ class SimBench(SteppedWorld):
         """A tool still in the gripper goes back to the rack, the robot goes home while the worker starts the next
         skill, the worker's arm reaches its posture; then the step ends."""
         back: list = []
-        for tool in [o for o in self.session.held if o in self.tool_rest]:  # the subtask ended before it was given
+        for tool in [o for o in self.session.held if o in self.tool_rest and o != self._ready]:  # ended before it was given
             _, why = yield from self._put_back(tool, 1.0, t, back)
             events.append(f"returned the {tool} to the rack" if not why else f"the {tool} is not back on the rack: {why}")
         if back:
@@ -580,6 +591,7 @@ class SimBench(SteppedWorld):
         self._end_hold()
         self._pose_for_skill()
         back: list = []
+        self._ready = None
         for tool in [o for o in self.session.held if o in self.tool_rest]:
             _, not_back = yield from self._put_back(tool, 1.0, t, back)
             events.append(f"returned the {tool} to the rack" if not not_back else f"the {tool} is not back on the rack: {not_back}")
@@ -597,10 +609,13 @@ class SimBench(SteppedWorld):
             return StepResult(StepStatus.FAILED, reason="the task is finished: nothing to help with")
         behaviour, inst = step.action, (step.args[0] if step.args else WAIT)
         target = step.args[1] if len(step.args) > 1 else ""
+        ahead = step.args[2:4]  # the retrieval the policy expects next, (behaviour, skill): its tool may be prepared
+        prepare = dict(self.settings.tools).get(ahead[1].split("(")[0]) if len(ahead) == 2 and \
+            self.model.behaviour(ahead[0]).cls == "retrieval" else None
         t, events = [0.0], []
         try:
             if behaviour == WAIT:
-                chores, closed = yield from self._free_arm((WAIT, WAIT, 0.0, target), 1.0, t, events)
+                chores, closed = yield from self._free_arm((WAIT, WAIT, 0.0, target), 1.0, t, events, prepare)
                 stats = _merged(chores[0], *chores[1:]) if chores else {}
                 if closed:
                     return (yield from self._after_subtask(t, events, stats))
@@ -615,8 +630,18 @@ class SimBench(SteppedWorld):
             tool = dict(self.settings.tools).get(target.split("(")[0]) if b.cls == "retrieval" else None
             motions: list[dict] = []
             finished, self._stopped = False, False
-            if tool is not None:  # from wherever it lies, a real pick
-                finished, why = yield from self._pick(tool, slow, t, motions)
+            for other in [o for o in self.session.held if o in self.tool_rest and o != tool]:  # prepared for help not given
+                f, why = yield from self._put_back(other, slow, t, motions)
+                finished = finished or f
+                if why:
+                    return (yield from self._failed(t, events, motions, why, tried))
+                events.append(f"returned the {other} to the rack")
+            self._ready = None
+            if tool is not None and tool in self.session.held:
+                events.append(f"the {tool} was ready in the gripper")
+            elif tool is not None:  # from wherever it lies, a real pick
+                f, why = yield from self._pick(tool, slow, t, motions)
+                finished = finished or f
                 if why:
                     return (yield from self._failed(t, events, motions, why, tried))
                 events.append(f"picked the {tool}")
@@ -680,7 +705,8 @@ class SimBench(SteppedWorld):
                 yield Tick(StepStatus.RUNNING, t[0], min(sim.progress, 0.99))
             factor = sim.help_factor(behaviour, inst, target)
             if tool is not None:  # the worker has the tool: the arm is free to tidy and go home meanwhile
-                chores, closed = yield from self._free_arm((behaviour, inst, monitor.confidence, target), factor, t, events)
+                chores, closed = yield from self._free_arm((behaviour, inst, monitor.confidence, target), factor, t, events,
+                                                           prepare)
                 stats = _merged(stats, *chores)
                 if closed:
                     return (yield from self._after_subtask(t, events, stats))
