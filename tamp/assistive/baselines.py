@@ -43,7 +43,9 @@ def no_assistance(model: AssistiveModel) -> Mapping_:
 def run_fixed(domain, worker: Worker, mapping: Mapping_, world: str, seed: int, events: tuple = (),
               violations: list | None = None, results: list | None = None) -> float:
     """Task time of one episode in which the robot applies ``mapping`` to its most likely task state
-    (the belief with uniform orderings), and waits after a rejection."""
+    (the belief with uniform orderings), and waits after a rejection. Like the learner it tells the world the
+    retrieval it expects next (the mapping's choice in the next state when that has even odds or better), so
+    the sim world's arm can prepare the tool: the comparison is of the policies, not of that anticipation."""
     from ..worlds import open_world
 
     model = domain.model
@@ -59,7 +61,10 @@ def run_fixed(domain, worker: Worker, mapping: Mapping_, world: str, seed: int, 
             else:
                 top = belief.belief(state)[0][0]
                 b, i = mapping[top.label]
-                step = Step(b, (i, top.label), motion=b != WAIT)
+                after = belief.likely_next(state, top.label)
+                nb = mapping[belief.belief(after)[0][0].label][0] if after is not None else WAIT
+                ahead = (nb, belief.belief(after)[0][0].label) if nb != WAIT and model.behaviour(nb).cls == "retrieval" else ()
+                step = Step(b, (i, top.label, *ahead), motion=b != WAIT)
             result = w.execute(step)
             if results is not None:
                 results.append(result)

@@ -156,19 +156,23 @@ class Learner:
         """The retrieval the robot expects to give next, (behaviour, skill), so that it can prepare it while
         its arm is free: the skill most likely to follow ``choice.target`` under the leader's learned orderings
         P(T_pi) (at least even odds) and A_pi's choice there. None when that is not a retrieval."""
-        task = self.model.task
-        if choice.target not in {s.label for s in task.skills}:
-            return None
-        done = task.skill(choice.target)
-        after = BenchState(task.work_atoms(task.apply(task.mask(state.atoms), done)), leader=state.leader,
-                           done=state.done + (choice.target,))
-        belief = self.belief(after)
-        if not belief or belief[0][1] < 0.5:
+        after = self.likely_next(state, choice.target)
+        if after is None:
             return None
         nxt, _ = self.choose(after)
         if nxt.behaviour == WAIT or self.model.behaviour(nxt.behaviour).cls != "retrieval":
             return None
         return nxt.behaviour, nxt.target
+
+    def likely_next(self, state: BenchState, target: str) -> BenchState | None:
+        """The task state once ``target`` is done, when one next skill has at least even odds there."""
+        task = self.model.task
+        if target not in {s.label for s in task.skills}:
+            return None
+        after = BenchState(task.work_atoms(task.apply(task.mask(state.atoms), task.skill(target))), leader=state.leader,
+                           done=state.done + (target,))
+        belief = self.belief(after)
+        return after if belief and belief[0][1] >= 0.5 else None
 
     # ------------------------------------------------------------------ learning from a finished subtask
     def note_cues(self, state: BenchState, done: str) -> None:
