@@ -791,6 +791,8 @@ def _sim_figures(results: list) -> dict:
                                                              and "tray" not in e),
                          "set_on_tray": sum(1 for r in results for e in r.events if e.startswith("placed the ")),
                          "returned_to_rack": sum(1 for r in results for e in r.events if e.startswith("returned the ")),
+                         "prepared": sum(1 for r in results for e in r.events if e.startswith("prepared the ")),
+                         "prepared_used": sum(1 for r in results for e in r.events if e.endswith(" was ready in the gripper")),
                          "not_returned": sum(1 for r in results for e in r.events if " is not back on the rack" in e
                                              or " stays where it lies" in e)},
            "sensing": {"subtasks_checked": len(checked), "sensed_equals_progress": int(sum(checked))}}
