@@ -1,5 +1,6 @@
-"""The workbench in pybullet: retrieval picks, stabilisation under a measured contact force, every
-atom sensed from the scene, reused pybullet sessions (same seed, same trace), effect file errors."""
+"""The workbench in pybullet: retrieval picks, tools returned to the rack and prepared ahead, stabilisation
+under a measured contact force, every atom sensed from the scene, reused pybullet sessions (same seed, same
+trace), effect file errors."""
 
 from __future__ import annotations
 
@@ -54,7 +55,11 @@ def test_picks_holds_under_contact_and_senses_progress(domain):
     assert violations == [] and all(r.status.value == "succeeded" for r in results)
     assert len(results) == 7  # one subtask per step: nothing rejected, nothing failed
     events = [e for r in results for e in r.events]
-    assert sum(e.startswith("picked the ") for e in events) == 4
+    # four retrievals: three picked at the step's start, one prepared while the arm was free (the drill ana needs
+    # next, by the fixed policy's anticipation); the tools ana laid down went back to the rack by pick and place
+    assert sum(e.startswith("picked the ") for e in events) == 3 and "prepared the drill" in events
+    assert "the drill was ready in the gripper" in events
+    assert sum(e.startswith("returned the ") and e.endswith(" to the rack") for e in events) == 2
     assert "ana takes the drill" in events and "ana takes the driver" in events  # handed over
     assert sum(e.startswith("placed the ") and e.endswith("on the tray") for e in events) == 2
     pick = next(r.motion["motions"] for r in results if r.motion.get("motions") and r.motion["motions"][0]["motion"].startswith("pick"))
@@ -153,3 +158,28 @@ def test_sensing_names_formed_from_a_parameter(domain):
     jig = {"jig": Workspace("jig", (0.66, 0.0, 0.91), (0.04, 0.04, 0.08))}
     atoms = {str(a) for a in sense(tests, model, SensedWorld(frames, frames, set(), jig))}
     assert {"drilled(left)", "fastened(left)"} <= atoms and "drilled(right)" not in atoms and "placed(base)" not in atoms
+
+
+@pytest.mark.slow
+@pytest.mark.sim
+def test_a_failed_motion_sends_the_arm_home_and_counts_against_the_behaviour(domain):
+    """cai's push-away leaves his left arm raised over the base: the light's motion ends in collision with it.
+    The step fails, the arm is home, and the light counts as tried in this task state (the learner then counts
+    it as a rejection), so the next decision is something else instead of the same failing motion."""
+    from tamp.sdk import Step
+
+    cai = domain.load_user(DOMAIN.parent / "users" / "cai.yaml")
+    w = open_world(domain, WorldConfig("sim", cai, np.random.default_rng(2), ()))
+    try:
+        w.person.perform("push_arm_away")
+        for _ in range(200):
+            w._tick()
+        result = w.execute(Step("light", ("light_cai", "place_base()"), motion=True))
+        assert result.status.value == "failed" and "collision" in result.reason
+        assert any(e.startswith("light failed after") for e in result.events)
+        assert np.max(np.abs(w.session.robot.q() - w.home)) < 1e-3
+        state = w.observe().state
+        assert state.rejected == ("light",)
+        assert [a.outcome for a in w.sim.attempts] == ["failed"]
+    finally:
+        w.close()
