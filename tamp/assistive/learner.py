@@ -152,6 +152,28 @@ class Learner:
         why = f"{inst} for {skill.label} (belief {dict((s.label, round(p, 2)) for s, p in belief)}): {parts}{extra}"
         return Choice(behaviour, inst, skill.label, score, tuple(layers.items()), why), belief
 
+    def anticipate(self, state: BenchState, choice: Choice) -> tuple[str, str] | None:
+        """The retrieval the robot expects to give next, (behaviour, skill), so that it can prepare it while
+        its arm is free: the skill most likely to follow ``choice.target`` under the leader's learned orderings
+        P(T_pi) (at least even odds) and A_pi's choice there. None when that is not a retrieval."""
+        after = self.likely_next(state, choice.target)
+        if after is None:
+            return None
+        nxt, _ = self.choose(after)
+        if nxt.behaviour == WAIT or self.model.behaviour(nxt.behaviour).cls != "retrieval":
+            return None
+        return nxt.behaviour, nxt.target
+
+    def likely_next(self, state: BenchState, target: str) -> BenchState | None:
+        """The task state once ``target`` is done, when one next skill has at least even odds there."""
+        task = self.model.task
+        if target not in {s.label for s in task.skills}:
+            return None
+        after = BenchState(task.work_atoms(task.apply(task.mask(state.atoms), task.skill(target))), leader=state.leader,
+                           done=state.done + (target,))
+        belief = self.belief(after)
+        return after if belief and belief[0][1] >= 0.5 else None
+
     # ------------------------------------------------------------------ learning from a finished subtask
     def note_cues(self, state: BenchState, done: str) -> None:
         """The cues shown in ``state`` while the worker went on to do ``done``: evidence of their reliability."""
@@ -176,7 +198,7 @@ class Learner:
             beh = self.model.behaviour(att.behaviour)
             if skill_name not in beh.skills or (att.target and att.target != sub.skill):
                 continue  # it was meant for another skill (the belief was wrong): says nothing about this one
-            if att.outcome == "rejected":
+            if att.outcome in ("rejected", "failed"):  # a failed motion is evidence against it here, as a rejection is
                 after = True
                 if L.record_attempt(sub.leader, sub.skill, att.behaviour, True, att.seconds):
                     self.drops.append((sub.leader, sub.skill, att.behaviour))
