@@ -39,12 +39,28 @@ def replay(domain, users: dict, runs, seed: int = 0) -> dict:
                      "final_distance": m.get("final_distance"), "true_distance": m.get("true_distance"),
                      "taken": m.get("taken"), "violations": m.get("violations"),
                      "kinematic_final_distance": round(run.evaluation[-1].final_distance, 4), "reason": result.reason})
+    return {**summarise(rows), "cpu_seconds": round(time.process_time() - t0, 1), "rows": rows}
+
+
+def violations_of(status: str, motion_violations) -> int:
+    """Safety violations of one rollout. A rollout the monitor stopped is at least one violation: its stats
+    list what was violated (a completed rollout records a count)."""
+    if isinstance(motion_violations, (list, tuple)):
+        n = len(motion_violations)
+    else:
+        n = int(motion_violations or 0)
+    return max(n, 1) if status == StepStatus.STOPPED.value else n
+
+
+def summarise(rows: list[dict]) -> dict:
+    """The replay's figures over its rows; violations over every row, stopped rollouts included."""
     ok = [r for r in rows if r["status"] == StepStatus.SUCCEEDED.value]
     return {"handovers": len(rows), "succeeded": len(ok), "taken": sum(1 for r in ok if r["taken"]),
+            "stopped": sum(1 for r in rows if r["status"] == StepStatus.STOPPED.value),
+            "failed": sum(1 for r in rows if r["status"] == StepStatus.FAILED.value),
             "median_final_distance": round(statistics.median(r["final_distance"] for r in ok), 4) if ok else None,
             "median_kinematic_final_distance": round(statistics.median(r["kinematic_final_distance"] for r in rows), 4),
-            "violations": int(sum(r["violations"] or 0 for r in ok)), "cpu_seconds": round(time.process_time() - t0, 1),
-            "rows": rows}
+            "violations": int(sum(violations_of(r["status"], r["violations"]) for r in rows))}
 
 
 def learn_in_sim(domain, user, seed: int = 0) -> dict:
@@ -64,6 +80,7 @@ def learn_in_sim(domain, user, seed: int = 0) -> dict:
             "reason": episode.reason, "steps": episode.steps,
             "median_rollout_distance_per_iteration": per_it,
             "evaluation": finals[-1] if finals else None,
-            "violations": int(sum(f.get("violations", 0) for f in finals)),
+            "violations": int(sum(violations_of(line.result.status.value, (line.result.motion or {}).get("violations"))
+                                  for line in episode.lines)),
             "stopped_or_failed": sum(1 for line in episode.lines if line.result.status in (StepStatus.STOPPED, StepStatus.FAILED)),
             "cpu_seconds": round(time.process_time() - t0, 1)}
