@@ -27,7 +27,9 @@ log = logging.getLogger(__name__)
 CONTACTS = {"left_hand", "left_forearm"}  # the gripper and the object may touch the taking hand
 
 LIMIT_MARGIN = 0.02  # rad: a joint path this close to a limit is not executed (the monitor would stop it)
-PITCHES = ((-0.8, 0.0), (-1.4, 0.0), (-0.4, 0.0), (0.0, 0.0))  # allowed tool pitch ranges, tried in turn
+# allowed tool pitch ranges (rad, negative: tilted down), tried in turn. Never level: a level tool above the
+# shoulder and near the base needs joint 6 beyond its 3.82 rad limit (the start [0.42, 0, 0.90] level: 3.61)
+PITCHES = ((-0.8, -0.4), (-1.4, -0.4), (-0.6, -0.4), (-0.8, -0.2))
 
 
 def offer_pose(position: np.ndarray, shoulder: np.ndarray) -> np.ndarray:
@@ -36,9 +38,9 @@ def offer_pose(position: np.ndarray, shoulder: np.ndarray) -> np.ndarray:
     return g
 
 
-def radial_frames(points: np.ndarray, shoulder: np.ndarray, pitch: tuple[float, float] = (-0.8, 0.0)) -> np.ndarray:
+def radial_frames(points: np.ndarray, shoulder: np.ndarray, pitch: tuple[float, float] = PITCHES[0]) -> np.ndarray:
     """Tool orientations along a path: z from the arm's shoulder out toward the point (the object is held out
-    along the arm), its pitch kept within ``pitch`` rad (level, or tilted down toward a low hand), x
+    along the arm), its pitch kept within ``pitch`` rad (tilted down, more toward a low hand), x
     horizontal to the left; (T, 3, 3)."""
     d = points - shoulder
     yaw = np.arctan2(d[:, 1], d[:, 0])
@@ -48,6 +50,29 @@ def radial_frames(points: np.ndarray, shoulder: np.ndarray, pitch: tuple[float, 
     x /= np.maximum(np.linalg.norm(x, axis=1, keepdims=True), 1e-9)
     y = np.cross(z, x)
     return np.stack([x, y, z], axis=2)
+
+
+def ready_pose(home: np.ndarray) -> np.ndarray:
+    """The arm's ready-to-offer pose: the robot's home (tool pointing down, arm in its vertical plane) with the
+    wrist turned a quarter up (joint 6) and the flange back a quarter (joint 7), so the tool points forward with
+    its x axis to the left; every joint mid-range except joint 6, at 3.14 of its 3.82 rad."""
+    q = np.array(home, float)
+    q[5] += np.pi / 2
+    q[6] -= np.pi / 2
+    return q
+
+
+def start_configuration(robot, start: np.ndarray, shoulder: np.ndarray, home: np.ndarray) -> np.ndarray:
+    """The configuration every rollout starts from: the offer pose at ``start`` solved from, and pulled toward,
+    the ready pose, so the arm stays in its vertical plane (joints 1, 3, 5 near 0). A search over random seeds
+    for the largest limit margin found twisted solutions (joint 5 at -2.1 rad) from which the sitting and far
+    paths drove joint 5 or 6 into its limit."""
+    ready = ready_pose(home)
+    res = robot.kin.ik(offer_pose(start, shoulder), rest=ready, seed=ready, restarts=0, solver_iterations=200)
+    if not (res.success and robot.checker.valid(res.q)):
+        raise RuntimeError(f"the handover start {start.tolist()} has no collision-free offer configuration near "
+                           f"the ready pose {np.round(ready, 3).tolist()}")
+    return res.q
 
 
 class SimWorld(HandoverWorldBase):
@@ -72,24 +97,12 @@ class SimWorld(HandoverWorldBase):
         self.base_xyz = np.array(p.getBasePositionAndOrientation(r.body, physicsClientId=r.client)[0], float)
         home = np.array(scene.robot.home, float)
         self.shoulder = np.array([0.0, 0.0, self.spec.robot.shoulder_height])
-        self.q_start = home
-        seed = home
         held = "bottle" if "bottle" in self.session.objects else None
         if held:  # out of the way while the start configuration is found; then it is put in the gripper
             away = np.eye(4)
             away[:3, 3] = (0.0, 3.0, 0.1)
             self.session.set_object_pose(held, away)
-        best = -np.inf
-        for _ in range(24):  # a collision-free start configuration clear of the joint limits, near home
-            res = self.robot.kin.ik(offer_pose(np.array(self.spec.robot.start), self.shoulder), rest=home, seed=seed,
-                                    restarts=0, solver_iterations=200)
-            if res.success and self.robot.checker.valid(res.q):
-                span = self.robot.upper - self.robot.lower
-                margin = float(np.min(np.minimum(res.q - self.robot.lower, self.robot.upper - res.q) / span))
-                score = min(margin, 0.1) - 0.05 * float(np.linalg.norm(res.q - home))  # clear of limits, near home
-                if score > best:
-                    best, self.q_start = score, res.q
-            seed = self.robot.rng.uniform(self.robot.lower, self.robot.upper)
+        self.q_start = start_configuration(self.robot, np.array(self.spec.robot.start), self.shoulder, home)
         self.session.robot.set_q(self.q_start)
         if held:
             self.session.set_object_pose(held, self.session.robot.tool_pose())
