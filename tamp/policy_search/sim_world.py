@@ -27,6 +27,7 @@ log = logging.getLogger(__name__)
 CONTACTS = {"left_hand", "left_forearm"}  # the gripper and the object may touch the taking hand
 
 LIMIT_MARGIN = 0.02  # rad: a joint path this close to a limit is not executed (the monitor would stop it)
+CLEARANCE_STRIDE = 5  # control ticks between the timed path's samples checked against the person before it runs
 # allowed tool pitch ranges (rad, negative: tilted down), tried in turn. Never level: a level tool above the
 # shoulder and near the base needs joint 6 beyond its 3.82 rad limit (the start [0.42, 0, 0.90] level: 3.61)
 PITCHES = ((-0.8, -0.4), (-1.4, -0.4), (-0.6, -0.4), (-0.8, -0.2))
@@ -40,25 +41,24 @@ def offer_pose(position: np.ndarray, shoulder: np.ndarray) -> np.ndarray:
 
 def radial_frames(points: np.ndarray, shoulder: np.ndarray, pitch: tuple[float, float] = PITCHES[0]) -> np.ndarray:
     """Tool orientations along a path: z from the arm's shoulder out toward the point (the object is held out
-    along the arm), its pitch kept within ``pitch`` rad (tilted down, more toward a low hand), x
-    horizontal to the left; (T, 3, 3)."""
+    along the arm), its pitch kept within ``pitch`` rad (tilted down, more toward a low hand), y
+    horizontal to the right (the fingers side by side); (T, 3, 3)."""
     d = points - shoulder
     yaw = np.arctan2(d[:, 1], d[:, 0])
     p = np.clip(np.arctan2(d[:, 2], np.hypot(d[:, 0], d[:, 1])), *pitch)
     z = np.column_stack([np.cos(p) * np.cos(yaw), np.cos(p) * np.sin(yaw), np.sin(p)])
-    x = np.cross(np.array([0.0, 0.0, 1.0]), z)
-    x /= np.maximum(np.linalg.norm(x, axis=1, keepdims=True), 1e-9)
-    y = np.cross(z, x)
+    y = np.cross(z, np.array([0.0, 0.0, 1.0]))  # horizontal: the fingers close side by side, neither below
+    y /= np.maximum(np.linalg.norm(y, axis=1, keepdims=True), 1e-9)  # the object (toward a sitting person's thigh)
+    x = np.cross(y, z)
     return np.stack([x, y, z], axis=2)
 
 
 def ready_pose(home: np.ndarray) -> np.ndarray:
     """The arm's ready-to-offer pose: the robot's home (tool pointing down, arm in its vertical plane) with the
-    wrist turned a quarter up (joint 6) and the flange back a quarter (joint 7), so the tool points forward with
-    its x axis to the left; every joint mid-range except joint 6, at 3.14 of its 3.82 rad."""
+    wrist turned a quarter up (joint 6), so the tool points forward, fingers side by side; every joint
+    mid-range except joint 6, at 3.14 of its 3.82 rad."""
     q = np.array(home, float)
     q[5] += np.pi / 2
-    q[6] -= np.pi / 2
     return q
 
 
@@ -135,6 +135,27 @@ class SimWorld(HandoverWorldBase):
         _, quat = p.getBasePositionAndOrientation(r.body, physicsClientId=r.client)
         p.resetBasePositionAndOrientation(r.body, pos, quat, physicsClientId=r.client)
 
+    def _unsafe(self, q: np.ndarray, base: np.ndarray) -> str:
+        """Why the timed joint path ``q`` may not run ("" when it may): within ``LIMIT_MARGIN`` of a joint
+        limit, or closer to the person than the planning margins once the base is driven along ``base``.
+        Robot.follow plans in the base's frame with the base where it stands, so with a mobile base its
+        collision check sees the arm short of where it will be (a sitting person's thigh was hit that way),
+        and it checks the IK waypoints, not the timed path between them."""
+        lo, hi = self.robot.lower + LIMIT_MARGIN, self.robot.upper - LIMIT_MARGIN
+        if not np.all((q >= lo) & (q <= hi)):
+            return f"the path runs within {LIMIT_MARGIN} rad of a joint limit"
+        why = ""
+        n = len(q)
+        for i in list(range(0, n, CLEARANCE_STRIDE)) + [n - 1]:
+            self._set_base(float(base[int(round(i / max(n - 1, 1) * (len(base) - 1)))]))
+            if not self.robot.checker.valid(q[i]):
+                why = f"the path passes {self.robot.checker.blocking()} within the planning margin"
+                break
+        self._set_base(0.0)
+        self.session.robot.set_q(self.q_start)
+        self.session.sync()
+        return why
+
     def perform(self, step: Step) -> StepRun:
         from robots.follow import CartesianTrajectory, Motion, MotionStatus, SpeedLimits
 
@@ -147,14 +168,15 @@ class SimWorld(HandoverWorldBase):
         start = self.session.robot.tool_pose()[:3, 3]
         plan = plan_rollout(self.spec, theta, c.mobile, x_obs, start)
         rel = plan.tool - np.column_stack([plan.base, np.zeros((len(plan.base), 2))])  # in the base's frame
-        lo, hi = self.robot.lower + LIMIT_MARGIN, self.robot.upper - LIMIT_MARGIN
+        reasons = []
         for pitch in PITCHES:  # the first offer orientation profile the arm can follow (IK, collisions, limits)
             frames = radial_frames(rel, self.shoulder, pitch)
             motion = self.robot.follow(CartesianTrajectory(plan.times, rel, orientations=frames), SpeedLimits(1.0))
-            if motion.status is not MotionStatus.FAILED:
-                if np.all((motion.timed.q >= lo) & (motion.timed.q <= hi)):
-                    break
-                motion = Motion(self.robot, None, SpeedLimits(), reason=f"the path runs within {LIMIT_MARGIN} rad of a joint limit")
+            why = motion.result.reason if motion.status is MotionStatus.FAILED else self._unsafe(motion.timed.q, plan.base)
+            if not why:
+                break
+            reasons.append(f"pitch {pitch[0]:g}..{pitch[1]:g}: {why}")
+            motion = Motion(self.robot, None, SpeedLimits(), reason="; ".join(reasons))
         person = self.kin.person
         person.reset()
         dt = self.session.dt
