@@ -55,6 +55,20 @@ class SearchSettings:
     correlation: float = 0.0  # time correlation length of exploration, phase units (0: uncorrelated)
     a0: float = 1e-6  # broad Gamma priors on alpha and tau
     b0: float = 1e-6
+    smoothing: float = 0.0  # weight of the jerk prior on the mean update (0: the plain weighted mean)
+
+
+def smoothed_step(M_old: np.ndarray, M_new: np.ndarray, jerk_gram: np.ndarray | None, weight: float) -> np.ndarray:
+    """The mean update with a jerk prior: per degree of freedom the step d = m_new - m_old is replaced by
+    argmin_x ||x - d||^2 + weight x^T Q x = (I + weight Q)^-1 d, Q the jerk quadratic form of the basis
+    weights (``trajectory.jerk_gram``, scaled to unit trace / b). The weighted mean of a few exploratory
+    rollouts keeps part of their noise; this keeps the smooth part of the step (a moved end, a slower
+    approach) and drops the wiggles, so the learned mean stays about as smooth as the imitation."""
+    if jerk_gram is None or weight <= 0.0:
+        return M_new
+    b = len(jerk_gram)
+    Q = jerk_gram * (b / np.trace(jerk_gram))
+    return M_old + (M_new - M_old) @ np.linalg.inv(np.eye(b) + weight * Q)
 
 
 def reward_weights(costs: np.ndarray, beta: float) -> np.ndarray:
@@ -75,8 +89,9 @@ class LatentSpaceSearch:
 
     method = "slsps"
 
-    def __init__(self, mean: np.ndarray, L: np.ndarray, settings: SearchSettings, rng: np.random.Generator):
-        self.s = settings
+    def __init__(self, mean: np.ndarray, L: np.ndarray, settings: SearchSettings, rng: np.random.Generator,
+                 jerk_gram: np.ndarray | None = None):
+        self.s, self.jerk_gram = settings, jerk_gram
         D, b = mean.shape
         self.D, self.b, self.n = D, b, settings.latent_dim
         self.L, self.Linv = L, np.linalg.inv(L)
@@ -134,7 +149,7 @@ class LatentSpaceSearch:
                 tau[g] = (self.s.a0 + 0.5 * len(rows) * b * rs) / (self.s.b0 + 0.5 * err[rows].sum())
         tau = np.minimum(tau, 1.0 / self.s.min_std ** 2)
         self.W, self.Sw, self.tau, self.alpha = W, Sw, tau, alpha
-        self.M = Mw @ self.L.T
+        self.M = smoothed_step(self.M, Mw @ self.L.T, self.jerk_gram, self.s.smoothing)
 
     def group_relevance(self) -> dict[str, list[float]]:
         """1/alpha per group and latent dimension: near zero where a group does not use a latent dimension."""
@@ -158,8 +173,9 @@ class FullDimensionalSearch:
 
     method = "full-dimensional"
 
-    def __init__(self, mean: np.ndarray, L: np.ndarray, settings: SearchSettings, rng: np.random.Generator):
-        self.s = settings
+    def __init__(self, mean: np.ndarray, L: np.ndarray, settings: SearchSettings, rng: np.random.Generator,
+                 jerk_gram: np.ndarray | None = None):
+        self.s, self.jerk_gram = settings, jerk_gram
         self.D, self.b = mean.shape
         self.L, self.Linv = L, np.linalg.inv(L)
         self.M = np.array(mean, float)
@@ -178,7 +194,7 @@ class FullDimensionalSearch:
         Y = T @ self.Linv.T
         Mw = np.einsum("j,jdb->db", r, Y) / r.sum()
         self.var = np.maximum(np.einsum("j,jdb->d", r, (Y - Mw[None]) ** 2) / (self.b * r.sum()), self.s.min_std ** 2)
-        self.M = Mw @ self.L.T
+        self.M = smoothed_step(self.M, Mw @ self.L.T, self.jerk_gram, self.s.smoothing)
 
     def group_relevance(self) -> dict[str, list[float]]:
         return {}
@@ -191,9 +207,9 @@ class FullDimensionalSearch:
 
 
 def make_search(method: str, mean: np.ndarray, L: np.ndarray, settings: SearchSettings,
-                rng: np.random.Generator) -> LatentSpaceSearch | FullDimensionalSearch:
+                rng: np.random.Generator, jerk_gram: np.ndarray | None = None) -> LatentSpaceSearch | FullDimensionalSearch:
     if method == "slsps":
-        return LatentSpaceSearch(mean, L, settings, rng)
+        return LatentSpaceSearch(mean, L, settings, rng, jerk_gram)
     if method == "full-dimensional":
-        return FullDimensionalSearch(mean, L, settings, rng)
+        return FullDimensionalSearch(mean, L, settings, rng, jerk_gram)
     raise ValueError(f"unknown search method {method!r}")

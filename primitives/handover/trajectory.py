@@ -69,6 +69,13 @@ class BasisTrajectory:
         return np.array(out)
 
 
+def jerk_gram(traj: BasisTrajectory) -> np.ndarray:
+    """Q (b x b): the squared jerk of the path ``traj.path(W, p0)`` is w^T Q w + (terms linear in w) per degree
+    of freedom, w a column of W (third differences of the ramped basis functions, summed over time)."""
+    A = np.diff(traj.ramp()[:, None] * traj.features(), n=3, axis=0) / traj.dt ** 3
+    return A.T @ A * traj.dt
+
+
 def time_correlation(n_basis: int, length: float) -> np.ndarray:
     """The Cholesky factor L of a squared-exponential correlation between basis centres (``length`` in
     phase units); ``length <= 0`` gives the identity (uncorrelated exploration)."""

@@ -16,7 +16,7 @@ import numpy as np
 from safeio import ArraySpec, InputProblem, read_npz
 
 from primitives.handover.slsps import SearchSettings, make_search
-from primitives.handover.trajectory import BasisTrajectory, time_correlation
+from primitives.handover.trajectory import BasisTrajectory, jerk_gram, time_correlation
 
 from ..errors import InputError
 from .spec import Spec
@@ -54,7 +54,7 @@ def search_settings(spec: Spec, mobile: bool, correlation: float | None = None) 
     groups = spec.dofs(mobile)
     n = min(spec.latent_dim, sum(len(r) for _, r in groups))
     return SearchSettings(groups, n, L.initial_std, L.min_std, L.beta, L.keep, L.vb_iterations,
-                          L.correlation if correlation is None else correlation)
+                          L.correlation if correlation is None else correlation, smoothing=L.smoothing)
 
 
 @dataclass
@@ -89,8 +89,10 @@ class Session:
 
             self.search = CmaSearch(mean, settings, int(self.rng.integers(1, 2 ** 31 - 1)), self.spec.learning.rollouts)
         else:
+            traj = BasisTrajectory(self.spec.basis.count, self.spec.basis.steps, self.spec.basis.duration,
+                                   self.spec.basis.width)
             self.search = make_search(self.method, mean, time_correlation(mean.shape[1], settings.correlation),
-                                      settings, self.rng)
+                                      settings, self.rng, jerk_gram(traj))
 
     # ------------------------------------------------------------------ schedule
     @property

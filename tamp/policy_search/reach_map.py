@@ -61,7 +61,7 @@ def build(scene_path: Path, start: tuple[float, float, float], shoulder_height: 
     from robots.scene import load_scene
     from robots.sim import SimSession
 
-    from .sim_world import LIMIT_MARGIN, PITCHES, offer_pose, radial_frames
+    from .sim_world import LIMIT_MARGIN, PITCHES, radial_frames, start_configuration
 
     scene = load_scene(scene_path)
     # the arm's own reach: the person out of the way, only fixed objects (the held object moves with the tool)
@@ -75,7 +75,7 @@ def build(scene_path: Path, start: tuple[float, float, float], shoulder_height: 
     with SimSession(scene) as session:
         robot = Robot(session, np.random.default_rng(0))
         home = np.array(scene.robot.home, float)
-        q_start = robot.kin.ik(offer_pose(np.array(start), shoulder), rest=home, seed=home).q
+        q_start = start_configuration(robot, np.array(start), shoulder, home)
         lo, hi = robot.lower + LIMIT_MARGIN, robot.upper - LIMIT_MARGIN
         for k in range(len(zs) - 1, -1, -1):
             last = q_start

@@ -48,6 +48,7 @@ class Learning:
     condition: bool = True  # condition each rollout on the person's observed hand and position
     patience: int = 10  # rollouts without the hand ever moving before the person counts as not reaching
     seed: int = 0
+    smoothing: float = 0.0  # jerk prior on the mean update (primitives/handover/slsps.py: smoothed_step)
 
 
 @dataclass(frozen=True)
@@ -148,7 +149,7 @@ def parse_spec(node: YMap, source: Path, c: Collector) -> Spec:
     costs = Costs(_number(c, k, "jerk_weight", 0.0, minimum=0.0), _number(c, k, "end_rate", 1.0, positive=True),
                   _number(c, k, "jerk_unit", 10.0, positive=True), _number(c, k, "correlation_weight", 0.0, minimum=0.0))
     lk = ("method", "iterations", "rollouts", "first_rollouts", "initial_std", "min_std", "beta", "keep",
-          "vb_iterations", "correlation", "condition", "patience", "seed")
+          "vb_iterations", "correlation", "condition", "patience", "seed", "smoothing")
     lnode = _section(c, node, "learning", lk)
     method = str(lnode.get("method", "slsps"))
     if method not in METHODS:
@@ -167,7 +168,8 @@ def parse_spec(node: YMap, source: Path, c: Collector) -> Spec:
                         _number(c, lnode, "vb_iterations", 30, minimum=1, integer=True),
                         _number(c, lnode, "correlation", 0.25, minimum=0.0), bool(cond),
                         _number(c, lnode, "patience", 10, minimum=1, integer=True),
-                        _number(c, lnode, "seed", 0, minimum=0, integer=True))
+                        _number(c, lnode, "seed", 0, minimum=0, integer=True),
+                        _number(c, lnode, "smoothing", 0.0, minimum=0.0))
     r = _section(c, node, "robot", ("reach", "min_reach", "shoulder_height", "base_range", "start", "mobile_robot",
                                     "reach_map"))
     robot = RobotSpec(_number(c, r, "reach", 0.8, positive=True), _number(c, r, "min_reach", 0.25, minimum=0.0),
