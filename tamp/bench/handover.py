@@ -36,6 +36,11 @@ REACH_MAP = DOMAIN / "reach" / "panda_offer.npz"  # python -m tamp.policy_search
 GOOD = 0.15  # m: a good solution
 AT = 4  # evaluation after iteration 4 = 50 rollouts (20 + 3 x 10)
 CORRELATION_WEIGHT = 0.02  # of R in [0, 1]: its whole range costs about as much as ending 10 cm off (D ~ 0.008)
+# the jerk prior on the mean update that goes with C = D + 0.5 S (slsps.smoothed_step), chosen on subjects 1-2
+# with seeds 0-1: max jerk after iteration 1 / imitation 1.59 -> 1.05 there (held-out subjects 3-4, seeds
+# 2-3: 1.49 -> 0.98) at the same final distance; 30 gave 1.04 / 0.98 with 0.3-0.5 cm more at 50 rollouts
+JERK_SMOOTHING = 10.0
+WINDOW = 5  # rollouts in the per-rollout learning curve's running median (Run.rollouts_to_by_rollout)
 
 
 def _runs(spec, users, seeds, method, learner=learn, **kw) -> list[tuple[str, str, int, Run]]:
@@ -75,6 +80,11 @@ def _rollouts_to(run: Run, budget: int, threshold: float = GOOD) -> int:
     return budget + 10 if r is None else r  # never: counted as the budget plus one iteration
 
 
+def _by_rollout(run: Run, budget: int, threshold: float = GOOD) -> int:
+    r = run.rollouts_to_by_rollout(threshold, WINDOW)
+    return budget + 10 if r is None else r  # never: as for _rollouts_to
+
+
 def _summary(runs, budget: int) -> dict:
     at50 = [_dist(r, AT) for *_, r in runs]
     final = [_dist(r, 99) for *_, r in runs]
@@ -92,6 +102,8 @@ def _summary(runs, budget: int) -> dict:
             "median_rollouts_to_0.15": statistics.median(_rollouts_to(r, budget) for *_, r in runs),
             "mean_rollouts_to_0.15": round(statistics.mean(_rollouts_to(r, budget) for *_, r in runs), 2),
             "never_reached_0.15": sum(1 for *_, r in runs if r.rollouts_to(GOOD) is None),
+            "mean_rollouts_to_0.15_by_rollout": round(statistics.mean(_by_rollout(r, budget) for *_, r in runs), 2),
+            "never_reached_0.15_by_rollout": sum(1 for *_, r in runs if r.rollouts_to_by_rollout(GOOD, WINDOW) is None),
             "distance_per_iteration": [round(statistics.median(_dist(r, k) for *_, r in runs), 4) for k in range(9)],
             "jerk_per_iteration": [round(statistics.mean(r.evaluation[min(k, len(r.evaluation) - 1)].jerk
                                                          for *_, r in runs), 5) for k in range(9)],
@@ -174,7 +186,8 @@ def run(quick: bool = False, plot: bool = False, out: Path | None = None) -> dic
     main = _runs(spec, users, seeds, "slsps")
     full = _runs(spec, users, seeds, "full-dimensional")
     cmaes = _runs(spec, users, seeds, "cma-es")
-    jerk_spec = replace(spec, costs=replace(spec.costs, jerk_weight=0.5))
+    jerk_spec = replace(spec, costs=replace(spec.costs, jerk_weight=0.5),
+                        learning=replace(spec.learning, smoothing=JERK_SMOOTHING))
     ab_seeds = seeds[:2]
     with_jerk = _runs(jerk_spec, users, ab_seeds, "slsps")
     corr_spec = replace(spec, costs=replace(spec.costs, correlation_weight=CORRELATION_WEIGHT))
@@ -214,7 +227,8 @@ def run(quick: bool = False, plot: bool = False, out: Path | None = None) -> dic
         "tuned": _summary(tuned, budget) if tuned else None,
         "held_out": held_s,
         "table2_final_distance_seed0": _table2(main),
-        "jerk_cost": {"final_jerk_distance_only": round(jerk_final["distance_only"], 5),
+        "jerk_cost": {"smoothing_with_0.5S": JERK_SMOOTHING,
+                      "final_jerk_distance_only": round(jerk_final["distance_only"], 5),
                       "final_jerk_with_0.5S": round(jerk_final["with_jerk"], 5),
                       "jerk_reduction": round(1 - jerk_final["with_jerk"] / jerk_final["distance_only"], 3),
                       "final_distance_distance_only": round(dist_final["distance_only"], 4),
@@ -246,6 +260,8 @@ def run(quick: bool = False, plot: bool = False, out: Path | None = None) -> dic
         "median_at_50_le_0.10": m["median_at_50_rollouts"] <= 0.10,
         "no_scenario_above_0.15": max(v["median_at_50"] for v in m["per_scenario"].values()) <= 0.15,
         "latent_le_60pct_rollouts_of_full": m["mean_rollouts_to_0.15"] <= 0.6 * f["mean_rollouts_to_0.15"],
+        "latent_le_60pct_rollouts_of_full_by_rollout": m["mean_rollouts_to_0.15_by_rollout"]
+        <= 0.6 * f["mean_rollouts_to_0.15_by_rollout"],
         "latent_no_worse_than_cmaes_at_50": m["mean_true_at_50_rollouts"] <= c["mean_true_at_50_rollouts"],
         "joint_space_latent_le_60pct_rollouts_of_full": joint["all"]["slsps"]["mean_rollouts_to_0.15"]
         <= 0.6 * joint["all"]["full-dimensional"]["mean_rollouts_to_0.15"],

@@ -38,6 +38,17 @@ class Run:
         return None
 
 
+    def rollouts_to_by_rollout(self, threshold: float, window: int = 5) -> int | None:
+        """Rollouts until the median final distance of the last ``window`` learning rollouts is first within
+        ``threshold`` m (None: never): the learning curve of the rollouts the person lives through, one point
+        per rollout (the evaluations move only once per iteration, 20 rollouts apart at first)."""
+        d = [rec.final_distance for rec in self.records]
+        for k in range(window, len(d) + 1):
+            if float(np.median(d[k - window:k])) <= threshold:
+                return k
+        return None
+
+
 TORSO_FRAMES = 25  # 1 s of skeleton tracking at 25 Hz
 
 
