@@ -9,8 +9,8 @@ import numpy as np
 import pytest
 
 from primitives.handover.costs import distance_cost, jerk_cost
-from primitives.handover.slsps import FullDimensionalSearch, LatentSpaceSearch, SearchSettings
-from primitives.handover.trajectory import BasisTrajectory, time_correlation
+from primitives.handover.slsps import FullDimensionalSearch, LatentSpaceSearch, SearchSettings, smoothed_step
+from primitives.handover.trajectory import BasisTrajectory, jerk_gram, time_correlation
 from tamp.cli import main
 from tamp.errors import InputError
 from tamp.kinds import load_domain
@@ -72,6 +72,24 @@ def test_time_correlated_exploration_is_smoother():
         jerks[length] = np.mean([jerk_cost(traj.path((rng.normal(0, 0.05, (3, 10)) @ L.T).T, np.zeros(3)), traj.dt)
                                  for _ in range(50)])
     assert jerks[0.25] < 0.5 * jerks[0.0]
+
+
+def test_jerk_prior_on_the_mean_update_drops_wiggles_and_keeps_the_move():
+    """A step of the mean = a smooth move of the end + exploration noise: with the prior its jerk is near the
+    smooth move's, the end still moves most of the way; weight 0 is the plain step."""
+    traj, rng = BasisTrajectory(10, 100, 2.5), np.random.default_rng(4)
+    Q = jerk_gram(traj)
+    p0 = np.array([0.6, 0.0, 0.75])
+    M0 = traj.fit(traj.path(np.linspace(p0, [0.4, 0.2, 1.1], 10), p0)[None])[0].T  # (3, 10)
+    move = np.outer([0.1, -0.05, 0.08], np.linspace(0.0, 1.0, 10))  # the end moves 14 cm, smoothly
+    step = move + rng.normal(0, 0.05, (3, 10))
+    S = lambda M: jerk_cost(traj.path(M.T, p0), traj.dt)  # noqa: E731
+    end = lambda M: traj.path(M.T, p0)[-1]  # noqa: E731
+    smooth = smoothed_step(M0, M0 + step, Q, 10.0)
+    assert np.array_equal(smoothed_step(M0, M0 + step, Q, 0.0), M0 + step)
+    assert S(smooth) < 0.5 * S(M0 + step) and S(smooth) < 1.5 * S(M0 + move)
+    moved = np.linalg.norm(end(smooth) - end(M0)) / np.linalg.norm(end(M0 + move) - end(M0))
+    assert moved > 0.6, moved
 
 
 @pytest.mark.parametrize("cls", [LatentSpaceSearch, FullDimensionalSearch])
