@@ -372,11 +372,8 @@ class SimBench(SteppedWorld):
         grasp_z = float(at[2, 3]) + GRASP_HEIGHT
         checker.contacts, checker.held_contacts = set(), set()
         checker.ignore = set(s.held)
-        q_above = self._ik(tool_pose(np.r_[at[:2, 3], grasp_z + PICK_HOVER], heading))
-        if q_above is None:
-            return False, f"pick {tool}: no collision-free configuration above it"
-        finished, why = yield from self._run(self.robot.transit_motion(q_above, DURATION_FACTOR), f"pick {tool} (transit)",
-                                             factor, t, stats)
+        finished, why = yield from self._transit_above(tool_pose(np.r_[at[:2, 3], grasp_z + PICK_HOVER], heading),
+                                                       f"pick {tool}", "above it", factor, t, stats)
         if why:
             return finished, why
         checker.ignore = {tool}  # the fingers close around it
@@ -386,6 +383,14 @@ class SimBench(SteppedWorld):
         self.robot.grasp(tool)
         f3, why = yield from self._run(self._vertical(grasp_z + PICK_HOVER), f"pick {tool} (lift)", factor, t, stats)
         return finished or f2 or f3, why
+
+    def _transit_above(self, pose: np.ndarray, what: str, where: str, factor: float, t: list, stats: list) -> StepRun:
+        """Transit to a collision-free configuration at ``pose`` (where a descent starts)."""
+        q_above = self._ik(pose)
+        if q_above is None:
+            return False, f"{what}: no collision-free configuration {where}"
+        return (yield from self._run(self.robot.transit_motion(q_above, DURATION_FACTOR), f"{what} (transit)",
+                                     factor, t, stats))
 
     def _place_on(self, tool: str, factor: float, t: list, stats: list) -> StepRun:
         """Set the held ``tool`` down where the gripper is (descend onto what is below, release, rise)."""
@@ -418,11 +423,8 @@ class SimBench(SteppedWorld):
         goal[2, 3] += 0.005  # released just above the bench; it drops onto it
         grip = goal @ np.linalg.inv(s.held[tool])  # the tool centre point that puts the tool there as it is held
         heading = heading_of(grip)
-        q_above = self._ik(tool_pose(np.r_[grip[:2, 3], grip[2, 3] + PICK_HOVER], heading))
-        if q_above is None:
-            return False, f"return {tool}: no collision-free configuration above its rack place"
-        finished, why = yield from self._run(self.robot.transit_motion(q_above, DURATION_FACTOR), f"return {tool} (transit)",
-                                             factor, t, stats)
+        finished, why = yield from self._transit_above(tool_pose(np.r_[grip[:2, 3], grip[2, 3] + PICK_HOVER], heading),
+                                                       f"return {tool}", "above its rack place", factor, t, stats)
         if why:
             return finished, why
         f2, why = yield from self._run(self._vertical(float(grip[2, 3])), f"return {tool} (descent)", factor, t, stats)

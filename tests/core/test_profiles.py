@@ -96,7 +96,7 @@ def test_tidying_second_visit_reuses_the_learned_profile(tmp_path, monkeypatch):
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason="issue 14: at the seed-0 start the broken-arm policy executes at p = 0.44 (the nearest hanging-arm island has p 0.6-0.7 only), so the first visit makes no request (open)")
+@pytest.mark.xfail(strict=True, reason="issue 14: at the seed-0 start the broken-arm policy executes at once (p = 0.44 last session, 0.33 with this session's policy; the nearest hanging-arm islands are not judged feasible enough), so the first visit makes no request (open)")
 def test_backpack_second_visit_starts_from_the_refined_q_weights(tmp_path):
     from tamp.executive import run_seeded
 
