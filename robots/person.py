@@ -92,11 +92,16 @@ def _dir(elev: float, yaw: float = 0.0, side: float = 0.0) -> np.ndarray:
     return _rz(yaw) @ (v / np.linalg.norm(v))
 
 
+def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """a x b of two 3-vectors (np.cross costs ~20x more on one pair; the sim re-poses the person every tick)."""
+    return np.array([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]])
+
+
 def _frame(origin: np.ndarray, x_axis: np.ndarray, z_hint: np.ndarray) -> np.ndarray:
-    x = x_axis / np.linalg.norm(x_axis)
-    z = z_hint - np.dot(z_hint, x) * x
-    z /= np.linalg.norm(z)
-    y = np.cross(z, x)
+    x = x_axis / math.sqrt(float(x_axis @ x_axis))
+    z = z_hint - float(z_hint @ x) * x
+    z /= math.sqrt(float(z @ z))
+    y = _cross(z, x)
     out = np.eye(4)
     out[:3, 0], out[:3, 1], out[:3, 2], out[:3, 3] = x, y, z, origin
     return out
@@ -190,12 +195,18 @@ class PersonBody:
                                           rgbaColor=(0.25, 0.35, 0.7, 1) if "thigh" in seg.name or "shank" in seg.name or seg.name == "torso"
                                           else (0.9, 0.75, 0.6, 1), physicsClientId=client)
             self.bodies[seg.name] = p.createMultiBody(0, col, vis, physicsClientId=client)
+        self._placed: dict[str, tuple[float, ...]] = {}  # each segment's endpoints where it was last placed
         self._place(segments)
 
     def _place(self, segments: list[Segment]) -> None:
         from .bullet import p
 
+        placed = getattr(self, "_placed", {})
         for seg in segments:
+            key = (*seg.a.tolist(), *seg.b.tolist())
+            if placed.get(seg.name) == key:  # unchanged (a reaching arm moves 3 of the 14 segments)
+                continue
+            placed[seg.name] = key
             pos, quat = capsule_pose(seg)
             p.resetBasePositionAndOrientation(self.bodies[seg.name], pos, quat, physicsClientId=self.client)
 
@@ -237,7 +248,7 @@ def capsule_pose(seg: Segment) -> tuple[list[float], list[float]]:
         return mid.tolist(), [0.0, 0.0, 0.0, 1.0]
     d /= n
     z = np.array([0.0, 0.0, 1.0])
-    axis = np.cross(z, d)
+    axis = _cross(z, d)
     s = float(np.linalg.norm(axis))
     if s < 1e-9:
         return mid.tolist(), ([0.0, 0.0, 0.0, 1.0] if d[2] > 0 else [1.0, 0.0, 0.0, 0.0])

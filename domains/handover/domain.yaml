@@ -26,8 +26,7 @@ learning:
 demos: demos/handover.npz     # python -m primitives.handover.teacher --seed 1 --out domains/handover/demos/handover.npz
 tracking_noise: 0.02          # m, standard deviation per axis of the tracked hand (Kinect-like)
 robot: {reach: 0.74, min_reach: 0.25, shoulder_height: 0.63, base_range: [0.0, 0.8], start: [0.42, 0.0, 0.90],
-        mobile_robot: panda_rail}   # robots/panda_rail.yaml: the base on a prismatic rail joint (sim world)
-# robot: reach_map: reach/panda_offer.npz would keep the kinematic world inside where the Panda can hold the
-# object out (python -m tamp.policy_search.reach_map); off: it is more conservative than the sim world (README)
+        mobile_robot: panda_rail,   # robots/panda_rail.yaml: the base on a prismatic rail joint (sim world)
+        reach_map: reach/panda_offer.npz}   # where the Panda can hold the object out (python -m tamp.policy_search.reach_map)
 users: users
 default_user: subject1

@@ -32,7 +32,6 @@ SUBJECTS = ("subject1", "subject2", "subject3", "subject4")
 TUNED_SUBJECTS, TUNED_SEEDS = ("subject1", "subject2"), (0, 1)
 SCENARIOS = tuple(condition_of(standing, sling, mobile) for mobile in (False, True) for standing in (True, False)
                   for sling in (False, True))
-REACH_MAP = DOMAIN / "reach" / "panda_offer.npz"  # python -m tamp.policy_search.reach_map
 GOOD = 0.15  # m: a good solution
 AT = 4  # evaluation after iteration 4 = 50 rollouts (20 + 3 x 10)
 CORRELATION_WEIGHT = 0.02  # of R in [0, 1]: its whole range costs about as much as ending 10 cm off (D ~ 0.008)
@@ -282,19 +281,19 @@ def run(quick: bool = False, plot: bool = False, out: Path | None = None) -> dic
     from .handover_sim import learn_in_sim, replay
 
     sim = {"replay": replay(domain, users, main)}
-    if not quick:  # the same seed-0 sweep kept inside the Panda's offer reach map, replayed in pybullet
+    if not quick:  # the same seed-0 sweep learned without the reach map (the ball of reach only), replayed
         from ..policy_search.domain import HandoverDomain
 
-        mapped_spec = replace(spec, robot=replace(spec.robot, reach_map=REACH_MAP))
-        mapped = _runs(mapped_spec, users, (0,), "slsps")
-        sim["replay_reach_map"] = {**replay(HandoverDomain(mapped_spec), users, mapped),
-                                   "kinematic_mean_final": round(statistics.mean(_dist(r, 99) for *_, r in mapped), 4),
-                                   "kinematic_median_at_50": round(statistics.median(_dist(r, AT) for *_, r in mapped), 4)}
+        ball_spec = replace(spec, robot=replace(spec.robot, reach_map=None))
+        ball = _runs(ball_spec, users, (0,), "slsps")
+        sim["replay_without_reach_map"] = {**replay(HandoverDomain(ball_spec), users, ball),
+                                           "kinematic_mean_final": round(statistics.mean(_dist(r, 99) for *_, r in ball), 4),
+                                           "kinematic_median_at_50": round(statistics.median(_dist(r, AT) for *_, r in ball), 4)}
     if not quick:
         sim["learning"] = learn_in_sim(domain, replace(users["subject1"], condition=condition_of(True, True, False)))
     result["sim"] = sim
     checks["sim_no_safety_violations"] = sim["replay"]["violations"] == 0 and sim.get(
-        "replay_reach_map", {}).get("violations", 0) == 0 and all(
+        "replay_without_reach_map", {}).get("violations", 0) == 0 and all(
         v.get("violations", 0) == 0 for v in sim.values() if "rows" not in v)
     result["checks"] = checks
     if plot:

@@ -27,6 +27,7 @@ log = logging.getLogger(__name__)
 CONTACTS = {"left_hand", "left_forearm"}  # the gripper and the object may touch the taking hand
 
 LIMIT_MARGIN = 0.02  # rad: a joint path this close to a limit is not executed (the monitor would stop it)
+REPOSE = 1e-3  # m the hand moves before the drawn arm is re-posed (the planning margins are 5 cm)
 CLEARANCE_STRIDE = 5  # control ticks between the timed path's samples checked against the person before it runs
 # allowed tool pitch ranges (rad, negative: tilted down), tried in turn. Never level: a level tool above the
 # shoulder and near the base needs joint 6 beyond its 3.82 rad limit (the start [0.42, 0, 0.90] level: 3.61)
@@ -107,9 +108,17 @@ class SimWorld(HandoverWorldBase):
         if held:
             self.session.set_object_pose(held, self.session.robot.tool_pose())
             self.session.attach(held)
+        self._posed: tuple[float, np.ndarray] | None = None  # the person's place and hand the arm was drawn for
         self._pose_arm(self.kin.person.rest)
 
     def _pose_arm(self, hand: np.ndarray) -> None:
+        """Draw the left arm reaching to ``hand``; skipped while the hand has moved less than ``REPOSE`` m
+        since the last drawing (the person is re-posed every tick otherwise: most of a rollout's CPU)."""
+        key = (float(self.kin.distance), np.asarray(hand, float).copy())
+        last = self._posed
+        if last is not None and last[0] == key[0] and float(np.max(np.abs(last[1] - key[1]))) < REPOSE:
+            return
+        self._posed = key
         body = self.session.person
         pitch, abduction, elbow = arm_angles(self.kin.person.shoulder, hand, UPPER_ARM, FOREARM + HAND)
         body.base_xyz = (float(self.kin.distance), 0.0, 0.0)
@@ -164,6 +173,9 @@ class SimWorld(HandoverWorldBase):
         hand_obs, x_obs = self._obs
         self._set_base(0.0)
         self.session.robot.set_q(self.q_start)
+        person = self.kin.person
+        person.reset()  # the hand at rest, where it was observed, and drawn there before the path is checked
+        self._pose_arm(person.rest)  # (left where it took or chased the last rollout's object, it blocked the next)
         self.session.sync()
         start = self.session.robot.tool_pose()[:3, 3]
         plan = plan_rollout(self.spec, theta, c.mobile, x_obs, start)
@@ -177,8 +189,6 @@ class SimWorld(HandoverWorldBase):
                 break
             reasons.append(f"pitch {pitch[0]:g}..{pitch[1]:g}: {why}")
             motion = Motion(self.robot, None, SpeedLimits(), reason="; ".join(reasons))
-        person = self.kin.person
-        person.reset()
         dt = self.session.dt
         hands, seen, tools, t = [], [], [], 0.0
         hold = int(round(HOLD_SECONDS / dt))

@@ -46,7 +46,7 @@ def test_the_kinematic_world_does_not_enter_where_the_panda_cannot_offer(tmp_pat
     """The reach map (pybullet's IK for the offer orientations): a commanded point outside it is held at the
     previous one, and a domain naming a missing map is bad input with the command that builds it."""
     spec = load_domain(DOMAIN).spec
-    spec = replace(spec, robot=replace(spec.robot, reach_map=DOMAIN / "reach" / "panda_offer.npz"))
+    assert spec.robot.reach_map == DOMAIN / "reach" / "panda_offer.npz"  # on in the shipped domain
     rmap = load_reach_map(spec.robot.reach_map)
     assert rmap.contains(np.array([[0.42, 0.0, 0.90]]))[0]  # the start
     low = np.array([0.45, -0.2, 0.45])  # low and close in front of the robot: in the ball, not in the map
@@ -56,7 +56,7 @@ def test_the_kinematic_world_does_not_enter_where_the_panda_cannot_offer(tmp_pat
     assert np.allclose(tool[2], tool[1]) and not np.allclose(tool[1], tool[0])
     dst = tmp_path / "handover"
     shutil.copytree(DOMAIN, dst, ignore=shutil.ignore_patterns("scenarios"))
-    text = (dst / "domain.yaml").read_text().replace("mobile_robot: panda_rail}", "mobile_robot: panda_rail, reach_map: reach/missing.npz}")
+    text = (dst / "domain.yaml").read_text().replace("reach_map: reach/panda_offer.npz}", "reach_map: reach/missing.npz}")
     (dst / "domain.yaml").write_text(text)
     with pytest.raises(InputError, match="python -m tamp.policy_search.reach_map"):
         load_domain(dst)
