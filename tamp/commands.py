@@ -341,7 +341,7 @@ def cmd_test(args) -> int:
               f"{serial.wall / max(suite.wall, 1e-9):.2f}x faster")
     if suite.errors:
         print(f"{suite.errors} of the failed scenario files could not be loaded (ERROR above)")
-    print(f"{suite.passed} passed, {suite.failed} failed")
+    print(f"{suite.passed} passed, {suite.failed} failed" + (f", {suite.known} known failures" if suite.known else ""))
     if suite.errors:
         return EXIT_BAD_INPUT
     if args.against_serial and not same:
@@ -356,6 +356,7 @@ class SuiteRun:
     failed: int
     errors: int
     wall: float
+    known: int = 0  # failing scenarios marked known_failure: reported, not counted as failed
 
 
 def run_suite(paths: list[Path], workers: int, echo: bool) -> SuiteRun:
@@ -367,7 +368,8 @@ def run_suite(paths: list[Path], workers: int, echo: bool) -> SuiteRun:
     for outcome in ordered_map(scenario_report, paths, workers):
         status, lines = outcome.value or ("error", [f"ERROR {paths[outcome.index]}\n{outcome.error}"])
         run.passed += status == "pass"
-        run.failed += status != "pass"
+        run.known += status == "known"
+        run.failed += status not in ("pass", "known")
         run.errors += status == "error"
         run.lines += lines
         for line in lines if echo else ():
@@ -382,7 +384,7 @@ def untimed(lines: list[str]) -> list[str]:
 
 
 def scenario_report(path: Path) -> tuple[str, list[str]]:
-    """Run one scenario file: ("pass" | "fail" | "error", the lines ``tamp test`` prints). Module-level:
+    """Run one scenario file: ("pass" | "known" | "fail" | "error", the lines ``tamp test`` prints). Module-level:
     ``tamp test --workers N`` runs it in worker processes."""
     from .scenarios import load_scenario, run_scenario
 
@@ -391,9 +393,15 @@ def scenario_report(path: Path) -> tuple[str, list[str]]:
         result = run_scenario(load_scenario(path))
     except InputError as exc:
         return "error", [f"ERROR {path}\n{exc}"]
+    known = result.scenario.known_failure
+    if result.passed and known:  # strict, as in pytest: a known failure that passes needs its mark removed
+        return "fail", [f"FIXED {path}  {result.scenario.name}: passes although marked known_failure",
+                        "        - remove the known_failure: line from the scenario file"]
     if result.passed:
         return "pass", [f"PASS  {path}  {result.scenario.name}  ({result.episode.steps} steps, "
                         f"{result.episode.replans} replans, {(time.perf_counter() - started) * 1000:.0f} ms)"]
+    if known:
+        return "known", [f"KNOWN {path}  {result.scenario.name}: fails as known ({known})"]
     return "fail", [f"FAIL  {path}  {result.scenario.name}", *(f"        - {f}" for f in result.failures)]
 
 

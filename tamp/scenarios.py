@@ -66,6 +66,7 @@ class Scenario:
     adapt: bool
     visits: int = 1  # runs of the same person, each starting from what the earlier ones learned
     expect_first: dict | None = None  # what must hold on the first visit (``expect`` is for the last)
+    known_failure: str = ""  # why this scenario is known to fail today (strict: passing again is reported)
 
 
 @dataclass(frozen=True)
@@ -140,6 +141,7 @@ def load_scenario(path: str | Path) -> Scenario:
         events=events, expect=dict(expect), max_steps=int(node.get("max_steps", limits.max_steps)),
         max_replans=int(node.get("max_replans", limits.max_replans)), adapt=bool(node.get("adapt", True)),
         visits=int(visits), expect_first=None if expect_first is None else dict(expect_first),
+        known_failure=str(node.get("known_failure", "") or ""),
     )
 
 
