@@ -43,6 +43,14 @@ def angle_deg(q1: np.ndarray, q2: np.ndarray) -> np.ndarray:
     return np.degrees(2.0 * np.arccos(np.clip(dot, 0.0, 1.0)))
 
 
+def reproduce(model: TPHSMM, demo: Demonstration, n_pos: int | None = None):
+    """``demo`` reproduced from its own frames and start only. The robot knows its tool's orientation:
+    an oriented model starts from the demo's full state; otherwise from its position (at rest). Model
+    selection scores candidates with this same start as the leave-one-out evaluation does."""
+    n = n_pos or model.layout.n_pos
+    return model.generate(demo.frames, demo.x[0] if model.layout.orientation else demo.x[0, :n])
+
+
 def world_frame_only(demos: DemoSet) -> DemoSet:
     """The demonstrations with one identity frame: the baseline without task parameters."""
     D = demos.dim
@@ -64,8 +72,7 @@ def leave_one_out(demos: DemoSet, make_model: Callable[[], TPHSMM] = lambda: TPH
         states.append(model.n_states)
         n = n_pos or model.layout.n_pos
         d = demos[i]
-        # the robot knows its tool's orientation: an oriented model starts from the demo's full state
-        tr = model.generate(d.frames, d.x[0] if model.layout.orientation else d.x[0, :n])
+        tr = reproduce(model, d, n)
         rmse.append(rms(resample(tr.x, d.n_steps), d.x[:, :n]))
         final.append(float(np.linalg.norm(tr.x[-1] - d.x[-1, :n])))
         spatial.append(rms(by_arc_length(tr.x), by_arc_length(d.x[:, :n])))
@@ -76,6 +83,7 @@ def leave_one_out(demos: DemoSet, make_model: Callable[[], TPHSMM] = lambda: TPH
     r = lambda v: round(float(v), 5)  # noqa: E731
     out = {"rmse_m": r(np.mean(rmse)), "rmse_max_m": r(np.max(rmse)), "final_error_m": r(np.mean(final)),
             "final_error_max_m": r(np.max(final)), "spatial_rmse_m": r(np.mean(spatial)), "folds": len(demos),
+            "rmse_per_fold_m": [r(v) for v in rmse],
             "states_per_fold": states}
     if ori:
         out.update(orientation_rmse_deg=round(float(np.mean(ori)), 3), orientation_final_deg=round(float(np.mean(ori_final)), 3),

@@ -24,7 +24,7 @@ import numpy as np
 
 from .checks import PrimitiveError
 from .demos import DemoSet
-from .evaluate import resample, rms
+from .evaluate import reproduce, resample, rms
 from .tphsmm import TPHSMM
 
 log = logging.getLogger(__name__)
@@ -80,7 +80,7 @@ def _cv_rmse(demos: DemoSet, K: int, folds: int, make: Callable[[int], TPHSMM]) 
         n = model.layout.n_pos
         for i in held:
             d = demos[i]
-            tr = model.generate(d.frames, d.x[0, :n])
+            tr = reproduce(model, d, n)
             errors.append(rms(resample(tr.x, d.n_steps), d.x[:, :n]))
     return float(np.mean(errors))
 

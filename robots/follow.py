@@ -98,6 +98,7 @@ class MotionResult:
     planner: str = ""  # "direct", "primitive", "primitive+RRTConnect", an OMPL planner, ...
     timing: dict = field(default_factory=dict)  # toppra_s, ruckig_update_s (seconds)
     regenerations: int = 0  # times the rest of the motion was regenerated for a moved frame
+    regenerated_at: list = field(default_factory=list)  # s: the elapsed time of each regeneration
     retimed_fraction: float | None = None  # share of a learned timing toppra had to slow down (None: toppra timed it all)
     path_rmse: float | None = None  # m: executed tool positions to the nearest point of the Cartesian reference(s)
     tracking_rmse: float | None = None  # m: executed against commanded tool positions (dynamics mode)
@@ -424,6 +425,7 @@ class Motion:
         self._retimed = None if self._retimed is None else self._retimed + checked.retimed_seconds
         self._planned = self._t + BRIDGE_SECONDS + new.duration - new.t[m]
         self._result.regenerations += 1
+        self._result.regenerated_at.append(self._t)
 
     def _retarget(self, q_goal: np.ndarray) -> None:
         if self._tracker is None:

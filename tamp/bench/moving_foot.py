@@ -47,12 +47,11 @@ def _aligned(path: np.ndarray, ref: np.ndarray, start: int) -> np.ndarray:
     return np.linalg.norm(path[start:] - ref[idx], axis=1)
 
 
-def moved_foot(domain, user, action: str, level: str = "medium") -> dict:
-    from robots.cartesian import heading_of
-
+def _run(domain, user, action: str, level: str):
+    """Execute ``action`` while the foot moves: the executed tool poses per tick and what is needed to
+    generate the primitive anew for the moved frames."""
     from ..sdk import Step, WorldConfig
     from ..symbolic.worlds.sim import SimWorld
-    from ..symbolic.worlds.sim_targets import PrimitiveTargets, rotation_angle, rotations
     from .shoe_sim import calm_user
 
     world = SimWorld(domain.model, WorldConfig("sim", calm_user(domain, user, level), np.random.default_rng(0)))
@@ -66,54 +65,93 @@ def moved_foot(domain, user, action: str, level: str = "medium") -> dict:
         foot0, base0, yaw0 = body.frames["right_foot"][:3, 3].copy(), body.base_xyz, body.base_yaw
         foot_R0, shoe0 = body.frames["right_foot"][:3, :3].copy(), s.object_pose("shoe")[:3, :3].copy()
         world.start(Step(action, ("shoe", "right_foot"), level, None))
-        path, moved_at, move_ticks = [], None, int(round(MOVE_SECONDS / s.dt))
+        poses, moved_at, move_ticks = [], None, int(round(MOVE_SECONDS / s.dt))
         while True:
             tick = world.update()
             if tick.status.ended:
                 break
-            path.append(s.robot.tool_pose()[:3, 3].copy())
+            poses.append(s.robot.tool_pose().copy())
             if moved_at is None and tick.progress >= 0.5:
-                moved_at = len(path)
-            if moved_at is not None and len(path) - moved_at <= move_ticks:
-                _move_person(world, foot0, base0, yaw0, (len(path) - moved_at) / move_ticks)
-        res = world.result()
-        foot = body.frames["right_foot"]
-        factor = dict(domain.model.speed.duration_factors)[level]
-        targets = PrimitiveTargets(world._primitive(action), tool0, offset)
-        from_scratch = targets.generate(foot, factor, s.dt)
-        scratch = from_scratch.x
-        path = np.array(path)
-        final = s.robot.tool_pose()
-        heading_err = math.degrees(abs(math.remainder(heading_of(final) - heading_of(foot), math.pi)))
-        orientation = {}
-        if targets.oriented:  # the shoe is held rigidly: its orientation error is the tool's
-            wanted = rotations(from_scratch.q[-1:])[0] @ targets.flip
-            shoe = s.object_pose("shoe")[:3, :3]
-            orientation = {"final_orientation_error_deg": round(math.degrees(rotation_angle(final[:3, :3], wanted)), 3),
-                           "shoe_orientation_error_deg": round(math.degrees(rotation_angle(
-                               shoe, wanted @ tool0[:3, :3].T @ shoe0)), 3),
-                           "foot_turned_deg": round(math.degrees(rotation_angle(foot[:3, :3], foot_R0)), 2)}
-        m = res.motion
-        settled = moved_at + move_ticks  # the foot is at rest from here on
-        gap = _aligned(path, scratch, settled)
-        within = np.flatnonzero(gap > 0.01)
-        return {"status": res.status.value, "foot_moved_m": round(float(np.linalg.norm(foot[:3, 3] - foot0)), 4),
-                "regenerations": m.get("regenerations"), "final_position_error_m": round(float(np.linalg.norm(final[:3, 3] - scratch[-1])), 4),
-                "final_heading_error_deg": round(heading_err, 2), **orientation,
-                "path_rmse_to_scratch_m": round(_nearest_rmse(path, scratch), 4),
-                "path_rmse_to_scratch_after_move_m": round(_nearest_rmse(path[moved_at:], scratch), 4),
-                # where the tool was when the foot began to move, from the from-scratch path: the
-                # executed first half went toward the old foot, so the rest starts this far off it
-                "gap_to_scratch_at_move_m": round(_nearest_rmse(path[moved_at:moved_at + 1], scratch), 4),
-                # the same time window for both, from the foot move on (time-aligned), and from when the
-                # foot came to rest: how fast the regenerated rest closes the gap the first half left
-                "aligned_rmse_after_move_m": round(float(np.sqrt(np.mean(_aligned(path, scratch, moved_at) ** 2))), 4),
-                "aligned_rmse_after_foot_rest_m": round(float(np.sqrt(np.mean(gap ** 2))), 4),
-                "seconds_to_within_1cm_after_foot_rest": round(float((within[-1] + 1 if within.size else 0) * s.dt), 2),
-                "jerk_violations": m.get("jerk_violations"), "safety_violations": len(m.get("violations", []) or []),
-                "duration_s": m.get("duration")}
+                moved_at = len(poses)
+            if moved_at is not None and len(poses) - moved_at <= move_ticks:
+                _move_person(world, foot0, base0, yaw0, (len(poses) - moved_at) / move_ticks)
+        return {"result": world.result(), "poses": np.array(poses), "final": s.robot.tool_pose(), "tool0": tool0,
+                "offset": offset, "foot0": foot0, "foot_R0": foot_R0, "shoe0": shoe0, "foot": body.frames["right_foot"].copy(),
+                "shoe": s.object_pose("shoe")[:3, :3].copy(), "moved_at": moved_at, "settled": moved_at + move_ticks,
+                "dt": s.dt, "model": world._primitive(action)}
     finally:
         world.close()
+
+
+def _replanned(run: dict, targets, factor: float, tick: int) -> np.ndarray:
+    """The primitive generated anew, independently of the world, for the moved frames from the tool's
+    state at executed ``tick`` (``poses[tick]``, at t = (tick + 1) dt): what the primitive does from
+    there had the frames been where they are now. Positions per tick from ``tick + 1`` on."""
+    poses, dt = run["poses"], run["dt"]
+    velocity = (poses[tick, :3, 3] - poses[tick - 1, :3, 3]) / dt
+    rest = targets.model.generate_online(targets.frames(run["foot"]), targets.state(poses[tick], velocity),
+                                         (tick + 1) * dt, duration_scale=factor, dt=dt, on_schedule=True)
+    return rest.x[1:]
+
+
+def _rms_rows(a: np.ndarray, b: np.ndarray) -> float:
+    n = min(len(a), len(b))
+    tail = b[-1:] if len(b) < len(a) else b  # a reference that ended: its last sample (the motion is at rest there)
+    b = np.vstack([b[:n], np.repeat(tail, len(a) - n, axis=0)]) if len(a) > n else b[:len(a)]
+    return float(np.sqrt(np.mean(np.sum((a - b) ** 2, axis=1))))
+
+
+def moved_foot(domain, user, action: str, level: str = "medium") -> dict:
+    from robots.cartesian import heading_of
+
+    from ..symbolic.worlds.sim_targets import PrimitiveTargets, rotation_angle, rotations
+
+    run = _run(domain, user, action, level)
+    res, foot, final, tool0, dt = run["result"], run["foot"], run["final"], run["tool0"], run["dt"]
+    factor = dict(domain.model.speed.duration_factors)[level]
+    targets = PrimitiveTargets(run["model"], tool0, run["offset"])
+    from_scratch = targets.generate(foot, factor, dt)
+    scratch = from_scratch.x
+    path = run["poses"][:, :3, 3]
+    moved_at, settled = run["moved_at"], run["settled"]
+    heading_err = math.degrees(abs(math.remainder(heading_of(final) - heading_of(foot), math.pi)))
+    orientation = {}
+    if targets.oriented:  # the shoe is held rigidly: its orientation error is the tool's
+        wanted = rotations(from_scratch.q[-1:])[0] @ targets.flip
+        orientation = {"final_orientation_error_deg": round(math.degrees(rotation_angle(final[:3, :3], wanted)), 3),
+                       "shoe_orientation_error_deg": round(math.degrees(rotation_angle(
+                           run["shoe"], wanted @ tool0[:3, :3].T @ run["shoe0"])), 3),
+                       "foot_turned_deg": round(math.degrees(rotation_angle(foot[:3, :3], run["foot_R0"])), 2)}
+    m = res.motion
+    gap = _aligned(path, scratch, settled)
+    within = np.flatnonzero(gap > 0.01)
+    # re-planned: from the first re-evaluation (the foot began to move) and from the last (the foot at rest,
+    # the frames final), against the primitive generated anew from the tool's state there for the final frames
+    ticks = [int(round(t / dt)) - 1 for t in m.get("regenerated_at_s") or []]
+    replanned = {f"replanned_rmse_from_{name}_m": round(_rms_rows(path[tick + 1:], _replanned(run, targets, factor, tick)), 4)
+                 for name, tick in (("first_regeneration", ticks[0]), ("last_regeneration", ticks[-1]))} if ticks else {}
+    if ticks:
+        replanned["last_regeneration_after_foot_rest_s"] = round((ticks[-1] + 1 - settled) * dt, 3)
+    return {"status": res.status.value, "foot_moved_m": round(float(np.linalg.norm(foot[:3, 3] - run["foot0"])), 4),
+            "regenerations": m.get("regenerations"), "final_position_error_m": round(float(np.linalg.norm(final[:3, 3] - scratch[-1])), 4),
+            "final_heading_error_deg": round(heading_err, 2), **orientation,
+            # the issue's measure as first written: the whole executed path against the primitive generated from
+            # the motion's start for the moved frames (nearest points); it includes the first half, which went
+            # toward the foot where it was
+            "path_rmse_to_scratch_m": round(_nearest_rmse(path, scratch), 4),
+            "path_rmse_to_scratch_after_move_m": round(_nearest_rmse(path[moved_at:], scratch), 4),
+            # where the tool was when the foot began to move, from the from-scratch path: the
+            # executed first half went toward the old foot, so the rest starts this far off it
+            "gap_to_scratch_at_move_m": round(_nearest_rmse(path[moved_at:moved_at + 1], scratch), 4),
+            "gap_to_scratch_at_foot_rest_m": round(float(gap[0]), 4),
+            # the same time window for both, from the foot move on (time-aligned), and from when the
+            # foot came to rest: how fast the regenerated rest closes the gap the first half left
+            "aligned_rmse_after_move_m": round(float(np.sqrt(np.mean(_aligned(path, scratch, moved_at) ** 2))), 4),
+            "aligned_rmse_after_foot_rest_m": round(float(np.sqrt(np.mean(gap ** 2))), 4),
+            "seconds_to_within_1cm_after_foot_rest": round(float((within[-1] + 1 if within.size else 0) * dt), 2),
+            **replanned,
+            "jerk_violations": m.get("jerk_violations"), "safety_violations": len(m.get("violations", []) or []),
+            "duration_s": m.get("duration")}
 
 
 def run(domain, user) -> dict:

@@ -66,6 +66,7 @@ def _shoe_loo(names: tuple[str, ...], n_states: int) -> dict:
     for name in names:
         demos = load_demos(SHOE / "demos" / name)
         tp = leave_one_out(demos, lambda: TPHSMM(n_states))
+        tp.pop("rmse_per_fold_m")
         base = leave_one_out(world_frame_only(demos), lambda: TPHSMM(n_states))
         tp["baseline_world_frame"] = {k: base[k] for k in ("rmse_m", "final_error_m")}
         tp["rmse_ratio_baseline_over_tp"] = round(base["rmse_m"] / max(tp["rmse_m"], 1e-9), 2)
@@ -165,7 +166,9 @@ def _bic_choice(demos) -> int:
 
 
 def _selection_row(demos) -> dict:
-    fixed = {K: leave_one_out(demos, lambda K=K: TPHSMM(K))["rmse_m"] for K in CANDIDATES}
+    runs = {K: leave_one_out(demos, lambda K=K: TPHSMM(K)) for K in CANDIDATES}
+    fixed = {K: r["rmse_m"] for K, r in runs.items()}
+    folds = {K: np.array(r["rmse_per_fold_m"]) for K, r in runs.items()}
     best = min(fixed, key=fixed.get)
     t0 = time.process_time()
     auto = leave_one_out(demos, AutoStates)
@@ -173,16 +176,45 @@ def _selection_row(demos) -> dict:
     return {"fixed_k_rmse_m": {str(k): v for k, v in fixed.items()}, "best_fixed_k": best, "best_fixed_rmse_m": fixed[best],
             "auto_rmse_m": auto["rmse_m"], "auto_final_error_m": auto["final_error_m"], "auto_k_per_fold": auto["states_per_fold"],
             "auto_over_best": round(auto["rmse_m"] / max(fixed[best], 1e-12), 3), "auto_cpu_s_per_selection": round(cpu, 2),
+            "noise": _fold_noise(np.array(auto["rmse_per_fold_m"]), folds, best),
             "bic_k": _bic_choice(demos), "pass": bool(auto["rmse_m"] <= fixed[best])}
+
+
+def _fold_noise(auto: np.ndarray, folds: dict[int, np.ndarray], best: int) -> dict:
+    """Is auto's gap to the best fixed K more than the folds' noise? The best fixed K is chosen in hindsight,
+    on the very folds it is scored on. ``auto_minus_best``: the paired per-fold difference (mean and its
+    standard error over the folds). ``k_chosen_without_test_fold``: the K with the lowest mean RMSE over
+    the other folds, scored on the held-out one (a selection that never sees its test fold, from the same
+    runs): its gap to the best fixed K is what choosing K costs even with every fixed-K run at hand."""
+    n = len(auto)
+    diff = auto - folds[best]
+    ks = list(folds)
+    table = np.stack([folds[k] for k in ks])  # (K, folds)
+    loo = [table[int(np.argmin((table.sum(axis=1) - table[:, i]) / (n - 1))), i] for i in range(n)]
+    runner_up = min((k for k in ks if k != best), key=lambda k: folds[k].mean())
+    r = lambda v: round(float(v), 5)  # noqa: E731
+    return {"auto_minus_best_m": r(diff.mean()), "auto_minus_best_se_m": r(diff.std(ddof=1) / np.sqrt(n)),
+            "best_minus_runner_up_m": r(folds[best].mean() - folds[runner_up].mean()),
+            "best_minus_runner_up_se_m": r((folds[best] - folds[runner_up]).std(ddof=1) / np.sqrt(n)),
+            "k_chosen_without_test_fold_rmse_m": r(np.mean(loo)),
+            "k_chosen_without_test_fold_over_best": round(float(np.mean(loo) / max(folds[best].mean(), 1e-12)), 3)}
+
+
+# the shipped primitives' own demonstration sets (shoe_fitting/domain.yaml: approach and insertion with the
+# tool's orientation); the position-only demos/ sets of the same primitives are scored too, as before
+SHIPPED_POSE = ("approach_foot", "insert_shoe")
 
 
 def _model_selection(names: tuple[str, ...], held_out: bool) -> dict:
     sets = {name: load_demos(SHOE / "demos" / name) for name in names}
+    sets.update({f"{name}_pose_shipped": load_demos(SHOE / "demos_pose" / name) for name in SHIPPED_POSE if name in names})
     sets["synthetic_2d_seed7"] = reach_2d(10, np.random.default_rng(7))
     if held_out:
         sets["synthetic_2d_seed2027_held_out"] = reach_2d(10, np.random.default_rng(2027))
-        # seed 2027 has been looked at since; 4242 was fixed before any of its results were seen (session 5)
+        # seed 2027 has been looked at since; 4242 was fixed before any of its results were seen (session 5),
+        # 6151 in session 6 before any of its results were seen (4242's fixed-K rows had been seen in a log)
         sets["synthetic_2d_seed4242_held_out"] = reach_2d(10, np.random.default_rng(4242))
+        sets["synthetic_2d_seed6151_held_out"] = reach_2d(10, np.random.default_rng(6151))
     rows = {name: _selection_row(demos) for name, demos in sets.items()}
     return {"criterion": "leave-one-out RMSE; auto picks K per fold from the training demos only",
             "per_set": rows, "pass": all(r["pass"] for r in rows.values()),

@@ -17,6 +17,8 @@ def test_a_foot_moved_half_way_through_the_insertion_is_reached(shoe_domain):
     assert r["status"] == "succeeded" and r["foot_moved_m"] == pytest.approx(0.05, abs=1e-3)
     assert r["regenerations"] >= 1 and r["jerk_violations"] == 0 and r["safety_violations"] == 0
     assert r["final_position_error_m"] < 0.01 and r["final_heading_error_deg"] < 5.0
+    # from the last re-evaluation (the foot at rest) on, the executed path is the primitive generated anew there
+    assert r["last_regeneration_after_foot_rest_s"] >= 0.0 and r["replanned_rmse_from_last_regeneration_m"] < 0.01
 
 
 def test_a_dynamics_episode_reaches_the_goal_tracking_within_a_centimetre(shoe_domain):

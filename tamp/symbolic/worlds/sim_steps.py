@@ -327,7 +327,8 @@ class SteppedSim:
         if motion.timed is not None:
             stats = res.stats.to_json()
             stats.update({"retargets": res.retargets, "primitive_steps": n, "planner": res.planner,
-                          "regenerations": res.regenerations, "jerk_violations": res.jerk_violations,
+                          "regenerations": res.regenerations,
+                          "regenerated_at_s": [round(t, 6) for t in res.regenerated_at], "jerk_violations": res.jerk_violations,
                           **{k: round(v, 6) for k, v in res.timing.items()},
                           **{k: round(v, 5) for k, v in (("retimed_fraction", res.retimed_fraction),
                                                          ("path_rmse_m", res.path_rmse),
