@@ -17,7 +17,7 @@ from dataclasses import dataclass
 from typing import Callable, Sequence
 
 import numpy as np
-from scipy.special import logsumexp
+from scipy.special import gammaincinv, logsumexp
 
 from . import checks
 from .checks import PrimitiveError
@@ -103,6 +103,13 @@ def layout_of(demos: DemoSet | Sequence[Demonstration], n_pos: int | None = None
 # motion starts on its path and is left as learned (weighting its end too moved it by 0.2 mm and
 # sharpened its last samples enough that a workbench descent after it was no longer time-parameterisable)
 END_WEIGHT = 1e3
+# a regenerated rest that starts outside its HSMM state's 99 % position region (a frame moved: the tool is
+# where the demonstrations never were) scales the velocity precision by q / d^2 (d: the position's
+# Mahalanobis distance, q the chi-square quantile of OFF_PATH_LEVEL): the demonstrated velocity was
+# learned on the distribution, and holding it off the distribution made the LQT close the 4.5 cm gap
+# of the shoe approach over 0.6 s (velocity std 0.3-1 cm/s there). On its path a tool is not that far
+# off, so a nominal regeneration is left as learned.
+OFF_PATH_LEVEL = 0.99
 COV_FLOOR = 1e-12  # (1 um)^2; the shipped sets' smallest reference eigenvalue is 4e-10
 
 
@@ -348,7 +355,11 @@ class TPHSMM:
         sample under the states' full Gaussians is overconfident (log-likelihood gaps of hundreds
         against a prior's few units): a tool exactly on its reference just past a state boundary is
         judged to be in the state before, and after a moved frame the rest ran 0.4 s over the
-        learned duration (shoe approach, foot moved 5 cm and turned 20 degrees half-way)."""
+        learned duration (shoe approach, foot moved 5 cm and turned 20 degrees half-way).
+
+        A current position outside its state's 99 % region (``OFF_PATH_LEVEL``) weakens the velocity
+        precision of the rest, so the gap a moved frame left is closed by position, not at the
+        demonstrated velocity."""
         self._check_fitted()
         self._check_call(frames, duration_scale, dt, n_steps)
         elapsed = float(checks.finite_array(elapsed, "elapsed", (), "pass the seconds since the motion started"))
@@ -370,7 +381,24 @@ class TPHSMM:
         rest = int(n_steps) - k if n_steps else (int(np.asarray(moving[0][1]).shape[0]) if moving else None)
         seq = resume_sequence(dm, state, spent, rest)
         ref_mean, ref_prec = self._references(frames, seq, duration_scale)
+        ref_prec = self._off_path(ref_prec, x, mean[state], cov[state])
         return self._track(seq, ref_mean, ref_prec, x, dt, t0=k * dt, duration_scale=duration_scale, end_weight=END_WEIGHT)
+
+    def _off_path(self, prec: np.ndarray, x: np.ndarray, mean: np.ndarray, cov: np.ndarray) -> np.ndarray:
+        """``prec`` (T, D, D) with the velocity block scaled by q / d^2 when the tool's position ``x`` is
+        outside the current state's (``mean``, ``cov``) OFF_PATH_LEVEL region (d^2 > q)."""
+        lay = self.layout
+        n = lay.n_pos
+        if not lay.has_velocity:
+            return prec
+        delta = x[:n] - mean[:n]
+        d2 = float(delta @ np.linalg.solve(cov[:n, :n], delta))
+        limit = 2.0 * float(gammaincinv(n / 2.0, OFF_PATH_LEVEL))  # the chi-square quantile, n degrees of freedom
+        if d2 <= limit:
+            return prec
+        s = np.ones(lay.dim)
+        s[n:2 * n] = np.sqrt(limit / d2)
+        return prec * np.outer(s, s)
 
     def log_likelihood(self, demo: Demonstration) -> float:
         self._check_fitted()

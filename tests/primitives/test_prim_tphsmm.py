@@ -106,6 +106,31 @@ def test_online_on_schedule_resumes_the_state_the_clock_says(reach):
         assert len(rest2.t) == n and np.linalg.norm(rest2.x[-1] - goal) < 3e-3
 
 
+def test_a_rest_regenerated_off_the_path_closes_the_gap_faster_and_one_on_it_is_unchanged(reach, monkeypatch):
+    import primitives.tphsmm as tphsmm
+
+    m = TPHSMM(6).fit(reach)
+    d = reach[0]
+    full = m.generate(d.frames, d.x[0, :2])
+    moved = [d.frames[0], yaw_frame(d.frames[1].b[:2] + [0.06, 0.08], 0.35, 4)]
+    scratch = m.generate(moved, d.x[0, :2])
+    k = len(full.t) // 2
+    state = np.r_[full.x[k], full.dx[k]]
+
+    def rests():
+        same = m.generate_online(d.frames, state, elapsed=full.t[k], on_schedule=True)
+        rest = m.generate_online(moved, state, elapsed=full.t[k], on_schedule=True)
+        n = min(len(rest.t), len(scratch.t) - k)
+        return same.x, np.linalg.norm(rest.x[:n] - scratch.x[k:k + n], axis=1)
+
+    same, gap = rests()
+    monkeypatch.setattr(tphsmm, "OFF_PATH_LEVEL", 1.0 - 1e-15)  # a quantile no tool exceeds: velocity as learned
+    same_learned, gap_learned = rests()
+    assert np.array_equal(same, same_learned)  # on its path: nothing changes
+    assert gap[0] == pytest.approx(gap_learned[0]) and gap[0] > 0.05
+    assert np.sqrt(np.mean(gap ** 2)) < 0.9 * np.sqrt(np.mean(gap_learned ** 2))
+
+
 def test_fit_rejects_demos_without_frames():
     d = Demonstration(np.arange(10) * 0.1, np.zeros((10, 2)), ())
     with pytest.raises(ValueError, match="at least one task frame"):
