@@ -111,6 +111,48 @@ def _summary(runs, budget: int) -> dict:
             "per_scenario": per_scenario}
 
 
+def _floors(runs, first: int) -> dict:
+    """The fewest rollouts to 0.15 m any learner could need under the schedule. Per iteration: 0 where the
+    imitation is already within, else the first update (``first`` rollouts). Per rollout: inside iteration 1
+    the rollouts are drawn from the initial distribution, the same for every learner, so the run's own
+    running median there; else 3 rollouts after the first update (3 of the window of 5)."""
+    per_it, per_roll = [], []
+    for *_, r in runs:
+        per_it.append(0 if r.evaluation[0].final_distance <= GOOD else first)
+        d = [rec.final_distance for rec in r.records[:first]]
+        k = next((k for k in range(WINDOW, first + 1) if float(np.median(d[k - WINDOW:k])) <= GOOD), first + 3)
+        per_roll.append(k)
+    return {"imitation_within_0.15": sum(1 for x in per_it if x == 0), "runs": len(per_it),
+            "floor_rollouts_to_0.15": round(statistics.mean(per_it), 2),
+            "floor_rollouts_to_0.15_by_rollout": round(statistics.mean(per_roll), 2)}
+
+
+def _paired(a, b, at: int = AT) -> dict:
+    """Mean and standard error of the per-run difference a - b of the true final distance after ``at``
+    iterations (the same scenario, subject and seed)."""
+    d = np.array([ra.evaluation[min(at, len(ra.evaluation) - 1)].true_distance
+                  - rb.evaluation[min(at, len(rb.evaluation) - 1)].true_distance for (*_, ra), (*_, rb) in zip(a, b)])
+    return {"mean_m": round(float(d.mean()), 4), "standard_error_m": round(float(d.std(ddof=1) / np.sqrt(len(d))), 4),
+            "runs": len(d)}
+
+
+def _latent_space(main, full, cmaes, first: int, budget: int) -> dict:
+    """Why the latent space cannot show its 60 % here: the schedule's floor against the full-dimensional
+    learner's count, and the paired differences at 50 rollouts, on the development and held-out runs."""
+    out = {}
+    for part, pick in (("development", lambda x: x[1] in TUNED_SUBJECTS and x[2] in TUNED_SEEDS),
+                       ("held_out", lambda x: not (x[1] in TUNED_SUBJECTS and x[2] in TUNED_SEEDS))):
+        m, f, c = ([x for x in rs if pick(x)] for rs in (main, full, cmaes))
+        floors = _floors(f, first)
+        full_it = statistics.mean(_rollouts_to(r, budget) for *_, r in f)
+        full_roll = statistics.mean(_by_rollout(r, budget) for *_, r in f)
+        out[part] = {**floors,
+                     "best_possible_ratio_to_full": round(floors["floor_rollouts_to_0.15"] / full_it, 3),
+                     "best_possible_ratio_to_full_by_rollout": round(floors["floor_rollouts_to_0.15_by_rollout"] / full_roll, 3),
+                     "slsps_minus_full_at_50": _paired(m, f), "slsps_minus_cmaes_at_50": _paired(m, c)}
+    return out
+
+
 def _split(runs) -> tuple[list, list]:
     tuned = [x for x in runs if x[1] in TUNED_SUBJECTS and x[2] in TUNED_SEEDS]
     held = [x for x in runs if not (x[1] in TUNED_SUBJECTS and x[2] in TUNED_SEEDS)]
@@ -247,6 +289,7 @@ def run(quick: bool = False, plot: bool = False, out: Path | None = None) -> dic
         "exploration_jerk": {"correlated": round(explore_jerk(correlated), 5),
                              "uncorrelated": round(explore_jerk(uncorrelated), 5)},
         "person_20cm_further": shifted,
+        "latent_space": _latent_space(main, full, cmaes, L.first_rollouts, budget),
         "joint_space": joint,
         "safety_violations": int(sum(rec.violations for rec in records)),
         "learning_ms_per_rollout": {"mean": round(statistics.mean(learn_ms), 3), "max": round(max(learn_ms), 3)},

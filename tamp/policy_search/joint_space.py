@@ -147,7 +147,7 @@ def learn_joint_space(spec: Spec, user: HandoverUser, method: str, seed: int) ->
     if method == "cma-es":
         from .cmaes import CmaSearch
 
-        search = CmaSearch(mean, st, int(rng.integers(1, 2 ** 31 - 1)), L.rollouts)
+        search = CmaSearch(mean, st, int(rng.integers(1, 2 ** 31 - 1)), L.rollouts, time_correlation(mean.shape[1], st.correlation))
     else:
         search = make_search(method, mean, time_correlation(mean.shape[1], st.correlation), st, rng)
     run = Run()

@@ -87,7 +87,8 @@ class Session:
         if self.method == "cma-es":
             from .cmaes import CmaSearch
 
-            self.search = CmaSearch(mean, settings, int(self.rng.integers(1, 2 ** 31 - 1)), self.spec.learning.rollouts)
+            self.search = CmaSearch(mean, settings, int(self.rng.integers(1, 2 ** 31 - 1)), self.spec.learning.rollouts,
+                                    time_correlation(mean.shape[1], settings.correlation))
         else:
             traj = BasisTrajectory(self.spec.basis.count, self.spec.basis.steps, self.spec.basis.duration,
                                    self.spec.basis.width)

@@ -92,6 +92,25 @@ def test_jerk_prior_on_the_mean_update_drops_wiggles_and_keeps_the_move():
     assert moved > 0.6, moved
 
 
+def test_every_learner_starts_from_the_same_exploration():
+    """CMA-ES searches the whitened weights, so its first generation has the spread and the correlation in
+    time of SLSPS's and the full-dimensional search's first iteration (an isotropic start in the weights
+    explores the end point with about 0.6x their spread)."""
+    from tamp.policy_search.cmaes import CmaSearch
+
+    settings = SearchSettings((("arm", (0, 1, 2)),), latent_dim=2, initial_std=0.15, correlation=0.4)
+    L, rng = time_correlation(10, 0.4), np.random.default_rng(3)
+    searches = [LatentSpaceSearch(np.zeros((3, 10)), L, settings, rng), FullDimensionalSearch(np.zeros((3, 10)), L, settings, rng),
+                CmaSearch(np.zeros((3, 10)), settings, 5, 3000, L)]
+    psi_end = BasisTrajectory(10, 100, 2.5).features()[-1]
+    for search in searches:
+        draws = np.array([search.sample(rng) for _ in range(3000)])  # (N, 3, 10)
+        assert abs(draws.std() - 0.15) < 0.01, search.method
+        corr = np.corrcoef(draws[:, :, 4].ravel(), draws[:, :, 5].ravel())[0, 1]
+        assert abs(corr - (L @ L.T)[4, 5]) < 0.05, (search.method, corr)
+        assert abs((draws @ psi_end).std() - 0.15 * np.sqrt(psi_end @ L @ L.T @ psi_end)) < 0.01, search.method
+
+
 @pytest.mark.parametrize("cls", [LatentSpaceSearch, FullDimensionalSearch])
 def test_search_finds_a_shifted_target(cls):
     """A 3 x 10 parameter matrix whose cost is the distance of its last column to a target 0.3 m away."""
