@@ -14,6 +14,7 @@ from .models import Stage1
 from .person import RAISE, Person
 from .qlearn import CostModel, QFunction
 from .spec import Spec
+from .users import load_people
 
 # How many observations of this person weigh as much as all pooled recordings of a request: this
 # person's own responses say much more about them than other people's do.
@@ -107,13 +108,6 @@ def _summary(eps: list[dict]) -> dict:
             "actions": round(float(np.mean([e["actions"] for e in eps])), 4),
             "success": round(float(np.mean([e["success"] for e in eps])), 4),
             "raise_requests_per_episode": round(float(np.mean([e["raises"] for e in eps])), 4)}
-
-
-def load_people(spec: Spec) -> dict[str, Person]:
-    from .users import load_person
-
-    names = tuple(r.name for r in spec.requests)
-    return {p.stem: load_person(p, names) for p in sorted(spec.users.glob("*.yaml"))}
 
 
 def person_episodes(spec: Spec, q: QFunction, s1: Stage1, episodes: int, seed: int) -> dict:

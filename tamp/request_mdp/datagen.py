@@ -36,16 +36,10 @@ from ..artifacts import atomic_path, write_text_atomic
 from .person import RAISE, Person
 from .promp import StrapPrimitive
 from .spec import Spec
+from .users import load_people
 
 log = logging.getLogger(__name__)
 POSE_COLUMNS = [f"{j}_{a}" for j in ("shoulder", "elbow", "hand") for a in "xyz"]
-
-
-def load_people(spec: Spec) -> dict[str, Person]:
-    from .users import load_person
-
-    names = tuple(r.name for r in spec.requests)
-    return {p.stem: load_person(p, names) for p in sorted(spec.users.glob("*.yaml"))}
 
 
 def record_responses(people: dict[str, Person], requests: tuple[str, ...], per_request: int,

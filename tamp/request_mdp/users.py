@@ -110,3 +110,9 @@ def _per_request(c: Collector, node: YMap, key: str, requests, what: str, exampl
             c.error(given.where_key(name), f"unknown request '{name}' in {key}:{did_you_mean(name, requests)}",
                     f"the domain's requests are: {', '.join(requests)}")
     return given
+
+
+def load_people(spec) -> dict[str, Person]:
+    """Every shipped person of a request-MDP domain (``users/*.yaml``), by file stem."""
+    names = tuple(r.name for r in spec.requests)
+    return {p.stem: load_person(p, names) for p in sorted(spec.users.glob("*.yaml"))}
