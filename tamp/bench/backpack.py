@@ -185,14 +185,26 @@ def _frozen(spec, q, person, seeds, check, look=None) -> dict:
     return {"success": round(float(np.mean(ok)), 3), "actions": round(float(np.mean(acts)), 3)}
 
 
+HOLDOUT_SEEDS = (13, 29)  # fresh pose draws: no pool or training draw uses them; 13 is the headline, 29 a second check
+
+
 def classifier_block(spec, s1, n: int) -> dict:
-    from ..request_mdp.models import fit_stage1
+    """The deployed and the stage-1 classifiers on ``n`` fresh pybullet-labelled poses per hold-out seed,
+    overall and per posture (each posture has its own SVM)."""
+    from ..request_mdp.models import fit_stage1, hanging
     from ..request_mdp.simrefine import holdout_poses, metrics
 
-    xs, truth = holdout_poses(spec, n, seed=13)  # seed 13: no pool or training draw uses it
     stage1 = fit_stage1(spec, int(np.random.default_rng(spec.learning.seed).integers(2 ** 31))).classifier
-    return {"fresh_poses": "every shipped person's start area, arm raised and hanging in equal parts, seed 13",
-            "deployed": metrics(s1.classifier, xs, truth), "stage1_96_labels": metrics(stage1, xs, truth)}
+    out = {"fresh_poses": "every shipped person's start area, arm raised and hanging in equal parts"}
+    for seed in HOLDOUT_SEEDS:
+        xs, truth = holdout_poses(spec, n, seed=seed)
+        down = hanging(xs)
+        posture = {name: metrics(s1.classifier, xs[sel], truth[sel]) for name, sel in (("raised", ~down), ("hanging", down))}
+        out[f"seed_{seed}"] = {"deployed": metrics(s1.classifier, xs, truth), "stage1_96_labels": metrics(stage1, xs, truth),
+                               "deployed_by_posture": {k: {m: v[m] for m in ("poses", "feasible_fraction", "precision", "recall")}
+                                                       for k, v in posture.items()}}
+    out["deployed"] = out[f"seed_{HOLDOUT_SEEDS[0]}"]["deployed"]
+    return out
 
 
 def fig4_block(spec, s1, quick: bool) -> dict:
@@ -301,6 +313,8 @@ def _claims(r: dict) -> dict:
     claims["sim_actions_within_2.5+-1_every_user"] = all(lo <= u["actions"]["mean"] <= hi for u in users.values())
     prec = r["classifier"]["deployed"]["precision"]
     claims["classifier_precision>=0.9_fresh"] = prec is not None and prec >= 0.9
+    second = r["classifier"][f"seed_{HOLDOUT_SEEDS[1]}"]["deployed"]["precision"]
+    claims[f"classifier_precision>=0.9_fresh_seed{HOLDOUT_SEEDS[1]}"] = second is not None and second >= 0.9
     f = r["fig4"]["final_p150"]["paper_approximated"]
     s = PAPER_FIG4["spread"]
     claims["fig4_p150_reward_within_paper+-spread"] = abs(f["reward"] - PAPER_FIG4["reward"]) <= s

@@ -19,7 +19,7 @@ from typing import Callable
 import numpy as np
 
 from .users import load_people
-from .models import MIN_SCALE, PostureClassifier, Stage1, fit_posture_classifier, read_poses
+from .models import Stage1, SuccessClassifier, fit_classifier, read_poses
 from .qlearn import QFunction, Simulator
 from .simrefine import posture_poses
 from .spec import Spec
@@ -49,11 +49,11 @@ def executed_poses(q: QFunction, sim: Simulator, n: int, max_steps: int, rng: np
     return np.concatenate(out) if out else np.zeros((0, x.shape[1]))
 
 
-def select(classifier: PostureClassifier, candidates: np.ndarray, batch: int) -> np.ndarray:
+def select(classifier: SuccessClassifier, candidates: np.ndarray, batch: int) -> np.ndarray:
     """Indices of ``batch`` candidates: most uncertain first, then each farthest from those already picked."""
     p = classifier.probability(candidates)
     short = np.argsort(-(p * (1.0 - p)))[:SHORTLIST * batch]
-    z = candidates[short] / np.maximum(candidates.std(0), MIN_SCALE)  # distances on standardised poses
+    z = (candidates[short] - classifier.mean) / classifier.scale
     picked = [0]
     dist = np.linalg.norm(z - z[0], axis=1)
     while len(picked) < min(batch, len(short)):
@@ -101,10 +101,11 @@ def refine(spec: Spec, s1: Stage1, retrain: Callable[..., QFunction], labels: in
         poses.extend(chosen)
         known.extend(int(f) for f in found)
         done += k
-        clf = fit_posture_classifier(np.array(poses), np.array(known), m.svm_C, m.svm_gamma, m.svm_folds, int(rng.integers(2 ** 31)))
+        clf = fit_classifier(np.array(poses), np.array(known), m.svm_C, m.svm_gamma, m.svm_folds, int(rng.integers(2 ** 31)))
         s1 = replace(s1, classifier=clf, labelled=(np.array(poses), np.array(known)))
         q = retrain(s1)
-        rounds.append({"labels": done, "feasible_in_batch": round(float(np.mean(found)), 3), "svm": clf.summary()})
+        rounds.append({"labels": done, "feasible_in_batch": round(float(np.mean(found)), 3), "svm_C": clf.C,
+                       "svm_gamma": clf.gamma, "cv_accuracy": round(clf.cv_accuracy, 3)})
         if on_label is not None:
             on_label(done, labels)
     report = {"active_labels": done, "candidates_from_limitations": limitations, "labels_total": len(known), "feasible_fraction_of_active": round(

@@ -232,8 +232,7 @@ class RequestMdpDomain(Domain, Learnable, Personal, DataChecked, Rewarded):
         r = learn(self, progress=progress, force=force)
         lines = [f"{'cached' if r['cached'] else 'trained'} policy: {r['cache']}",
                  f"p = {r['p']}, {r['iterations']} iterations, {r['train_cpu_seconds']} s cpu; "
-                 f"KDE bandwidths {r['kde_bandwidths']}; SVM per posture "
-                 + ", ".join(f"{k}: C = {v['C']}, gamma = {v['gamma']}" for k, v in r["svm"].items())]
+                 f"KDE bandwidths {r['kde_bandwidths']}; SVM C = {r['svm']['C']}, gamma = {r['svm']['gamma']}"]
         if "evaluation_in_model" in r:
             e = r["evaluation_in_model"]
             lines.append(f"in the simulation model: reward {e['reward']:.3f} +- {e['reward_se']:.3f}, "

@@ -19,17 +19,15 @@ import numpy as np
 from .. import artifacts
 from ..sdk import Progress
 
-from .models import (DisplacementModel, FourierFeatures, PostureClassifier, Stage1, SuccessClassifier, fit_stage1,
-                     fourier_features, read_responses, require_data)
+from .models import (DisplacementModel, FourierFeatures, Stage1, SuccessClassifier, fit_stage1, fourier_features,
+                     read_responses, require_data)
 from .qlearn import CostModel, ExecuteCost, QFunction, Simulator, evaluate_model, new_q, train
 from .spec import Spec
 
 log = logging.getLogger(__name__)
-CACHE_FORMAT = "request-mdp policy 4"  # change when the npz layout changes: old caches are then retrained
-POSTURES = ("raised", "hanging")  # the success classifier's parts (models.PostureClassifier)
-CLF_ARRAYS = ("mean", "scale", "support", "dual", "scalars")
-ARRAYS = ("theta", "mean", "scale", "weights", "offset", "report", "starts", "bandwidths", "requests",
-          *(f"clf_{part}_{a}" for part in POSTURES for a in CLF_ARRAYS))
+CACHE_FORMAT = "request-mdp policy 3"  # change when the npz layout changes: old caches are then retrained
+ARRAYS = ("theta", "mean", "scale", "weights", "offset", "report", "starts", "bandwidths", "requests", "clf_mean",
+          "clf_scale", "clf_support", "clf_dual", "clf_scalars")
 
 
 @dataclass(frozen=True)
@@ -92,7 +90,7 @@ def train_policy(spec: Spec, seed: int, p: int | None = None, iterations: int | 
               "request_costs": dict(zip(spec.requests_names, cost_model.requests)),
               "exact_execute": q.execute is not None,
               "kde_bandwidths": dict(zip(s1.displacements.requests, s1.displacements.bandwidths)),
-              "svm": s1.classifier.summary()}
+              "svm": {"C": s1.classifier.C, "gamma": s1.classifier.gamma, "cv_accuracy": round(s1.classifier.cv_accuracy, 3)}}
     return Trained(q, s1, report)
 
 
@@ -118,21 +116,20 @@ def build(spec: Spec, progress: Progress | None = None) -> Trained:
     finally:
         check.close()
     log.info("stage 3 against pybullet: %s", report)
-    return Trained(q, s1, {**trained.report, "active_learning": report})
+    c = s1.classifier  # the report's svm is the deployed (refitted) classifier's
+    svm = {"C": c.C, "gamma": c.gamma, "cv_accuracy": round(c.cv_accuracy, 3)}
+    return Trained(q, s1, {**trained.report, "svm": svm, "stage1_svm": trained.report["svm"], "active_learning": report})
 
 
 def _arrays(trained: Trained) -> dict[str, np.ndarray]:
     f, s1 = trained.q.features, trained.stage1
-    d = s1.displacements
+    c, d = s1.classifier, s1.displacements
     disp = {f"disp_{i}": x for i, x in enumerate(d.samples)}
-    clf = {}
-    for part, c in s1.classifier.parts().items():
-        values = (c.mean, c.scale, c.support, c.dual, np.array([c.intercept, c.gamma, c.prob_a, c.prob_b, c.C, c.cv_accuracy]))
-        clf.update({f"clf_{part}_{a}": v for a, v in zip(CLF_ARRAYS, values)})
     return dict(theta=trained.q.theta, mean=f.mean, scale=f.scale, weights=f.weights, offset=f.offset,
                 report=np.array(json.dumps(trained.report)), starts=s1.starts, bandwidths=np.array(d.bandwidths),
-                requests=np.array(d.requests), clf_shared=np.array(s1.classifier.shared, dtype=str), **clf, **disp,
-                **_labelled(s1))
+                requests=np.array(d.requests), clf_mean=c.mean, clf_scale=c.scale, clf_support=c.support,
+                clf_dual=c.dual, clf_scalars=np.array([c.intercept, c.gamma, c.prob_a, c.prob_b, c.C, c.cv_accuracy]),
+                **disp, **_labelled(s1))
 
 
 def _labelled(s1: Stage1) -> dict[str, np.ndarray]:
@@ -153,11 +150,8 @@ def _decode(a: dict) -> tuple[QFunction, dict, Stage1]:
     requests = tuple(str(r) for r in a["requests"])
     disp = DisplacementModel(requests, tuple(a[f"disp_{i}"] for i in range(len(requests))),
                              tuple(float(b) for b in a["bandwidths"]))
-    parts = []
-    for part in POSTURES:
-        ic, g, pa, pb, C, acc = (float(v) for v in a[f"clf_{part}_scalars"])
-        parts.append(SuccessClassifier(*(a[f"clf_{part}_{k}"] for k in CLF_ARRAYS[:4]), ic, g, pa, pb, C, acc))
-    clf = PostureClassifier(*parts, tuple(str(v) for v in a.get("clf_shared", ())))
+    ic, g, pa, pb, C, acc = (float(v) for v in a["clf_scalars"])
+    clf = SuccessClassifier(a["clf_mean"], a["clf_scale"], a["clf_support"], a["clf_dual"], ic, g, pa, pb, C, acc)
     labelled = (a["labelled_poses"], a["labelled_feasible"].astype(int)) if "labelled_poses" in a else None
     return q, json.loads(str(a["report"])), Stage1(disp, clf, a["starts"], labelled)
 

@@ -3,11 +3,10 @@
 - Displacement model p_d(.|a) per request: Gaussian KDE on the recorded displacements (pose after
   minus pose before), bandwidth by 5-fold cross-validated grid search. Sampling a Gaussian KDE is
   picking a recorded displacement and adding N(0, h^2 I) noise, which is what ``sample`` does.
-- Success classifier: per posture of the arm (raised, hanging), an SVM with an RBF kernel on
-  standardised poses, C and gamma by cross-validated grid search, probabilities calibrated by Platt
-  scaling on cross-validated decision values (CalibratedClassifierCV, sigmoid, ensemble=False);
-  ``probability`` evaluates the fitted decision function and sigmoid in numpy (checked against
-  sklearn in tests).
+- Success classifier: SVM with an RBF kernel on standardised poses, C and gamma by cross-validated
+  grid search, probabilities calibrated by Platt scaling on cross-validated decision values
+  (CalibratedClassifierCV, sigmoid, ensemble=False); ``probability``
+  evaluates the fitted decision function and sigmoid in numpy (checked against sklearn in tests).
 - Random Fourier features approximating an RBF kernel (sklearn's RBFSampler) on standardised poses.
 """
 
@@ -182,66 +181,6 @@ def fit_classifier(poses: np.ndarray, labels: np.ndarray, Cs: tuple[float, ...],
                              float(best["C"]), float(grid.best_score_))
 
 
-def hanging(poses: np.ndarray) -> np.ndarray:
-    """Which poses have the arm hanging (the elbow well below the shoulder), the other posture raised."""
-    poses = np.atleast_2d(poses)
-    return (poses[:, 5] - poses[:, 2]) < -HANGING_DROP
-
-
-@dataclass(frozen=True)
-class PostureClassifier:
-    """p(success | pose) from one calibrated SVM per posture of the arm (raised, hanging).
-
-    Why two: the postures are far apart in pose space, so one SVM standardises every coordinate by a
-    spread the posture gap dominates and its single kernel width must fit both boundaries: the
-    raised-arm boundary is smooth, the hanging-arm one fragmented (IK fails below the robot's base).
-    Fitted apart, each posture gets its own standardisation, kernel width, C and Platt sigmoid, as the
-    strap motion has one ProMP per posture."""
-
-    raised: SuccessClassifier
-    hanging: SuccessClassifier
-    shared: tuple[str, ...] = ()  # postures with too few labels of a class: they use the SVM fitted on every label
-
-    def parts(self) -> dict[str, SuccessClassifier]:
-        return {"raised": self.raised, "hanging": self.hanging}
-
-    def probability(self, poses: np.ndarray) -> np.ndarray:
-        poses = np.atleast_2d(poses)
-        down = hanging(poses)
-        p = np.empty(len(poses))
-        if (~down).any():
-            p[~down] = self.raised.probability(poses[~down])
-        if down.any():
-            p[down] = self.hanging.probability(poses[down])
-        return p
-
-    def predict(self, poses: np.ndarray) -> np.ndarray:
-        return self.probability(poses) >= 0.5
-
-    def summary(self) -> dict:
-        return {name: {"C": c.C, "gamma": c.gamma, "cv_accuracy": round(c.cv_accuracy, 3),
-                       "fitted_on": "every posture" if name in self.shared else f"arm {name}"}
-                for name, c in self.parts().items()}
-
-
-def fit_posture_classifier(poses: np.ndarray, labels: np.ndarray, Cs: tuple[float, ...], gammas: tuple[float, ...],
-                           folds: int, seed: int) -> PostureClassifier:
-    """One :func:`fit_classifier` per posture. A posture with fewer than ``folds`` feasible or infeasible
-    labels (the 96 stage-1 labels hold 2 infeasible raised-arm poses) uses the SVM fitted on every label
-    until stage 3 has labelled enough there."""
-    down = hanging(poses)
-    parts, shared, joint = {}, [], None
-    for name, sel in (("raised", ~down), ("hanging", down)):
-        ok = int(labels[sel].sum())
-        if min(ok, int(sel.sum()) - ok) >= folds:
-            parts[name] = fit_classifier(poses[sel], labels[sel], Cs, gammas, folds, seed)
-            continue
-        joint = joint or fit_classifier(poses, labels, Cs, gammas, folds, seed)
-        parts[name] = joint
-        shared.append(name)
-    return PostureClassifier(parts["raised"], parts["hanging"], tuple(shared))
-
-
 @dataclass(frozen=True)
 class FourierFeatures:
     """phi(x) = sqrt(2/p) cos(((x - mean) / scale) W + b): random kitchen sinks for an RBF kernel."""
@@ -273,7 +212,7 @@ class Stage1:
     """Everything stage 1 learned from the data: P (displacements, start poses) and c (classifier)."""
 
     displacements: DisplacementModel
-    classifier: PostureClassifier
+    classifier: SuccessClassifier
     starts: np.ndarray  # recorded start poses of the training people
     # the labelled poses the classifier was fitted on (poses.csv, then the stage-3 pybullet labels)
     labelled: tuple[np.ndarray, np.ndarray] | None = None
@@ -284,7 +223,7 @@ def fit_stage1(spec: Spec, seed: int) -> Stage1:
     requests = tuple(r.name for r in spec.requests)
     disp = fit_displacements(rec, requests, spec.data.people, spec.models.kde_bandwidths, spec.models.kde_folds, seed)
     poses, labels = read_poses(spec.data.poses)
-    clf = fit_posture_classifier(poses, labels, spec.models.svm_C, spec.models.svm_gamma, spec.models.svm_folds, seed)
+    clf = fit_classifier(poses, labels, spec.models.svm_C, spec.models.svm_gamma, spec.models.svm_folds, seed)
     return Stage1(disp, clf, start_poses(rec, spec.data.people), (poses, labels))
 
 
@@ -294,3 +233,9 @@ def start_poses(rec: Recordings, people: tuple[str, ...]) -> np.ndarray:
     episode needs one to two requests on average."""
     before = rec.before[np.isin(rec.person, people)]
     return before[hanging(before)]
+
+
+def hanging(poses: np.ndarray) -> np.ndarray:
+    """Which poses have the arm hanging (the elbow well below the shoulder); the others have it raised."""
+    poses = np.atleast_2d(poses)
+    return (poses[:, 5] - poses[:, 2]) < -HANGING_DROP

@@ -16,7 +16,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .models import DisplacementModel, FourierFeatures, PostureClassifier, Stage1
+from .models import DisplacementModel, FourierFeatures, Stage1, SuccessClassifier
 from .spec import Spec
 
 
@@ -41,7 +41,7 @@ class CostModel:
 class ExecuteCost:
     """The exact Q of the terminal EXECUTE: its average cost under the classifier's p(success)."""
 
-    classifier: PostureClassifier
+    classifier: SuccessClassifier
     success: float
     failed: float
 
@@ -107,7 +107,7 @@ class Simulator:
     """The stage-1 simulation model: start poses, x' = x + d(a) with d ~ KDE, success with p(x)."""
 
     displacements: DisplacementModel
-    classifier: PostureClassifier
+    classifier: SuccessClassifier
     starts: np.ndarray
 
     @classmethod

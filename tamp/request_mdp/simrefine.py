@@ -13,7 +13,7 @@ from dataclasses import replace
 import numpy as np
 
 from .users import load_people
-from .models import PostureClassifier
+from .models import SuccessClassifier
 from .spec import Spec
 
 POSTURES = {"raised": 1.0, "hanging": 0.0}  # StartDistribution.raised of each posture
@@ -78,7 +78,7 @@ def holdout_poses(spec: Spec, n: int, seed: int) -> tuple[np.ndarray, np.ndarray
         check.close()
 
 
-def metrics(classifier: PostureClassifier, xs: np.ndarray, truth: np.ndarray, bins: int = 5) -> dict:
+def metrics(classifier: SuccessClassifier, xs: np.ndarray, truth: np.ndarray, bins: int = 5) -> dict:
     """Agreement with the pybullet labels, and calibration: the Brier score and, per bin of predicted
     p(success), the mean prediction beside the observed feasible fraction (their weighted gap: ECE)."""
     p = classifier.probability(xs)

@@ -105,21 +105,16 @@ def test_classifier_probability_matches_sklearn_calibrated_svm(domain, stage1):
     from sklearn.model_selection import StratifiedKFold
     from sklearn.svm import SVC
 
-    from tamp.request_mdp.models import hanging, read_poses
+    from tamp.request_mdp.models import read_poses
 
+    clf = stage1.classifier
     poses, labels = read_poses(domain.spec.data.poses)
-    down = hanging(poses)
-    assert stage1.classifier.shared == ("raised",)  # 2 infeasible raised-arm labels in poses.csv: too few for its own SVM
-    for clf, sel in ((stage1.classifier.hanging, down), (stage1.classifier.raised, np.ones(len(poses), bool))):
-        z = (poses[sel] - clf.mean) / clf.scale
-        ref = CalibratedClassifierCV(SVC(kernel="rbf", C=clf.C, gamma=clf.gamma), method="sigmoid",
-                                     cv=StratifiedKFold(domain.spec.models.svm_folds, shuffle=True, random_state=0),
-                                     ensemble=False).fit(z, labels[sel])
-        test = poses[sel] + np.random.default_rng(0).normal(0, 0.05, poses[sel].shape)
-        np.testing.assert_allclose(clf.probability(test), ref.predict_proba((test - clf.mean) / clf.scale)[:, 1], atol=1e-9)
-    both = stage1.classifier.probability(poses)  # each pose is judged by its posture's SVM
-    np.testing.assert_allclose(both[down], stage1.classifier.hanging.probability(poses[down]))
-    np.testing.assert_allclose(both[~down], stage1.classifier.raised.probability(poses[~down]))
+    z = (poses - clf.mean) / clf.scale
+    ref = CalibratedClassifierCV(SVC(kernel="rbf", C=clf.C, gamma=clf.gamma), method="sigmoid",
+                                 cv=StratifiedKFold(domain.spec.models.svm_folds, shuffle=True, random_state=0),
+                                 ensemble=False).fit(z, labels)
+    test = poses + np.random.default_rng(0).normal(0, 0.05, poses.shape)
+    np.testing.assert_allclose(clf.probability(test), ref.predict_proba((test - clf.mean) / clf.scale)[:, 1], atol=1e-9)
 
 
 def test_kde_samples_spread_by_the_cross_validated_bandwidth(stage1):
@@ -314,7 +309,7 @@ def test_learn_with_active_pybullet_labels_caches_a_refitted_classifier(tmp_path
     from tamp.request_mdp.models import fit_stage1
 
     base = fit_stage1(plain.spec, int(np.random.default_rng(0).integers(2 ** 31)))
-    assert s1.classifier.hanging.support.shape != base.classifier.hanging.support.shape
+    assert s1.classifier.support.shape != base.classifier.support.shape
     assert s1.labelled is not None and len(s1.labelled[1]) == dom.spec.data.labelled + 30  # the labels are cached too
 
 
