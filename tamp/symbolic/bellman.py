@@ -1,9 +1,14 @@
 """Bellman backups, deterministic greedy choice and Markov-chain statistics of a policy.
 
-Shared by value iteration and heuristic search so both break ties the same way:
-the first choice (file order of actions, then speed order, then verbosity order)
+Shared by value iteration, heuristic search and finite-horizon planning so all break ties the
+same way: the first choice (file order of actions, then speed order, then verbosity order)
 whose Q value is within ``TIE`` of the best; giving up (None) only when no choice
 beats ``-penalty``. :func:`choose` applies the rule to one state, :func:`choose_rows` to many.
+
+While heuristic search converges it passes ``keep``, the current choice, which is kept as long as
+it stays within ``TIE`` of the best (standard policy-iteration practice): otherwise values that
+settle onto exact or near ties move the first-within-``TIE`` choice back and forth and every move
+counts as an unconverged policy. The search applies the plain rule once more before it returns.
 """
 
 from __future__ import annotations
@@ -32,27 +37,35 @@ def backup(expansion: Expansion, value: Callable[[int], float], penalty: float) 
     return v, None if k is None else expansion[k][0]
 
 
-def choose(qs: Sequence[float], penalty: float) -> tuple[float, int | None]:
+def choose(qs: Sequence[float], penalty: float | None, keep: int | None = None) -> tuple[float, int | None]:
     """The tie rule on Q values in tie-break order: (max(-penalty, max Q), index of the first Q within
     ``TIE`` of the max), or (-penalty, None) when giving up is as good. :func:`choose_rows` is the same
-    rule on arrays; both sum a Q as ``reward + (p1 v1 + p2 v2 + ...)`` so they agree to the last bit."""
+    rule on arrays; both sum a Q as ``reward + (p1 v1 + p2 v2 + ...)`` so they agree to the last bit.
+    ``penalty=None``: giving up is no option (finite horizon), (0.0, None) only when there is no choice.
+    ``keep``: the index of the current choice, returned instead while its Q is within ``TIE`` of the max."""
     if not qs:
-        return -penalty, None
+        return (0.0 if penalty is None else -penalty), None
     best = max(qs)
-    if best <= -penalty + TIE * max(1.0, penalty):
+    if penalty is not None and best <= -penalty + TIE * max(1.0, penalty):
         return -penalty, None
     cut = best - TIE * max(1.0, abs(best))
+    if keep is not None and qs[keep] >= cut:
+        return best, keep
     return best, next(k for k, q in enumerate(qs) if q >= cut)
 
 
-def choose_rows(q: np.ndarray, starts: np.ndarray, penalty: float) -> tuple[np.ndarray, np.ndarray]:
+def choose_rows(q: np.ndarray, starts: np.ndarray, penalty: float,
+                keep: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
     """:func:`choose` for many states at once: ``q`` holds their rows, state k's from ``starts[k]`` to the
-    next start (every state has a row); per state the value and the chosen row (-1: give up)."""
+    next start (every state has a row); per state the value and the chosen row (-1: give up).
+    ``keep``: per state the current row (an index into ``q``; -1: none)."""
     best = np.maximum.reduceat(q, starts)
     cut = best - TIE * np.maximum(1.0, np.abs(best))
     counts = np.diff(np.r_[starts, len(q)])
     rows = np.arange(len(q))
     first = np.minimum.reduceat(np.where(q >= np.repeat(cut, counts), rows, len(q)), starts)
+    if keep is not None:
+        first = np.where((keep >= 0) & (q[np.maximum(keep, 0)] >= cut), keep, first)
     give_up = best <= -penalty + TIE * max(1.0, penalty)
     return np.where(give_up, -penalty, best), np.where(give_up, -1, first)
 

@@ -4,7 +4,8 @@ The objective is RDDL's undiscounted finite horizon: the total reward of at most
 ``goal_reward`` on the step that reaches the goal; goal states absorb, a state with no applicable
 action ends the episode, and there is no dead-end penalty. Decisions depend on the steps left, so
 the policy keeps its own clock (``Budget.steps_taken`` at the solve, then one tick per observed
-step). Ties go to the first choice in the file's order (action, then speed, then verbosity).
+step). Ties follow :func:`tamp.symbolic.bellman.choose`: the first choice in the file's order (action,
+then speed, then verbosity) within ``TIE`` of the best Q, valued at the best Q.
 """
 
 from __future__ import annotations
@@ -13,7 +14,7 @@ import time
 from typing import Any
 
 from ..sdk import Budget, Expected, OutcomeRow, PlanResult, PlanStats, PlanStatus, Planner, Policy, PolicyRow, Step, Tabulated
-from .bellman import TIE
+from .bellman import choose
 from .grounding import ground
 from .mdp import Choice, GroundMDP
 from .model import Atom, SymbolicDomain, UserModel
@@ -75,13 +76,15 @@ def backward_induction(mdp: GroundMDP, start: int, steps: int) -> list[dict[int,
     for t in range(len(reach) - 1, -1, -1):
         here: dict[int, _Decision] = {}
         for s, exp in reach[t].items():
-            best: _Decision = (0.0, None, [], float(mdp.is_goal(s)), 0.0)
-            for c, trans in exp:
-                q = c.reward + sum(p * (later[n][0] + (goal_reward if mdp.is_goal(n) else 0.0)) for p, n in trans)
-                if best[1] is None or q > best[0] + TIE * max(1.0, abs(best[0])):
-                    best = (q, c, trans, sum(p * later[n][3] for p, n in trans),
-                            1.0 + sum(p * later[n][4] for p, n in trans))
-            here[s] = best
+            qs = [c.reward + sum(p * (later[n][0] + (goal_reward if mdp.is_goal(n) else 0.0)) for p, n in trans)
+                  for c, trans in exp]
+            value, k = choose(qs, None)  # the planners' one tie rule; no giving up within a horizon
+            if k is None:
+                here[s] = (0.0, None, [], float(mdp.is_goal(s)), 0.0)
+                continue
+            c, trans = exp[k]
+            here[s] = (value, c, trans, sum(p * later[n][3] for p, n in trans),
+                       1.0 + sum(p * later[n][4] for p, n in trans))
         layers[t] = later = here
     return layers
 

@@ -135,8 +135,9 @@ class SearchGraph:
                 deadline.check("heuristic search")
 
     # -- backups
-    def _backup(self, i: int, watch: bool = False) -> float:
-        """Bellman backup of node i; the residual, or inf when ``watch`` and the greedy choice changed."""
+    def _backup(self, i: int, watch: bool = False, keep: bool = False) -> float:
+        """Bellman backup of node i; the residual, or inf when ``watch`` and the greedy choice changed.
+        ``keep``: the current choice stays while it is within the tie tolerance of the best."""
         v, ptr, node, prob, reward = self.v, self.row_ptr, self.tr_node, self.tr_p, self.row_reward
         qs = []
         for r in range(self.first[i], self.stop[i]):
@@ -144,7 +145,8 @@ class SearchGraph:
             for k in range(ptr[r], ptr[r + 1]):
                 acc += prob[k] * v[node[k]]
             qs.append(reward[r] + acc)
-        new, k = choose(qs, self.mdp.penalty)
+        current = self.pol[i] - self.first[i] if keep and self.pol[i] >= 0 else None
+        new, k = choose(qs, self.mdp.penalty, current)
         row = -1 if k is None else self.first[i] + k
         res = abs(new - v[i])
         if watch and row != self.pol[i]:
@@ -157,8 +159,9 @@ class SearchGraph:
         return [] if r < 0 else self.tr_node[self.row_ptr[r]:self.row_ptr[r + 1]]
 
     # -- ILAO*
-    def _pass(self, start: int, deadline: Deadline | None) -> tuple[list[int], int, float]:
-        """One ILAO* pass: (post-order of the visited greedy graph, tips expanded, max residual)."""
+    def _pass(self, start: int, deadline: Deadline | None, keep: bool = True) -> tuple[list[int], int, float]:
+        """One ILAO* pass: (post-order of the visited greedy graph, tips expanded, max residual).
+        ``keep=False``: back up by the plain tie rule (choices move to the first within the tolerance)."""
         post: list[int] = []
         tips: list[int] = []
         seen = {start}
@@ -195,7 +198,7 @@ class SearchGraph:
                 raise
         res = 0.0
         for i in post:
-            res = max(res, self._backup(i, watch=True))
+            res = max(res, self._backup(i, watch=True, keep=keep))
         return post, len(tips), res
 
     def solve(self, start: int, tol: float = 1e-10, deadline: Deadline | None = None,
@@ -209,18 +212,26 @@ class SearchGraph:
         if max_states is None:
             self._limit = None
         passes = idle = 0
+        plain = False  # the last pass backed up by the plain tie rule
         try:
             while True:
                 passes += 1
                 if deadline is not None:
                     deadline.check("heuristic search")
-                post, expanded, res = self._pass(root, deadline)
+                post, expanded, res = self._pass(root, deadline, keep=not plain)
+                log.debug("ILAO* pass %d: %d tips, residual %.3g", passes, expanded, res)
                 if expanded:
-                    idle = 0
+                    idle, plain = 0, False
                     continue
                 if res < tol:  # no tip, no change of the greedy choices, residual below tol: converged
-                    log.debug("ILAO* converged after %d passes, %d expanded", passes, self.expanded)
-                    return post
+                    if plain:
+                        log.debug("ILAO* converged after %d passes, %d expanded", passes, self.expanded)
+                        return post
+                    # converged with kept choices; one pass by the plain rule gives the policy the tie rule
+                    # names (a choice that moves there within the tolerance may open new tips: go on)
+                    plain = True
+                    continue
+                plain = False
                 idle += 1
                 if idle == 1:
                     continue  # a plain ILAO* pass often settles a changed choice more cheaply than converging
@@ -268,24 +279,31 @@ class SearchGraph:
             self.v[:], self.pol[:] = v.tolist(), pol.tolist()
             return
 
-        def sweep() -> float:
+        first = np.asarray(self.first, dtype=np.int64)[active]
+
+        def sweep() -> tuple[float, bool]:
+            """One vectorised backup of every active node: (residual, whether a choice changed)."""
             q = reward + np.bincount(local, weights=prob * v[succ], minlength=len(rows))
-            new, k = choose_rows(q, starts, penalty)
+            chosen = pol[active]  # a node's rows are contiguous: its current row's index into q
+            current = np.where(chosen >= 0, starts + chosen - first, -1)
+            new, k = choose_rows(q, starts, penalty, current)
             new_row = np.where(k < 0, -1, rows[np.maximum(k, 0)])
             res = float(np.max(np.abs(new - v[active]), initial=0.0))
-            if np.any(new_row != pol[active]):
-                res = float("inf")
+            changed = bool(np.any(new_row != pol[active]))
             v[active], pol[active] = new, new_row
-            return res
+            return (float("inf") if changed else res), changed
 
         try:
             for _ in range(50):
                 if not self._evaluate(ids, v, pol):
                     break
-                if sweep() < tol:
+                res, changed = sweep()
+                if res < tol:
                     return
+                if not changed:
+                    break  # a stable policy whose kept near-ties leave a residual: sweeps settle the values
             for it in range(max_sweeps):
-                if sweep() < tol:
+                if sweep()[0] < tol:
                     return
                 if deadline is not None and not it % 64:
                     deadline.check("heuristic search")

@@ -1,8 +1,10 @@
-"""The array-backed search graph: its vectorised tie rule equals the scalar one, and the batched relaxed
-fixpoints equal the per-state ones (ILAO* and LRTDP against value iteration to 1e-9 on the shipped IPPC
+"""The array-backed search graph: its vectorised tie rule equals the scalar one, near ties do not keep
+its convergence busy, and the batched relaxed fixpoints equal the per-state ones (ILAO* and LRTDP against value iteration to 1e-9 on the shipped IPPC
 problems: tests/symbolic/ppddl/test_ppddl.py)."""
 
 from __future__ import annotations
+
+from types import SimpleNamespace
 
 import numpy as np
 import pytest
@@ -12,6 +14,7 @@ from tamp.symbolic.grounding import ground
 from tamp.symbolic.heuristic import HMax
 from tamp.symbolic.mdp import GroundMDP
 from tamp.symbolic.relevance import Relevance
+from tamp.symbolic.search import SearchGraph
 from tamp.symbolic.synthetic import random_domain
 from tamp.symbolic.vi import enumerate_space
 
@@ -26,10 +29,63 @@ def test_vectorised_tie_rule_equals_the_scalar_rule(seed):
     q[near] = np.round(q[near]) + rng.choice([0.0, 0.3, 0.9, 1.1, 3.0], near.sum()) * TIE * np.maximum(1, np.abs(q[near]))
     starts = np.r_[0, np.cumsum(counts)[:-1]]
     values, rows = choose_rows(q, starts, penalty)
+    keep = rng.integers(-1, counts)  # a current choice per state (-1: none), kept while within the tie
+    kept_values, kept_rows = choose_rows(q, starts, penalty, np.where(keep < 0, -1, starts + keep))
     for k, (lo, n) in enumerate(zip(starts, counts)):
         v, i = choose(list(q[lo:lo + n]), penalty)
         assert values[k] == v
         assert rows[k] == (-1 if i is None else lo + i)
+        v, i = choose(list(q[lo:lo + n]), penalty, None if keep[k] < 0 else int(keep[k]))
+        assert kept_values[k] == v
+        assert kept_rows[k] == (-1 if i is None else lo + i)
+    assert np.array_equal(kept_values, values)  # keeping a choice never changes a value
+
+
+class _Zero:
+    """h = 0: an upper bound when every reward is negative."""
+
+    def __call__(self, s):
+        return 0.0
+
+    def many(self, states):
+        return [0.0] * len(states)
+
+
+class _NearTieLoops:
+    """A chain of n states to the goal n. At each, two choices at -1 that stay put or advance at 1/2; the
+    first also falls into a dead end (state -1, -penalty) with probability 2^-40, so its Q is some 1e-9
+    below the second's: inside the tie tolerance (the plain rule names it) but far above the residual
+    tolerance 1e-10, so an exact evaluation of its policy never satisfies the Bellman equation."""
+
+    penalty = 1000.0
+    eps = 2.0 ** -40
+
+    def __init__(self, n):
+        self.n = n
+
+    def is_goal(self, s):
+        return s == self.n
+
+    def expand(self, s):
+        if s < 0:
+            return []
+        return [(SimpleNamespace(reward=-1.0), [(0.5, s), (0.5 - self.eps, s + 1), (self.eps, -1)]),
+                (SimpleNamespace(reward=-1.0), [(0.5, s), (0.5, s + 1)])]
+
+
+@pytest.mark.parametrize("n", [1, 5, 20])
+def test_near_ties_do_not_keep_policy_iteration_busy(n, monkeypatch):
+    """The old check re-evaluated the near-tied policy 50 times per convergence round (triangle p60 spent
+    its 10 minutes so); now a stable policy goes straight to sweeps, and the value is still V* = -2n."""
+    solves = []
+    evaluate = SearchGraph._evaluate
+    monkeypatch.setattr(SearchGraph, "_evaluate", lambda self, *a: solves.append(1) or evaluate(self, *a))
+    g = SearchGraph(_NearTieLoops(n), _Zero())
+    g.solve(0)
+    start = g.node(0)
+    assert g.v[start] == pytest.approx(-2.0 * n, abs=1e-9)
+    assert g.pol[start] == g.first[start]  # the plain rule's choice: the first within the tie tolerance
+    assert len(solves) <= 3
 
 
 @pytest.mark.parametrize("seed", range(40))
