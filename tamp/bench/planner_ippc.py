@@ -115,7 +115,7 @@ def triangle_problem_pddl(k: int) -> str:
 PPDDL = Path(__file__).resolve().parents[2] / "tests" / "symbolic" / "ppddl" / "ippc"
 VI_MAX_STATES = 1_000_000  # the baseline enumerates at most this many states (p04: 843,098; p05: about 20 M)
 VI_CPU_SECONDS = 300.0
-LONG_SIZES = (15, 20, 25, 30, 40, 50, 60, 80)
+LONG_SIZES = (15, 20, 25, 30, 40, 50, 60, 70, 80, 90, 100)
 METHODS = ("search", "lrtdp")  # ILAO* and LRTDP, both with h_max (admissible: optimal)
 
 
@@ -157,12 +157,16 @@ def _peak_mb() -> float:
     return round(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0, 1)
 
 
-def _row(name: str, domain, search_budget, vi: bool) -> dict:
+def _row(name: str, domain, search_budget, vi: bool, skip: dict[str, str] | None = None) -> dict:
+    """``skip``: methods not run (a reason each), e.g. those that failed on a smaller problem."""
     from ..sdk import Budget
 
     row: dict = {"problem": name}
     for method in METHODS:
-        row[method] = _solve(domain, method, search_budget)
+        if skip and method in skip:
+            row[method] = {"status": "not run", "reason": skip[method]}
+        else:
+            row[method] = _solve(domain, method, search_budget)
     search = row["search"]
     row["peak_rss_mb_after_search"] = _peak_mb()
     if vi:
@@ -211,11 +215,14 @@ def ippc(quick: bool = False, long: bool = False) -> dict:
            "largest_triangle_solved_in_60_cpu_s_lrtdp": _largest(triangle, 60.0, "lrtdp")}
     if long:
         long_budget = Budget(seconds=6000.0, max_states=50_000_000, cpu_seconds=600.0)
-        beyond = []
+        beyond: list[dict] = []
+        failed: dict[str, str] = {}  # a method that ran out of budget on a size is not run on larger ones
         for k in LONG_SIZES:
             domain = _imported(tri_domain, triangle_problem_pddl(k), f"p{k:02d}")
-            beyond.append(_row(f"p{k:02d}", domain, long_budget, vi=False))
-            if all(beyond[-1][m]["status"] != "solved" for m in METHODS):
+            beyond.append(_row(f"p{k:02d}", domain, long_budget, vi=False, skip=failed))
+            failed.update({m: f"{beyond[-1][m]['status']} on p{k:02d}" for m in METHODS
+                           if m not in failed and beyond[-1][m]["status"] != "solved"})
+            if len(failed) == len(METHODS):
                 break
         out["triangle_tireworld_beyond_p10"] = beyond
         for m in METHODS:

@@ -24,7 +24,7 @@ from dataclasses import dataclass, field
 
 from ..sdk import Budget, Planner, PlanResult, PlanStats, PlanStatus
 from .grounding import Grounding, ground, static_predicates
-from .bellman import policy_value
+from .bellman import TIE, policy_values
 from .clock import Deadline
 from .heuristic import HEURISTICS, HMax
 from .lrtdp import LRTDPGraph
@@ -192,18 +192,40 @@ def _exceeded(exc: Exception, budget: Budget, best: SymbolicPolicy | None) -> Pl
 
 
 def _best_so_far(ctx: _Context, graph: SearchGraph, mask: int, t0: float, expanded: int) -> SymbolicPolicy:
-    """The greedy policy of an unfinished search: it decides where the search expanded, gives up
-    (for the bounds) or asks for a replan (the executive) elsewhere. Its exact value is a lower bound
-    on the optimum; the search's value at the start (or h there) an upper bound."""
-    def step(s: int):
-        if not graph.settled(s):
-            return None
-        c, trans = graph.greedy(s)
-        return None if c is None else (c.reward, trans)
+    """The best policy of an unfinished search, judged as a user would judge it: by what it surely gets,
+    its exact value when it gives up wherever it has no decision (a lower bound on the optimum; the
+    search's value at the start, or h there, is the upper bound). Two candidates: the greedy policy the
+    search steers by (optimistic values, towards unexplored states, where the executive replans) and the
+    best policy within the explored graph (:meth:`SearchGraph.safe_rows`). The second wins only when its
+    lower bound is higher; where it would give up but the first goes on, it asks for a replan instead.
+    The values the policy reports per state are its evaluated ones."""
+    def step_of(greedy):
+        def step(s: int):
+            if not graph.settled(s):
+                return None
+            c, trans = greedy(s)
+            return None if c is None else (c.reward, trans)
+        return step
 
     start = graph.reduce(mask)
-    lower = policy_value(start, step, ctx.mdp.is_goal, ctx.mdp.penalty)
+    penalty = ctx.mdp.penalty
+    steer = graph.greedy
+    values = policy_values(start, step_of(steer), ctx.mdp.is_goal, penalty)
+    greedy, settled = steer, graph.settled
+    safe = graph.safe_rows()
+
+    def safe_greedy(s: int):
+        return graph.greedy(s, safe)
+
+    safe_values = policy_values(start, step_of(safe_greedy), ctx.mdp.is_goal, penalty)
+    # the bounds count a policy worse than giving up at once as giving up (always possible), so a safe
+    # policy that would only give up sooner never replaces one that explores
+    lower, safe_lower = max(-penalty, values[start]), max(-penalty, safe_values[start])
+    if safe_lower > lower + TIE * max(1.0, abs(lower)):
+        greedy, values, lower = safe_greedy, safe_values, safe_lower
+        settled = lambda s: graph.settled(s) and (safe_greedy(s)[0] is not None or steer(s)[0] is None)  # noqa: E731
     upper = max(lower, graph.upper_bound(start))
-    policy = SymbolicPolicy(ctx.grounding, ctx.mdp, mask, graph.greedy, graph.value, None, graph.reduce, graph.settled)
+    policy = SymbolicPolicy(ctx.grounding, ctx.mdp, mask, greedy, lambda s: values.get(s, -penalty), None,
+                            graph.reduce, settled)
     method = "lrtdp" if isinstance(graph, LRTDPGraph) else "search"
     return policy.finish(t0, expanded, f"{method} (unfinished)", (lower, upper))

@@ -36,6 +36,7 @@ from .vi import StateLimit
 log = logging.getLogger(__name__)
 
 EXPAND_CHUNK = 64  # tips expanded per batch between deadline checks
+SAFE_SWEEPS = 2_000  # sweeps for the best policy within the explored graph once a budget ran out
 
 
 class SearchGraph:
@@ -349,6 +350,32 @@ class SearchGraph:
         self.upper_bounds = False
         return True
 
+    def safe_rows(self, sweeps: int = SAFE_SWEEPS) -> np.ndarray:
+        """Per node the row (-1: give up) of the best policy that gives up wherever the search has not
+        expanded, as far as ``sweeps`` vectorised value-iteration sweeps find it. Values start at giving
+        up (-penalty; goals 0), a lower bound that the sweeps only raise; unexpanded nodes stay there.
+        An unfinished search steers by optimistic values; this is the policy its explored graph surely
+        supports (:func:`tamp.symbolic.planner._best_so_far` takes the better of the two)."""
+        penalty = self.mdp.penalty
+        n = len(self.masks)
+        v = np.full(n, -penalty)
+        v[[i for i in range(n) if self.terminal[i] and self.mdp.is_goal(self.masks[i])]] = 0.0
+        chosen = np.full(n, -1, dtype=np.int64)
+        first, stop = np.asarray(self.first, dtype=np.int64), np.asarray(self.stop, dtype=np.int64)
+        ids = np.flatnonzero((first >= 0) & (stop > first))
+        if not len(ids):
+            return chosen
+        rows, starts, local, succ, prob = self._rows_of(ids)
+        reward = np.asarray(self.row_reward)[rows]
+        for _ in range(sweeps):
+            q = reward + np.bincount(local, weights=prob * v[succ], minlength=len(rows))
+            new, k = choose_rows(q, starts, penalty)
+            res = float(np.max(np.abs(new - v[ids])))
+            v[ids], chosen[ids] = new, np.where(k < 0, -1, rows[np.maximum(k, 0)])
+            if res < 1e-10:
+                break
+        return chosen
+
     # -- queries on full states
     def settled(self, s: int) -> bool:
         """Whether the node of ``s`` has been expanded or needs no expansion (goal, relaxed dead end)."""
@@ -362,16 +389,17 @@ class SearchGraph:
             return self.v[self.node(s)]
         return 0.0 if self.mdp.is_goal(s) else self.bound(s)
 
-    def greedy(self, s: int) -> tuple[Choice | None, list]:
-        """The greedy choice at (the node of) any state and its transitions to successor nodes' states."""
+    def greedy(self, s: int, rows: np.ndarray | None = None) -> tuple[Choice | None, list]:
+        """The greedy choice at (the node of) any state and its transitions to successor nodes' states;
+        ``rows``: per node the row of another policy (:meth:`safe_rows`) instead of the greedy one."""
         i = self.ids.get(self.reduce(s))
         if i is None:
             return None, []
-        c, trans = self._greedy_node(i)
+        c, trans = self._greedy_node(i, None if rows is None else int(rows[i]))
         return c, [(p, self.masks[n]) for p, n in trans]
 
-    def _greedy_node(self, i: int) -> tuple[Choice | None, list[tuple[float, int]]]:
-        r = self.pol[i]
+    def _greedy_node(self, i: int, r: int | None = None) -> tuple[Choice | None, list[tuple[float, int]]]:
+        r = self.pol[i] if r is None else r
         if r < 0:
             return None, []
         lo, hi = self.row_ptr[r], self.row_ptr[r + 1]

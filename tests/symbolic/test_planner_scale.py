@@ -99,6 +99,20 @@ def test_plan_json_writes_each_state_once_with_static_atoms_apart(capsys):
     assert all(0.0 <= row["goal_probability"] <= 1.0 for row in out["policy"])
 
 
+def test_plan_json_on_p04_and_validate_on_p10_stay_small_and_quick(tmp_path, capsys):
+    """Issue 16's figures: `tamp plan --json` on triangle p04 under 10 MB (99 MB once; now some 60 KB)
+    and `tamp validate` on p10 under 2 s (18 s once; in CPU seconds, which load does not inflate)."""
+    import time
+
+    for k in (4, 10):
+        (tmp_path / f"p{k:02d}.yaml").write_text(triangle_tireworld(k))
+    assert main(["plan", str(tmp_path / "p04.yaml"), "--json"]) == 0
+    assert len(capsys.readouterr().out.encode()) < 10_000_000
+    t0 = time.process_time()
+    assert main(["validate", str(tmp_path / "p10.yaml")]) == 0
+    assert time.process_time() - t0 < 2.0
+
+
 def test_plan_summary_and_state_budget_on_the_command_line(tmp_path, capsys):
     path, _ = _problem(3)
     assert main(["plan", str(path), "--summary", "--method", "search"]) == 0

@@ -97,3 +97,43 @@ def test_batched_h_max_and_relevance_equal_the_per_state_fixpoints(seed):
     assert h.many(states) == [h(s) for s in states]
     batched, single = Relevance(mdp.grounding), Relevance(mdp.grounding)
     assert batched.reduce_many(states) == [single.reduce(s) for s in states]
+
+
+class _DetourOrSure:
+    """From 0: a cheap step into a long chain 1..n (h = 0 makes it look free) or a sure -5 to the goal -2."""
+
+    penalty = 100.0
+
+    def __init__(self, n):
+        self.n = n
+
+    def is_goal(self, s):
+        return s == -2
+
+    def expand(self, s):
+        if s == 0:
+            return [(SimpleNamespace(reward=-1.0), [(1.0, 1)]), (SimpleNamespace(reward=-5.0), [(1.0, -2)])]
+        return [(SimpleNamespace(reward=-1.0), [(1.0, -2 if s == self.n else s + 1)])]
+
+
+def test_an_unfinished_search_also_offers_the_best_policy_of_its_explored_graph():
+    from tamp.symbolic.bellman import policy_values
+    from tamp.symbolic.vi import StateLimit
+
+    mdp = _DetourOrSure(30)
+    g = SearchGraph(mdp, _Zero())
+    with pytest.raises(StateLimit):
+        g.solve(0, max_states=5)
+
+    def value_of(rows):
+        def step(s):
+            if not g.settled(s):
+                return None
+            c, trans = g.greedy(s, rows)
+            return None if c is None else (c.reward, trans)
+        return policy_values(0, step, mdp.is_goal, mdp.penalty)[0]
+
+    assert g.greedy(0)[0].reward == -1.0  # the search steers into the chain, which it has not finished
+    assert value_of(None) < -mdp.penalty  # ... so that policy surely gets a few steps, then -penalty
+    safe = g.safe_rows()
+    assert g.greedy(0, safe)[0].reward == -5.0 and value_of(safe) == -5.0
