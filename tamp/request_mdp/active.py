@@ -18,7 +18,7 @@ from typing import Callable
 
 import numpy as np
 
-from .adaptation import load_people
+from .users import load_people
 from .models import Stage1, SuccessClassifier, fit_classifier, read_poses
 from .qlearn import QFunction, Simulator
 from .simrefine import posture_poses
@@ -102,7 +102,7 @@ def refine(spec: Spec, s1: Stage1, retrain: Callable[..., QFunction], labels: in
         known.extend(int(f) for f in found)
         done += k
         clf = fit_classifier(np.array(poses), np.array(known), m.svm_C, m.svm_gamma, m.svm_folds, int(rng.integers(2 ** 31)))
-        s1 = replace(s1, classifier=clf)
+        s1 = replace(s1, classifier=clf, labelled=(np.array(poses), np.array(known)))
         q = retrain(s1)
         rounds.append({"labels": done, "feasible_in_batch": round(float(np.mean(found)), 3), "svm_C": clf.C,
                        "svm_gamma": clf.gamma, "cv_accuracy": round(clf.cv_accuracy, 3)})

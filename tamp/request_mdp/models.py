@@ -214,6 +214,8 @@ class Stage1:
     displacements: DisplacementModel
     classifier: SuccessClassifier
     starts: np.ndarray  # recorded start poses of the training people
+    # the labelled poses the classifier was fitted on (poses.csv, then the stage-3 pybullet labels)
+    labelled: tuple[np.ndarray, np.ndarray] | None = None
 
 
 def fit_stage1(spec: Spec, seed: int) -> Stage1:
@@ -222,7 +224,7 @@ def fit_stage1(spec: Spec, seed: int) -> Stage1:
     disp = fit_displacements(rec, requests, spec.data.people, spec.models.kde_bandwidths, spec.models.kde_folds, seed)
     poses, labels = read_poses(spec.data.poses)
     clf = fit_classifier(poses, labels, spec.models.svm_C, spec.models.svm_gamma, spec.models.svm_folds, seed)
-    return Stage1(disp, clf, start_poses(rec, spec.data.people))
+    return Stage1(disp, clf, start_poses(rec, spec.data.people), (poses, labels))
 
 
 def start_poses(rec: Recordings, people: tuple[str, ...]) -> np.ndarray:
@@ -230,5 +232,10 @@ def start_poses(rec: Recordings, people: tuple[str, ...]) -> np.ndarray:
     which the arm hangs (the person walks up with the arm lowered, the paper's Fig. 5a), so an
     episode needs one to two requests on average."""
     before = rec.before[np.isin(rec.person, people)]
-    hanging = (before[:, 5] - before[:, 2]) < -HANGING_DROP
-    return before[hanging]
+    return before[hanging(before)]
+
+
+def hanging(poses: np.ndarray) -> np.ndarray:
+    """Which poses have the arm hanging (the elbow well below the shoulder); the others have it raised."""
+    poses = np.atleast_2d(poses)
+    return (poses[:, 5] - poses[:, 2]) < -HANGING_DROP

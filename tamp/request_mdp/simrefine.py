@@ -12,7 +12,7 @@ from dataclasses import replace
 
 import numpy as np
 
-from .adaptation import load_people
+from .users import load_people
 from .models import SuccessClassifier
 from .spec import Spec
 

@@ -310,6 +310,7 @@ def test_learn_with_active_pybullet_labels_caches_a_refitted_classifier(tmp_path
 
     base = fit_stage1(plain.spec, int(np.random.default_rng(0).integers(2 ** 31)))
     assert s1.classifier.support.shape != base.classifier.support.shape
+    assert s1.labelled is not None and len(s1.labelled[1]) == dom.spec.data.labelled + 30  # the labels are cached too
 
 
 def test_missing_recordings_say_how_to_record_them(tmp_path):
