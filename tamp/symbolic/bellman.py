@@ -1,9 +1,14 @@
 """Bellman backups, deterministic greedy choice and Markov-chain statistics of a policy.
 
-Shared by value iteration and heuristic search so both break ties the same way:
-the first choice (file order of actions, then speed order, then verbosity order)
+Shared by value iteration, heuristic search and finite-horizon planning so all break ties the
+same way: the first choice (file order of actions, then speed order, then verbosity order)
 whose Q value is within ``TIE`` of the best; giving up (None) only when no choice
 beats ``-penalty``. :func:`choose` applies the rule to one state, :func:`choose_rows` to many.
+
+While heuristic search converges it passes ``keep``, the current choice, which is kept as long as
+it stays within ``TIE`` of the best (standard policy-iteration practice): otherwise values that
+settle onto exact or near ties move the first-within-``TIE`` choice back and forth and every move
+counts as an unconverged policy. The search applies the plain rule once more before it returns.
 """
 
 from __future__ import annotations
@@ -32,27 +37,35 @@ def backup(expansion: Expansion, value: Callable[[int], float], penalty: float) 
     return v, None if k is None else expansion[k][0]
 
 
-def choose(qs: Sequence[float], penalty: float) -> tuple[float, int | None]:
+def choose(qs: Sequence[float], penalty: float | None, keep: int | None = None) -> tuple[float, int | None]:
     """The tie rule on Q values in tie-break order: (max(-penalty, max Q), index of the first Q within
     ``TIE`` of the max), or (-penalty, None) when giving up is as good. :func:`choose_rows` is the same
-    rule on arrays; both sum a Q as ``reward + (p1 v1 + p2 v2 + ...)`` so they agree to the last bit."""
+    rule on arrays; both sum a Q as ``reward + (p1 v1 + p2 v2 + ...)`` so they agree to the last bit.
+    ``penalty=None``: giving up is no option (finite horizon), (0.0, None) only when there is no choice.
+    ``keep``: the index of the current choice, returned instead while its Q is within ``TIE`` of the max."""
     if not qs:
-        return -penalty, None
+        return (0.0 if penalty is None else -penalty), None
     best = max(qs)
-    if best <= -penalty + TIE * max(1.0, penalty):
+    if penalty is not None and best <= -penalty + TIE * max(1.0, penalty):
         return -penalty, None
     cut = best - TIE * max(1.0, abs(best))
+    if keep is not None and qs[keep] >= cut:
+        return best, keep
     return best, next(k for k, q in enumerate(qs) if q >= cut)
 
 
-def choose_rows(q: np.ndarray, starts: np.ndarray, penalty: float) -> tuple[np.ndarray, np.ndarray]:
+def choose_rows(q: np.ndarray, starts: np.ndarray, penalty: float,
+                keep: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
     """:func:`choose` for many states at once: ``q`` holds their rows, state k's from ``starts[k]`` to the
-    next start (every state has a row); per state the value and the chosen row (-1: give up)."""
+    next start (every state has a row); per state the value and the chosen row (-1: give up).
+    ``keep``: per state the current row (an index into ``q``; -1: none)."""
     best = np.maximum.reduceat(q, starts)
     cut = best - TIE * np.maximum(1.0, np.abs(best))
     counts = np.diff(np.r_[starts, len(q)])
     rows = np.arange(len(q))
     first = np.minimum.reduceat(np.where(q >= np.repeat(cut, counts), rows, len(q)), starts)
+    if keep is not None:
+        first = np.where((keep >= 0) & (q[np.maximum(keep, 0)] >= cut), keep, first)
     give_up = best <= -penalty + TIE * max(1.0, penalty)
     return np.where(give_up, -penalty, best), np.where(give_up, -1, first)
 
@@ -83,29 +96,14 @@ def chain_stats(start: int, step: Callable[[int], Sequence[tuple[float, int]] | 
             rows.append(i)
             cols.append(index[s])
             vals.append(p)
-    b_goal = np.zeros(n)
-    if n <= 1500:
-        m = np.eye(n)
-        np.add.at(m, (np.array(rows, dtype=int), np.array(cols, dtype=int)), -np.array(vals))
-        rhs = np.column_stack([b_goal, np.ones(n)])
-        # goal rows are absorbing with goal probability 1 and 0 steps
-        m[goal] = 0.0
-        m[goal, goal] = 1.0
-        rhs[goal, 0], rhs[goal, 1] = 1.0, 0.0
-        absorbing = np.array([t is None and not g for t, g in zip(trans, goal)])
-        rhs[absorbing, 1] = 0.0
-        try:
-            sol = np.linalg.solve(m, rhs)
-            return order, np.clip(sol[:, 0], 0.0, 1.0), sol[:, 1]
-        except np.linalg.LinAlgError:
-            pass
-    g, steps = _iterate(n, rows, cols, vals, goal, [t is None for t in trans])
+    g, steps = _absorption(n, rows, cols, vals, goal, [t is None for t in trans])
     return order, np.clip(g, 0.0, 1.0), steps  # a solve's rounding must not report P = 1.0000000000000004
 
 
-def _iterate(n: int, rows: list[int], cols: list[int], vals: list[float], goal: np.ndarray,
+def _absorption(n: int, rows: list[int], cols: list[int], vals: list[float], goal: np.ndarray,
              absorbing: list[bool]) -> tuple[np.ndarray, np.ndarray]:
-    """Large or improper chains: sparse solve, falling back to fixed-point iteration."""
+    """Sparse solve (a dense one cost 0.27 CPU-s at 1,500 states, this 0.003), falling back to
+    fixed-point iteration for improper chains."""
     import scipy.sparse as sp
     import scipy.sparse.linalg as spl
 
@@ -117,13 +115,15 @@ def _iterate(n: int, rows: list[int], cols: list[int], vals: list[float], goal: 
     g = np.zeros(n)
     steps = np.zeros(n)
     g[goal] = 1.0
-    try:
-        g[transient] = spl.spsolve(a, to_goal)
-        steps[transient] = spl.spsolve(a, np.ones(tt.shape[0]))
-        if np.all(np.isfinite(g)) and np.all(np.isfinite(steps)):
-            return g, steps
-    except RuntimeError:
-        pass
+    with warnings.catch_warnings():  # a singular system (a sure loop) is answered below, not warned about
+        warnings.simplefilter("ignore")
+        try:
+            g[transient] = spl.spsolve(a, to_goal)
+            steps[transient] = spl.spsolve(a, np.ones(tt.shape[0]))
+            if np.all(np.isfinite(g)) and np.all(np.isfinite(steps)):
+                return g, steps
+        except RuntimeError:
+            pass
     gt, st = np.zeros(tt.shape[0]), np.zeros(tt.shape[0])
     for _ in range(100_000):  # improper parts keep growing expected steps; cap them
         ng, ns = tt @ gt + to_goal, tt @ st + 1.0
@@ -135,10 +135,11 @@ def _iterate(n: int, rows: list[int], cols: list[int], vals: list[float], goal: 
     return g, steps
 
 
-def policy_value(start: int, step: Callable[[int], tuple[float, Sequence[tuple[float, int]]] | None],
-                 is_goal: Callable[[int], bool], penalty: float) -> float:
-    """The expected total reward from ``start`` of a policy that gives up (-penalty) where ``step``
-    is None: ``step(s)`` is (reward, transitions). A lower bound on the optimal value."""
+def policy_values(start: int, step: Callable[[int], tuple[float, Sequence[tuple[float, int]]] | None],
+                  is_goal: Callable[[int], bool], penalty: float) -> dict[int, float]:
+    """The expected total reward, from each state a policy reaches from ``start``, of that policy giving
+    up (-penalty) where ``step`` is None: ``step(s)`` is (reward, transitions). With -penalty (giving up
+    at once), lower bounds on the optimal values."""
     import scipy.sparse as sp
     import scipy.sparse.linalg as spl
 
@@ -161,8 +162,8 @@ def policy_value(start: int, step: Callable[[int], tuple[float, Sequence[tuple[f
     with warnings.catch_warnings():  # a singular system (a sure loop) is answered below, not warned about
         warnings.simplefilter("ignore")
         try:
-            v0 = float(np.atleast_1d(spl.spsolve(a, np.array(b)))[0])
+            x = np.atleast_1d(spl.spsolve(a, np.array(b)))
         except RuntimeError:
-            v0 = -np.inf
-    # a policy that may loop forever has no finite value; giving up at once is always possible
-    return max(-penalty, v0) if np.isfinite(v0) else -penalty
+            x = np.full(n, -np.inf)
+    # a policy that may loop forever has no finite value: counted as giving up, which is always possible
+    return dict(zip(order, np.where(np.isfinite(x), x, -penalty).tolist()))

@@ -36,6 +36,7 @@ from .vi import StateLimit
 log = logging.getLogger(__name__)
 
 EXPAND_CHUNK = 64  # tips expanded per batch between deadline checks
+SAFE_SWEEPS = 2_000  # sweeps for the best policy within the explored graph once a budget ran out
 
 
 class SearchGraph:
@@ -135,8 +136,9 @@ class SearchGraph:
                 deadline.check("heuristic search")
 
     # -- backups
-    def _backup(self, i: int, watch: bool = False) -> float:
-        """Bellman backup of node i; the residual, or inf when ``watch`` and the greedy choice changed."""
+    def _backup(self, i: int, watch: bool = False, keep: bool = False) -> float:
+        """Bellman backup of node i; the residual, or inf when ``watch`` and the greedy choice changed.
+        ``keep``: the current choice stays while it is within the tie tolerance of the best."""
         v, ptr, node, prob, reward = self.v, self.row_ptr, self.tr_node, self.tr_p, self.row_reward
         qs = []
         for r in range(self.first[i], self.stop[i]):
@@ -144,7 +146,8 @@ class SearchGraph:
             for k in range(ptr[r], ptr[r + 1]):
                 acc += prob[k] * v[node[k]]
             qs.append(reward[r] + acc)
-        new, k = choose(qs, self.mdp.penalty)
+        current = self.pol[i] - self.first[i] if keep and self.pol[i] >= 0 else None
+        new, k = choose(qs, self.mdp.penalty, current)
         row = -1 if k is None else self.first[i] + k
         res = abs(new - v[i])
         if watch and row != self.pol[i]:
@@ -157,8 +160,9 @@ class SearchGraph:
         return [] if r < 0 else self.tr_node[self.row_ptr[r]:self.row_ptr[r + 1]]
 
     # -- ILAO*
-    def _pass(self, start: int, deadline: Deadline | None) -> tuple[list[int], int, float]:
-        """One ILAO* pass: (post-order of the visited greedy graph, tips expanded, max residual)."""
+    def _pass(self, start: int, deadline: Deadline | None, keep: bool = True) -> tuple[list[int], int, float]:
+        """One ILAO* pass: (post-order of the visited greedy graph, tips expanded, max residual).
+        ``keep=False``: back up by the plain tie rule (choices move to the first within the tolerance)."""
         post: list[int] = []
         tips: list[int] = []
         seen = {start}
@@ -195,7 +199,7 @@ class SearchGraph:
                 raise
         res = 0.0
         for i in post:
-            res = max(res, self._backup(i, watch=True))
+            res = max(res, self._backup(i, watch=True, keep=keep))
         return post, len(tips), res
 
     def solve(self, start: int, tol: float = 1e-10, deadline: Deadline | None = None,
@@ -209,18 +213,26 @@ class SearchGraph:
         if max_states is None:
             self._limit = None
         passes = idle = 0
+        plain = False  # the last pass backed up by the plain tie rule
         try:
             while True:
                 passes += 1
                 if deadline is not None:
                     deadline.check("heuristic search")
-                post, expanded, res = self._pass(root, deadline)
+                post, expanded, res = self._pass(root, deadline, keep=not plain)
+                log.debug("ILAO* pass %d: %d tips, residual %.3g", passes, expanded, res)
                 if expanded:
-                    idle = 0
+                    idle, plain = 0, False
                     continue
                 if res < tol:  # no tip, no change of the greedy choices, residual below tol: converged
-                    log.debug("ILAO* converged after %d passes, %d expanded", passes, self.expanded)
-                    return post
+                    if plain:
+                        log.debug("ILAO* converged after %d passes, %d expanded", passes, self.expanded)
+                        return post
+                    # converged with kept choices; one pass by the plain rule gives the policy the tie rule
+                    # names (a choice that moves there within the tolerance may open new tips: go on)
+                    plain = True
+                    continue
+                plain = False
                 idle += 1
                 if idle == 1:
                     continue  # a plain ILAO* pass often settles a changed choice more cheaply than converging
@@ -268,24 +280,31 @@ class SearchGraph:
             self.v[:], self.pol[:] = v.tolist(), pol.tolist()
             return
 
-        def sweep() -> float:
+        first = np.asarray(self.first, dtype=np.int64)[active]
+
+        def sweep() -> tuple[float, bool]:
+            """One vectorised backup of every active node: (residual, whether a choice changed)."""
             q = reward + np.bincount(local, weights=prob * v[succ], minlength=len(rows))
-            new, k = choose_rows(q, starts, penalty)
+            chosen = pol[active]  # a node's rows are contiguous: its current row's index into q
+            current = np.where(chosen >= 0, starts + chosen - first, -1)
+            new, k = choose_rows(q, starts, penalty, current)
             new_row = np.where(k < 0, -1, rows[np.maximum(k, 0)])
             res = float(np.max(np.abs(new - v[active]), initial=0.0))
-            if np.any(new_row != pol[active]):
-                res = float("inf")
+            changed = bool(np.any(new_row != pol[active]))
             v[active], pol[active] = new, new_row
-            return res
+            return (float("inf") if changed else res), changed
 
         try:
             for _ in range(50):
                 if not self._evaluate(ids, v, pol):
                     break
-                if sweep() < tol:
+                res, changed = sweep()
+                if res < tol:
                     return
+                if not changed:
+                    break  # a stable policy whose kept near-ties leave a residual: sweeps settle the values
             for it in range(max_sweeps):
-                if sweep() < tol:
+                if sweep()[0] < tol:
                     return
                 if deadline is not None and not it % 64:
                     deadline.check("heuristic search")
@@ -331,6 +350,32 @@ class SearchGraph:
         self.upper_bounds = False
         return True
 
+    def safe_rows(self, sweeps: int = SAFE_SWEEPS) -> np.ndarray:
+        """Per node the row (-1: give up) of the best policy that gives up wherever the search has not
+        expanded, as far as ``sweeps`` vectorised value-iteration sweeps find it. Values start at giving
+        up (-penalty; goals 0), a lower bound that the sweeps only raise; unexpanded nodes stay there.
+        An unfinished search steers by optimistic values; this is the policy its explored graph surely
+        supports (:func:`tamp.symbolic.planner._best_so_far` takes the better of the two)."""
+        penalty = self.mdp.penalty
+        n = len(self.masks)
+        v = np.full(n, -penalty)
+        v[[i for i in range(n) if self.terminal[i] and self.mdp.is_goal(self.masks[i])]] = 0.0
+        chosen = np.full(n, -1, dtype=np.int64)
+        first, stop = np.asarray(self.first, dtype=np.int64), np.asarray(self.stop, dtype=np.int64)
+        ids = np.flatnonzero((first >= 0) & (stop > first))
+        if not len(ids):
+            return chosen
+        rows, starts, local, succ, prob = self._rows_of(ids)
+        reward = np.asarray(self.row_reward)[rows]
+        for _ in range(sweeps):
+            q = reward + np.bincount(local, weights=prob * v[succ], minlength=len(rows))
+            new, k = choose_rows(q, starts, penalty)
+            res = float(np.max(np.abs(new - v[ids])))
+            v[ids], chosen[ids] = new, np.where(k < 0, -1, rows[np.maximum(k, 0)])
+            if res < 1e-10:
+                break
+        return chosen
+
     # -- queries on full states
     def settled(self, s: int) -> bool:
         """Whether the node of ``s`` has been expanded or needs no expansion (goal, relaxed dead end)."""
@@ -344,16 +389,17 @@ class SearchGraph:
             return self.v[self.node(s)]
         return 0.0 if self.mdp.is_goal(s) else self.bound(s)
 
-    def greedy(self, s: int) -> tuple[Choice | None, list]:
-        """The greedy choice at (the node of) any state and its transitions to successor nodes' states."""
+    def greedy(self, s: int, rows: np.ndarray | None = None) -> tuple[Choice | None, list]:
+        """The greedy choice at (the node of) any state and its transitions to successor nodes' states;
+        ``rows``: per node the row of another policy (:meth:`safe_rows`) instead of the greedy one."""
         i = self.ids.get(self.reduce(s))
         if i is None:
             return None, []
-        c, trans = self._greedy_node(i)
+        c, trans = self._greedy_node(i, None if rows is None else int(rows[i]))
         return c, [(p, self.masks[n]) for p, n in trans]
 
-    def _greedy_node(self, i: int) -> tuple[Choice | None, list[tuple[float, int]]]:
-        r = self.pol[i]
+    def _greedy_node(self, i: int, r: int | None = None) -> tuple[Choice | None, list[tuple[float, int]]]:
+        r = self.pol[i] if r is None else r
         if r < 0:
             return None, []
         lo, hi = self.row_ptr[r], self.row_ptr[r + 1]
