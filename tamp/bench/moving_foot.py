@@ -1,14 +1,24 @@
 """`tamp bench shoe-sim`, online frames: the foot moves 5 cm and turns 20 degrees half-way through a motion.
 
-The motion is regenerated from the current tool state for the moved foot (``generate_online``)
-and ruckig bridges onto the new reference. Measured against the same primitive generated from
-scratch (from the motion's start) for the moved foot: the final position error, the final
-heading error (a parallel gripper: modulo 180 degrees), for a primitive learned with orientation the
-final orientation error of the tool and of the shoe it holds (to the from-scratch primitive's end), the executed path's RMSE to that
-primitive's path (nearest points, over the whole motion and after the move; time-aligned over the same
-window from the move on and from when the foot came to rest, and how long after that the tool stays
-more than 1 cm off), jerk-limit violations. The first half went toward the foot where it was, so the
-tool starts the regenerated rest off the from-scratch path (``gap_to_scratch_at_move_m``).
+The motion is regenerated from the current tool state for the moved foot (``generate_online``) and
+ruckig bridges onto the new reference. Measured: the final position error to the from-scratch
+primitive's end, the final heading error (a parallel gripper: modulo 180 degrees), for a primitive
+learned with orientation the final orientation error of the tool and of the shoe it holds, and
+jerk-limit violations. The path, two ways:
+
+- Against the primitive generated from the motion's start for the moved foot (the issue's measure as
+  first written): nearest points over the whole motion and after the move, and time-aligned from the
+  move on and from when the foot came to rest, with the seconds until the tool stays within 1 cm.
+  This includes geometry: the first half went toward the foot where it was, so the tool is
+  ``gap_to_scratch_at_move_m`` off that path when the foot begins to move and
+  ``gap_to_scratch_at_foot_rest_m`` when it comes to rest; ``..._one_bridge_floor_m`` is what that
+  gap alone leaves in the measure if one ideal bridge closed it.
+- Re-planned (``replanned_rmse_from_*``): from a re-evaluation on, the executed path against the
+  primitive generated anew, independently of the world, from the tool's state at that tick for the
+  final frames (``generate_online``, time-aligned): what the primitive does from there had the frames
+  been where they are. From the last regeneration (the foot at rest, the frames final) this is the
+  measure the robot can be held to; from the first one the foot still moves for ``MOVE_SECONDS``,
+  which that counterfactual does not know.
 """
 
 from __future__ import annotations
@@ -94,6 +104,17 @@ def _replanned(run: dict, targets, factor: float, tick: int) -> np.ndarray:
     return rest.x[1:]
 
 
+def _one_bridge_floor(gap0: float, ticks: int, dt: float) -> float:
+    """The time-aligned RMSE over ``ticks`` of a tool ``gap0`` off the from-scratch path that closed the gap
+    in one ideal minimum-jerk bridge of ``BRIDGE_SECONDS`` and was exactly on that path afterwards: what
+    the geometry alone leaves in the measure from the foot's rest on (the real rest also has to track)."""
+    from robots.follow import BRIDGE_SECONDS
+
+    u = np.minimum(1.0, np.arange(ticks) * dt / BRIDGE_SECONDS)
+    share = u ** 3 * (10.0 - 15.0 * u + 6.0 * u * u)
+    return float(gap0 * np.sqrt(np.mean((1.0 - share) ** 2)))
+
+
 def _rms_rows(a: np.ndarray, b: np.ndarray) -> float:
     n = min(len(a), len(b))
     tail = b[-1:] if len(b) < len(a) else b  # a reference that ended: its last sample (the motion is at rest there)
@@ -148,6 +169,7 @@ def moved_foot(domain, user, action: str, level: str = "medium") -> dict:
             # foot came to rest: how fast the regenerated rest closes the gap the first half left
             "aligned_rmse_after_move_m": round(float(np.sqrt(np.mean(_aligned(path, scratch, moved_at) ** 2))), 4),
             "aligned_rmse_after_foot_rest_m": round(float(np.sqrt(np.mean(gap ** 2))), 4),
+            "aligned_after_foot_rest_one_bridge_floor_m": round(_one_bridge_floor(float(gap[0]), len(gap), dt), 4),
             "seconds_to_within_1cm_after_foot_rest": round(float((within[-1] + 1 if within.size else 0) * dt), 2),
             **replanned,
             "jerk_violations": m.get("jerk_violations"), "safety_violations": len(m.get("violations", []) or []),
