@@ -14,9 +14,12 @@
   difference between speed levels.
 - Model selection: leave-one-out RMSE of every fixed K in 3..12 against ``states: auto`` (whose
   K is chosen in each fold from the nine training demonstrations only, by cross-validated
-  reproduction error), per shipped primitive and on synthetic two-frame 2-D position + velocity
-  sets (seed 7; seeds 2027 and 4242 held out, each fixed before its results were seen); BIC's choice for
-  comparison.
+  reproduction error), per primitive on the position-only ``demos/`` sets and on the shipped pose
+  sets (``demos_pose/``, approach and insertion with the tool's orientation), and on synthetic
+  two-frame 2-D position + velocity sets (seed 7; seeds 2027, 4242 and 6151 held out, each fixed
+  before its results were seen); BIC's choice for comparison. Per set the folds' noise: auto's
+  paired per-fold difference to the best fixed K with its standard error, and the RMSE of a K chosen
+  for each fold from the other folds' fixed-K results (a selection that never sees its test fold).
 - Timings (medians): fit of 10 demos x 200 steps x 3 frames with K = 6, generation of 200 steps,
   ProMP conditioning; baselines: batch least-squares LQT, scikit-learn's GaussianMixture on the
   stacked frame views.
