@@ -116,7 +116,9 @@ def build(spec: Spec, progress: Progress | None = None) -> Trained:
     finally:
         check.close()
     log.info("stage 3 against pybullet: %s", report)
-    return Trained(q, s1, {**trained.report, "active_learning": report})
+    c = s1.classifier  # the report's svm is the deployed (refitted) classifier's
+    svm = {"C": c.C, "gamma": c.gamma, "cv_accuracy": round(c.cv_accuracy, 3)}
+    return Trained(q, s1, {**trained.report, "svm": svm, "stage1_svm": trained.report["svm"], "active_learning": report})
 
 
 def _arrays(trained: Trained) -> dict[str, np.ndarray]:
@@ -127,7 +129,15 @@ def _arrays(trained: Trained) -> dict[str, np.ndarray]:
                 report=np.array(json.dumps(trained.report)), starts=s1.starts, bandwidths=np.array(d.bandwidths),
                 requests=np.array(d.requests), clf_mean=c.mean, clf_scale=c.scale, clf_support=c.support,
                 clf_dual=c.dual, clf_scalars=np.array([c.intercept, c.gamma, c.prob_a, c.prob_b, c.C, c.cv_accuracy]),
-                **disp)
+                **disp, **_labelled(s1))
+
+
+def _labelled(s1: Stage1) -> dict[str, np.ndarray]:
+    """The classifier's training labels, kept so it can be refitted or analysed without pybullet."""
+    if s1.labelled is None:
+        return {}
+    poses, feasible = s1.labelled
+    return {"labelled_poses": np.asarray(poses, dtype=float), "labelled_feasible": np.asarray(feasible, dtype=float)}
 
 
 def _decode(a: dict) -> tuple[QFunction, dict, Stage1]:
@@ -142,7 +152,8 @@ def _decode(a: dict) -> tuple[QFunction, dict, Stage1]:
                              tuple(float(b) for b in a["bandwidths"]))
     ic, g, pa, pb, C, acc = (float(v) for v in a["clf_scalars"])
     clf = SuccessClassifier(a["clf_mean"], a["clf_scale"], a["clf_support"], a["clf_dual"], ic, g, pa, pb, C, acc)
-    return q, json.loads(str(a["report"])), Stage1(disp, clf, a["starts"])
+    labelled = (a["labelled_poses"], a["labelled_feasible"].astype(int)) if "labelled_poses" in a else None
+    return q, json.loads(str(a["report"])), Stage1(disp, clf, a["starts"], labelled)
 
 
 def _read(path: Path) -> tuple[QFunction, dict, Stage1]:
