@@ -107,7 +107,7 @@ def learned_motion(robot: "Robot", trajectory, q0: np.ndarray, ik_stride: int):
     if path is None:
         return None, "", why
     if planner != "primitive":
-        timed = time_path(densify(path), vmax, amax, robot.session.dt)
+        timed = time_path(densify(path), vmax, amax, robot.session.dt, jmax=np.asarray(lim.jerk, float))
         return CheckedTiming(timed, timed.duration), planner, ""
     times = np.asarray(trajectory.times, float)[idx]
     return check_timing(timed_in_time(times, qs, robot.session.dt), vmax, amax), planner, ""

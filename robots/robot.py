@@ -119,7 +119,7 @@ class Robot:
             goal = trajectory.pose(n - 1)
         vmax, amax = limits.scaled(self.session.scene.robot.limits)
         try:
-            timed = time_path(path, vmax, amax, self.session.dt)
+            timed = time_path(path, vmax, amax, self.session.dt, jmax=self.session.scene.robot.limits.jerk)
         except RuntimeError as exc:
             return Motion(self, None, limits, planner=planner, reason=str(exc))
         reference = trajectory.positions if isinstance(trajectory, CartesianTrajectory) else None

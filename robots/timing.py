@@ -76,12 +76,17 @@ def resample(path: np.ndarray, step: float) -> np.ndarray:
 
 
 def time_path(path: np.ndarray, vmax: np.ndarray, amax: np.ndarray, dt: float = 0.01,
-              gridpoints: int | None = None) -> TimedPath:
-    """Time-optimal timing of ``path`` (N, dof) under symmetric limits, sampled every ``dt``."""
-    import time
+              gridpoints: int | None = None, jmax: np.ndarray | None = None, check: bool = True) -> TimedPath:
+    """Time-optimal timing of ``path`` (N, dof) under symmetric limits, sampled every ``dt``.
 
-    import toppra as ta
-    import toppra.algorithm as algo
+    toppra enforces the limits only at its grid points; between them, where the path bends
+    sharply (the corners of an OMPL path), the joint accelerations can run several times past
+    them. So the samples are checked as the safety monitor sees them (finite differences at
+    ``dt``, from rest, against ``vmax``, ``amax`` and ``jmax`` when given), the grid is refined
+    where they break a limit and the path re-timed, and only if that does not suffice are
+    toppra's limits tightened by the remaining overshoot (:func:`_checked_toppra`). ``check``
+    False returns toppra's first timing unchecked (to measure one solve).
+    """
     logging.getLogger("toppra").setLevel(logging.WARNING)
     path = np.asarray(path, dtype=float)
     # resample uniformly by joint-space arc length: a primitive's samples cluster where it is slow
@@ -91,23 +96,80 @@ def time_path(path: np.ndarray, vmax: np.ndarray, amax: np.ndarray, dt: float = 
     if len(path) < 2:  # nothing to move
         z = np.zeros_like(path[:1])
         return TimedPath(np.zeros(1), path[:1], z, z, 0.0, 0)
+    import toppra as ta
+
     seg = np.linalg.norm(np.diff(path, axis=0), axis=1)
     s = np.concatenate([[0.0], np.cumsum(seg)])
     s /= s[-1]
     spline = ta.SplineInterpolator(s, path, bc_type="clamped")
-    pc_v, pc_a = _constraints(tuple(map(float, vmax)), tuple(map(float, amax)))
     n_grid = gridpoints or max(50, min(400, 4 * len(path)))
-    grid = np.linspace(0.0, 1.0, n_grid + 1)
-    instance = algo.TOPPRA([pc_v, pc_a], spline, gridpoints=grid, parametrizer="ParametrizeConstAccel")
-    t0 = time.perf_counter()
-    traj = instance.compute_trajectory(0.0, 0.0)
-    solve = time.perf_counter() - t0
-    if traj is None:
-        raise RuntimeError("toppra found no parameterisation within the limits")
-    duration = float(traj.duration)
-    n = max(2, int(np.ceil(duration / dt)) + 1)
-    t = np.linspace(0.0, duration, n)
-    return TimedPath(t, traj(t), traj(t, 1), traj(t, 2), solve, n_grid)
+    return _checked_toppra(spline, np.linspace(0.0, 1.0, n_grid + 1), np.asarray(vmax, float),
+                           np.asarray(amax, float), dt, jmax, check)
+
+
+REFINE_SPLIT = 4  # a grid interval near a sample beyond a limit is split into this many
+REFINE_ROUNDS = 4  # grid refinements before toppra's limits are tightened instead
+MAX_GRIDPOINTS = 6000  # toppra's cost grows linearly with the grid: a refinement stops here
+
+
+def sample_overshoot(q: np.ndarray, dt: float, vmax: np.ndarray, amax: np.ndarray,
+                     jmax: np.ndarray | None = None) -> np.ndarray:
+    """Per sample of ``q`` (N, dof): the largest ratio of a joint's velocity, acceleration or jerk to its limit.
+
+    The derivatives are finite differences at ``dt`` from rest at ``q[0]``, as the safety monitor
+    (:class:`robots.safety.SafetyMonitor`) computes them from the commanded samples.
+    """
+    h = np.vstack([np.repeat(q[:1], 3, axis=0), q])
+    ratios = [np.abs(np.diff(h, 1, axis=0)[2:]) / dt / vmax, np.abs(np.diff(h, 2, axis=0)[1:]) / dt**2 / amax]
+    if jmax is not None:
+        ratios.append(np.abs(np.diff(h, 3, axis=0)) / dt**3 / jmax)
+    return np.max(np.hstack(ratios), axis=1)
+
+
+def _refined(grid: np.ndarray, sd: np.ndarray, bad_times: np.ndarray) -> np.ndarray:
+    """``grid`` with the intervals around ``bad_times`` (and their neighbours) split into REFINE_SPLIT."""
+    # the time at each grid point under toppra's constant path acceleration between them
+    dts = 2.0 * np.diff(grid) / np.maximum(sd[1:] + sd[:-1], 1e-12)
+    t_grid = np.concatenate([[0.0], np.cumsum(dts)])
+    hit = np.clip(np.searchsorted(t_grid, bad_times) - 1, 0, len(grid) - 2)
+    marked = np.unique(np.clip(np.concatenate([hit - 1, hit, hit + 1]), 0, len(grid) - 2))
+    extra = [grid[i] + (grid[i + 1] - grid[i]) * np.arange(1, REFINE_SPLIT) / REFINE_SPLIT for i in marked]
+    return np.unique(np.concatenate([grid, *extra]))
+
+
+def _checked_toppra(spline, grid: np.ndarray, vmax: np.ndarray, amax: np.ndarray, dt: float,
+                    jmax: np.ndarray | None, check: bool = True) -> TimedPath:
+    """toppra on ``grid``, its samples checked (:func:`sample_overshoot`) and the grid refined until they pass."""
+    import time
+
+    import toppra.algorithm as algo
+
+    v_use, a_use, solve, rounds = vmax, amax, 0.0, 0
+    for _ in range(REFINE_ROUNDS + 8):
+        pc_v, pc_a = _constraints(tuple(map(float, v_use)), tuple(map(float, a_use)))
+        instance = algo.TOPPRA([pc_v, pc_a], spline, gridpoints=grid, parametrizer="ParametrizeConstAccel")
+        t0 = time.perf_counter()
+        traj = instance.compute_trajectory(0.0, 0.0)
+        solve += time.perf_counter() - t0
+        if traj is None:
+            raise RuntimeError("toppra found no parameterisation within the limits")
+        duration = float(traj.duration)
+        n = max(2, int(np.ceil(duration / dt)) + 1)
+        t = np.linspace(0.0, duration, n)
+        timed = TimedPath(t, traj(t), traj(t, 1), traj(t, 2), solve, len(grid) - 1)
+        if not check:
+            return timed
+        over = sample_overshoot(timed.q, float(t[1] - t[0]), vmax, amax, jmax)
+        if over.max() <= 1.0:
+            return timed
+        if rounds < REFINE_ROUNDS and len(grid) < MAX_GRIDPOINTS:  # toppra missed a bend between grid points
+            grid = _refined(grid, instance.problem_data.sd_vec, t[over > 1.0])
+            rounds += 1
+        else:  # what the grid cannot catch: slower everywhere, by a duration factor that cancels the overshoot
+            f = np.sqrt(over.max() * 1.01)
+            v_use, a_use = v_use / f, a_use / f**2
+        log.debug("toppra's timing breaks the limits by %.2fx between grid points: re-timed", over.max())
+    raise RuntimeError("toppra's timing keeps breaking the limits between its grid points")
 
 
 def timed_in_time(times: np.ndarray, q: np.ndarray, dt: float) -> TimedPath:

@@ -120,7 +120,7 @@ def _measure(robot_name: str, n_queries: int, n_ik: int, n_checks: int, seed: in
         for i in range(min(20, n_queries)):
             path = densify(np.vstack([goals["table"][i % len(goals["table"])], desc.home,
                                       goals[person_regions[0]][i % len(goals[person_regions[0]])]]))
-            tp_t.append(time_path(path, v, a, 0.01, gridpoints=100).solve_time)
+            tp_t.append(time_path(path, v, a, 0.01, gridpoints=100, check=False).solve_time)
         out["toppra_ms_per_100_gridpoints"] = round(statistics.median(tp_t) * 1e3, 3)
         # ruckig: one update per control cycle while the target jumps (a moving frame); the first
         # update after each jump recomputes the whole jerk-limited trajectory

@@ -11,7 +11,7 @@ from robots.description import Limits
 from robots.kinematics import Kinematics
 from robots.png import write_png
 from robots.safety import SafetyMonitor
-from robots.timing import densify, scaled_limits, time_path
+from robots.timing import densify, sample_overshoot, scaled_limits, time_path
 from robots.tracking import OnlineTracker
 from robots.transit import plan_transit
 
@@ -96,6 +96,19 @@ def test_toppra_duration_scales_with_the_speed_factor_and_respects_limits(sessio
         durations.append(tp.duration)
     assert durations[0] / durations[1] == pytest.approx(1.5, rel=0.03)
     assert durations[2] / durations[1] == pytest.approx(0.6, rel=0.03)
+
+
+def test_toppra_timing_of_a_cornered_path_keeps_the_limits_between_its_grid_points():
+    # an OMPL-like polyline: its spline bends sharply at the corners, narrower than toppra's grid
+    path = densify(np.array([[0, 0, 0], [1, 0.5, -0.5], [0.2, 1.2, 0.3], [1.1, 0.4, 1.0]], float))
+    v, a, j = np.full(3, 1.0), np.full(3, 3.0), np.full(3, 500.0)
+    raw = time_path(path, v, a, 0.01, check=False)
+    assert sample_overshoot(raw.q, 0.01, v, a).max() > 1.2  # toppra alone runs past the limit between grid points
+    tp = time_path(path, v, a, 0.01, jmax=j)
+    assert sample_overshoot(tp.q, 0.01, v, a, j).max() <= 1.0  # finite differences, as the safety monitor sees them
+    assert np.allclose(tp.q[[0, -1]], path[[0, -1]], atol=1e-6)
+    # not slowed more than the limits need: about the duration a much finer uniform grid gives
+    assert tp.duration == pytest.approx(time_path(path, v, a, 0.01, gridpoints=6000, check=False).duration, rel=0.05)
 
 
 def test_ruckig_retarget_mid_motion_has_no_jump_in_position_velocity_or_acceleration():
