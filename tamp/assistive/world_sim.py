@@ -49,15 +49,23 @@ HOLD_CLEARANCE = 0.01  # m above the part's top where the descent to the contact
 _IDLE: dict[tuple, object] = {}  # idle pybullet sessions by (scene file, robot): reused, reset to the scene
 
 
+def _closest(stats: dict) -> str | None:
+    return stats.get("closest_motion", stats.get("motion"))
+
+
 def _merged(stats: dict, *others: dict) -> dict:
-    """The behaviour's motion figures with those of the pick and the way home: every violation, the closer approach."""
+    """The behaviour's motion figures with those of the pick and the way home: every violation, the closer
+    approach and the motion that came closest (``closest_motion``)."""
     out = dict(stats)
+    if out.get("min_person_distance") is not None:
+        out["closest_motion"] = _closest(out)
     for o in others:
         if not o:
             continue
         out["violations"] = list(out.get("violations", [])) + list(o.get("violations", []))
-        d = [x for x in (out.get("min_person_distance"), o.get("min_person_distance")) if x is not None]
-        out["min_person_distance"] = min(d) if d else None
+        mine, theirs = out.get("min_person_distance"), o.get("min_person_distance")
+        if theirs is not None and (mine is None or theirs < mine):
+            out["min_person_distance"], out["closest_motion"] = theirs, _closest(o)
     return out
 
 
@@ -127,7 +135,7 @@ class SimBench(SteppedWorld):
         self._hold = None
         self._closing: tuple | None = None  # set while the arm is free (see _worker_tick)
         self._ready: str | None = None  # the tool prepared in the gripper for the retrieval expected next
-        self._stopped = False
+        self._stopped = ""  # why a motion of this step was stopped by the safety monitor ("" while none was)
         self.violations = 0
         self.min_distance = math.inf
         self.sensing_mismatches: list[str] = []  # observations whose sensed atoms differ from the worker's real progress
@@ -274,7 +282,8 @@ class SimBench(SteppedWorld):
             chores: list = []
             yield from self._tidy(factor, t, chores, events, keep=prepare)
             s = self.session
-            if prepare is not None and not self._closing[-1] and prepare not in s.carried_by_person and prepare not in s.held:
+            if prepare is not None and not self._stopped and not self._closing[-1] and prepare not in s.carried_by_person \
+                    and prepare not in s.held:
                 _, why = yield from self._pick(prepare, factor, t, chores)
                 if why:
                     events.append(f"the {prepare} is not prepared: {why}")
@@ -350,7 +359,8 @@ class SimBench(SteppedWorld):
 
     def _run(self, motion, what: str, factor: float, t: list, stats: list) -> StepRun:
         """Run one motion of a behaviour; returns (finished, why it failed or None). A motion the safety
-        monitor stopped is remembered: the step then ends STOPPED, not FAILED."""
+        monitor stopped is remembered (``self._stopped``: why): the step then ends STOPPED, not FAILED, and the
+        arm's only motion after it is the way home."""
         if motion.timed is None:
             return False, f"{what}: {motion.result.reason}"
         finished = yield from self._moving(motion, factor, t)
@@ -358,8 +368,8 @@ class SimBench(SteppedWorld):
         out["violations"] = [f"{what}: {v}" for v in out.get("violations", [])]  # which motion, for the bench's list
         stats.append({**out, "planner": motion.result.planner, "motion": what})
         if motion.result.status.name == "STOPPED":
-            self._stopped = True
-            return finished, f"{what}: {motion.result.reason}"
+            self._stopped = f"{what}: {motion.result.reason}"
+            return finished, self._stopped
         return finished, None
 
     def _pick(self, tool: str, factor: float, t: list, stats: list) -> StepRun:
@@ -449,11 +459,15 @@ class SimBench(SteppedWorld):
                 if why:
                     log.warning("tidying: %s", why)
                     events.append(f"the {tool} stays where it lies: {why}")
+                    if self._stopped:
+                        return  # after a safety stop the arm only goes home
                     continue
             _, why = yield from self._put_back(tool, factor, t, stats)
             if why:
                 log.warning("tidying: %s", why)
                 events.append(f"the {tool} is not back on the rack: {why}")
+                if self._stopped:
+                    return
                 continue
             events.append(f"returned the {tool} to the rack")
 
@@ -516,6 +530,8 @@ class SimBench(SteppedWorld):
         skill, the worker's arm reaches its posture; then the step ends."""
         back: list = []
         for tool in [o for o in self.session.held if o in self.tool_rest and o != self._ready]:  # ended before it was given
+            if self._stopped:
+                break  # after a safety stop the arm only goes home
             _, why = yield from self._put_back(tool, 1.0, t, back)
             events.append(f"returned the {tool} to the rack" if not why else f"the {tool} is not back on the rack: {why}")
         if back:
@@ -523,6 +539,12 @@ class SimBench(SteppedWorld):
         home = yield from self._go_home(t)
         yield from self._arm_settles(t)
         stats = {**_merged(stats, home), "sensing_match": self._sensed_atoms() == self.sim.observe().atoms}
+        return self._step_end(t, events, stats)
+
+    def _step_end(self, t: list, events: list[str], stats: dict) -> StepResult:
+        """The step's result once its motions are over: SUCCEEDED, or STOPPED if the safety monitor stopped one."""
+        if self._stopped:
+            return StepResult(StepStatus.STOPPED, t[0], tuple(events), stats, reason=self._stopped)
         return StepResult(StepStatus.SUCCEEDED, t[0], tuple(events), stats)
 
     def _set_down(self, tool: str, spots: dict) -> None:
@@ -564,9 +586,11 @@ class SimBench(SteppedWorld):
             self._worker_tick(self.session.dt, factor, hold_at_end=True)
             yield Tick(StepStatus.RUNNING, t[0], min(self.sim.progress, 0.99))
         self.violations += len(back.result.stats.violations)
+        if back.result.status.name == "STOPPED":
+            self._stopped = self._stopped or f"home: {back.result.reason}"
         out = back.result.stats.to_json()
         out["violations"] = [f"home: {v}" for v in out.get("violations", [])]
-        out["home_duration"] = out.get("duration")
+        out["home_duration"], out["motion"] = out.get("duration"), "home"
         return out
 
     def _checker_for(self, behaviour) -> None:
@@ -589,12 +613,13 @@ class SimBench(SteppedWorld):
     def _failed(self, t: list, events: list, stats: list, why: str, tried: Attempt) -> StepRun:
         """A motion of the behaviour could not be planned or ended early: the arm goes back home (a planned
         transit; the worker works on meanwhile) and the failure is evidence against the behaviour in this task
-        state, as a rejection is (``WorkerSim.reject``: tried in this subtask, then counted by the learner)."""
+        state, as a rejection is (``WorkerSim.reject``: tried in this subtask, then counted by the learner). After a
+        safety stop the held tool is not returned: the arm's only motion is the way home."""
         self._end_hold()
         self._pose_for_skill()
         back: list = []
         self._ready = None
-        for tool in [o for o in self.session.held if o in self.tool_rest]:
+        for tool in [o for o in self.session.held if o in self.tool_rest and not self._stopped]:  # a stop: home only
             _, not_back = yield from self._put_back(tool, 1.0, t, back)
             events.append(f"returned the {tool} to the rack" if not not_back else f"the {tool} is not back on the rack: {not_back}")
         stats = list(stats) + back
@@ -603,7 +628,7 @@ class SimBench(SteppedWorld):
         events.append(f"{tried.behaviour} failed after {t[0]:.1f} s: {why}")
         merged = _merged(stats[0], *stats[1:], home) if stats else home
         status = StepStatus.STOPPED if self._stopped else StepStatus.FAILED
-        return StepResult(status, t[0], tuple(events), merged, reason=why)
+        return StepResult(status, t[0], tuple(events), merged, reason=self._stopped or why)
 
     def perform(self, step: Step) -> StepRun:
         sim, dt = self.sim, self.session.dt
@@ -615,12 +640,15 @@ class SimBench(SteppedWorld):
         prepare = dict(self.settings.tools).get(ahead[1].split("(")[0]) if len(ahead) == 2 and \
             self.model.behaviour(ahead[0]).cls == "retrieval" else None
         t, events = [0.0], []
+        self._stopped = ""
         try:
             if behaviour == WAIT:
                 chores, closed = yield from self._free_arm((WAIT, WAIT, 0.0, target), 1.0, t, events, prepare)
                 stats = _merged(chores[0], *chores[1:]) if chores else {}
                 if closed:
                     return (yield from self._after_subtask(t, events, stats))
+                if self._stopped:  # a chore was stopped: the step ends (the arm went home)
+                    return self._step_end(t, events, stats)
                 while not self._work(1.0):
                     t[0] += dt
                     yield Tick(StepStatus.RUNNING, t[0], min(sim.progress, 0.99))
@@ -631,7 +659,7 @@ class SimBench(SteppedWorld):
             slow = sim.worker.simulated.interference if rejects else 1.0
             tool = dict(self.settings.tools).get(target.split("(")[0]) if b.cls == "retrieval" else None
             motions: list[dict] = []
-            finished, self._stopped = False, False
+            finished = False
             for other in [o for o in self.session.held if o in self.tool_rest and o != tool]:  # prepared for help not given
                 f, why = yield from self._put_back(other, slow, t, motions)
                 finished = finished or f
@@ -695,7 +723,7 @@ class SimBench(SteppedWorld):
                     contact = self._end_hold()
                     self._pose_for_skill()  # the worker goes back to the work while the arm retreats
                     back: list = []
-                    if tool is not None and tool in self.session.held:  # the tool nobody took goes back to the rack
+                    if tool is not None and tool in self.session.held and not self._stopped:  # the tool nobody took: to the rack
                         _, not_back = yield from self._put_back(tool, slow, t, back)
                         events.append(f"returned the {tool} to the rack" if not not_back else
                                       f"the {tool} is not back on the rack: {not_back}")
@@ -703,7 +731,7 @@ class SimBench(SteppedWorld):
                     out = _merged(stats, *back, home)
                     if contact:
                         out["contact"] = contact
-                    return StepResult(StepStatus.SUCCEEDED, t[0], tuple(events), out)
+                    return self._step_end(t, events, out)
                 yield Tick(StepStatus.RUNNING, t[0], min(sim.progress, 0.99))
             factor = sim.help_factor(behaviour, inst, target)
             if tool is not None:  # the worker has the tool: the arm is free to tidy and go home meanwhile
@@ -712,6 +740,8 @@ class SimBench(SteppedWorld):
                 stats = _merged(stats, *chores)
                 if closed:
                     return (yield from self._after_subtask(t, events, stats))
+                if self._stopped:  # a chore was stopped: the step ends, counted like a failed motion of the behaviour
+                    return (yield from self._failed(t, events, [stats], self._stopped, tried))
             while True:
                 # a stabilising hold helps only while its contact holds
                 if self._work(factor if self._hold is None or self._hold.in_contact() else 1.0):
@@ -731,12 +761,13 @@ class SimBench(SteppedWorld):
             _IDLE[self._key] = self.session  # reused by the next episode of this scene
 
 
-def sim_bench(domain, users, quick: bool, seed: int = 6) -> dict:
+def sim_bench(domain, users, quick: bool, seed: int = 6, only: tuple[str, ...] | None = None) -> dict:
     """The task-time figures in pybullet: per worker, the learning assistant from nothing over the
     benchmark's episodes (its time after episode 30, as in the symbolic world), no assistance and the
     best non-personalised fixed policy over as many episodes, with every motion's safety figures, the
     stabilising holds' measured contact forces, the picks, and whether the sensed atoms matched the
-    worker's real progress after every subtask."""
+    worker's real progress after every subtask. ``only`` runs these workers alone (a block that fits
+    the CPU); the fixed policy is still the best one over all ``users``."""
     import time
 
     from ..executive import run_seeded
@@ -751,6 +782,8 @@ def sim_bench(domain, users, quick: bool, seed: int = 6) -> dict:
     results: list = []
     episodes = 0
     for w, user in users.items():
+        if only is not None and w not in only:
+            continue
         u = replace(user, memory="{}")
         learned = []
         for e in range(n):
@@ -782,12 +815,14 @@ def _sim_figures(results: list) -> dict:
     holds = [m["contact"] for m in motion if m.get("contact")]
     picks = sum(1 for r in results for e in r.events if e.startswith("picked the "))
     checked = [m["sensing_match"] for m in motion if "sensing_match" in m]
+    closest = min((m for m in motion if m.get("min_person_distance") is not None), key=lambda m: m["min_person_distance"],
+                  default=None)
     out = {"steps": len(results), "safety_violations": sum(len(m.get("violations", [])) for m in motion),
            "failed_steps": sum(1 for r in results if r.status.value == "failed"),
            "stopped_steps": sum(1 for r in results if r.status.value == "stopped"),
            "failures": sorted({r.reason for r in results if r.status.value in ("failed", "stopped")})[:5],
-           "min_person_distance": min((m["min_person_distance"] for m in motion if m.get("min_person_distance") is not None),
-                                      default=None),
+           "min_person_distance": closest["min_person_distance"] if closest else None,
+           "closest_motion": _closest(closest) if closest else None,
            "violations": sorted({v for m in motion for v in m.get("violations", [])})[:10],
            "retrieval": {"picks": picks, "handed_over": sum(1 for r in results for e in r.events if " takes the " in e
                                                              and "tray" not in e),

@@ -183,3 +183,44 @@ def test_a_failed_motion_sends_the_arm_home_and_counts_against_the_behaviour(dom
         assert [a.outcome for a in w.sim.attempts] == ["failed"]
     finally:
         w.close()
+
+
+@pytest.mark.slow
+@pytest.mark.sim
+def test_a_safety_stop_while_returning_a_tool_ends_the_step(domain):
+    """The drill lies where ana laid it down; while the arm is free (a wait step) the robot returns it. The
+    monitor stops the return's transit (an injected violation): the step ends STOPPED at once, the arm's only
+    motion after the stop is the way home (the drill stays in the gripper), nothing else is tidied or prepared."""
+    from robots.safety import Violation
+    from tamp.assistive.model import WAIT
+    from tamp.assistive.state import Attempt
+    from tamp.sdk import Step
+
+    w = open_world(domain, WorldConfig("sim", _ana(domain), np.random.default_rng(4), ()))
+    try:
+        assert w.sim.skill.label == "place_base()"
+        w._close_subtask(Attempt(WAIT, WAIT, 5.0, "waited", 0.0, "place_base()"), [])  # the base in the jig
+        w._set_down("drill", dict(w.settings.set_down))  # as if ana had drilled
+        monitor, motions = w.robot.monitor, []
+        reset, check = monitor.reset, monitor.check
+
+        def counting_reset(q, tool):
+            motions.append(0)
+            reset(q, tool)
+
+        def stopping_check(t, q, tool, dist):
+            out = check(t, q, tool, dist)
+            motions[-1] += 1
+            if len(motions) == 4 and motions[-1] == 5:  # pick: transit, descent, lift; then the return's transit
+                out = out + [Violation("acceleration", t, 0, 99.0, 15.0)]
+                monitor.stats.violations.append(out[-1])
+            return out
+
+        monitor.reset, monitor.check = counting_reset, stopping_check
+        result = w.execute(Step(WAIT, (WAIT, w.sim.skill.label), motion=True))
+        assert result.status.value == "stopped" and result.reason.startswith("return drill (transit): acceleration")
+        assert len(motions) == 5  # the way home was the only motion after the stop
+        assert np.max(np.abs(w.session.robot.q() - w.home)) < 1e-3 and "drill" in w.session.held
+        assert not any(e.startswith(("returned the", "prepared the")) for e in result.events)
+    finally:
+        w.close()
