@@ -84,8 +84,9 @@ def time_path(path: np.ndarray, vmax: np.ndarray, amax: np.ndarray, dt: float = 
     them. So the samples are checked as the safety monitor sees them (finite differences at
     ``dt``, from rest, against ``vmax``, ``amax`` and ``jmax`` when given), the grid is refined
     where they break a limit and the path re-timed, and only if that does not suffice are
-    toppra's limits tightened by the remaining overshoot (:func:`_checked_toppra`). ``check``
-    False returns toppra's first timing unchecked (to measure one solve).
+    toppra's limits tightened by the remaining overshoot (:func:`_checked_toppra`). toppra is
+    given HEADROOM of the limits, so that a smooth path passes at the first solve. ``check``
+    False returns toppra's timing within the full limits, unchecked (to measure one solve).
     """
     logging.getLogger("toppra").setLevel(logging.WARNING)
     path = np.asarray(path, dtype=float)
@@ -107,6 +108,7 @@ def time_path(path: np.ndarray, vmax: np.ndarray, amax: np.ndarray, dt: float = 
                            np.asarray(amax, float), dt, jmax, check)
 
 
+HEADROOM = 0.97  # of the limits toppra is given: on a smooth path the overshoot between grid points stays inside
 REFINE_SPLIT = 4  # a grid interval near a sample beyond a limit is split into this many
 REFINE_ROUNDS = 4  # grid refinements before toppra's limits are tightened instead
 MAX_GRIDPOINTS = 6000  # toppra's cost grows linearly with the grid: a refinement stops here
@@ -144,7 +146,8 @@ def _checked_toppra(spline, grid: np.ndarray, vmax: np.ndarray, amax: np.ndarray
 
     import toppra.algorithm as algo
 
-    v_use, a_use, solve, rounds = vmax, amax, 0.0, 0
+    room = HEADROOM if check else 1.0
+    v_use, a_use, solve, rounds = vmax * room, amax * room, 0.0, 0
     for _ in range(REFINE_ROUNDS + 8):
         pc_v, pc_a = _constraints(tuple(map(float, v_use)), tuple(map(float, a_use)))
         instance = algo.TOPPRA([pc_v, pc_a], spline, gridpoints=grid, parametrizer="ParametrizeConstAccel")

@@ -41,11 +41,12 @@ def test_motion_status_values():
 
 
 # the stats the blocking Robot.execute_path reported for _away_path before Robot.follow existed; since
-# toppra's samples are checked between its grid points (its grid refined at the path's corner) the motion
-# is slightly quicker there: 1.64 s instead of 1.67 s at factor 1, peak tool speeds 0.6115 / 1.0149 m/s
-BEFORE = {1.0: {"duration": 1.64, "path_length": 0.3579, "joint_path_length": 1.3202, "peak_speed": 0.6115,
+# toppra's samples are checked between its grid points (toppra given 97 % of the limits, its grid refined
+# at the path's corner) durations are 1.70 / 1.02 s instead of 1.67 / 1.01 s, peak tool speeds 0.5963 / 0.9933
+# instead of 0.6148 / 1.0161 m/s
+BEFORE = {1.0: {"duration": 1.7, "path_length": 0.3579, "joint_path_length": 1.3202, "peak_speed": 0.5963,
                 "min_person_distance": 0.1518, "violations": []},
-          0.6: {"duration": 1.01, "path_length": 0.3579, "joint_path_length": 1.3201, "peak_speed": 1.0149,
+          0.6: {"duration": 1.02, "path_length": 0.3579, "joint_path_length": 1.3201, "peak_speed": 0.9933,
                 "min_person_distance": 0.1518, "violations": []}}
 
 
