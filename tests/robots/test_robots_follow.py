@@ -1,5 +1,5 @@
-"""Robot.follow: the Motion life cycle (update, stop, result), tracking a frame, and equality with the
-blocking execute_path of before (commit 28af963) on the same joint path."""
+"""Robot.follow: the Motion life cycle (update, stop, result), tracking a frame, and the figures of the
+blocking execute_path of before (commit 28af963) on the same joint path (as toppra's checked timing gives them)."""
 
 import numpy as np
 import pytest
@@ -40,10 +40,13 @@ def test_motion_status_values():
     assert not MotionStatus.RUNNING.ended and all(s.ended for s in MotionStatus if s is not MotionStatus.RUNNING)
 
 
-# the stats the blocking Robot.execute_path reported for _away_path before Robot.follow existed
-BEFORE = {1.0: {"duration": 1.67, "path_length": 0.3579, "joint_path_length": 1.3202, "peak_speed": 0.6148,
+# the stats the blocking Robot.execute_path reported for _away_path before Robot.follow existed; since
+# toppra's samples are checked between its grid points (toppra given 97 % of the limits, its grid refined
+# at the path's corner) durations are 1.70 / 1.02 s instead of 1.67 / 1.01 s, peak tool speeds 0.5963 / 0.9933
+# instead of 0.6148 / 1.0161 m/s
+BEFORE = {1.0: {"duration": 1.7, "path_length": 0.3579, "joint_path_length": 1.3202, "peak_speed": 0.5963,
                 "min_person_distance": 0.1518, "violations": []},
-          0.6: {"duration": 1.01, "path_length": 0.3579, "joint_path_length": 1.3201, "peak_speed": 1.0161,
+          0.6: {"duration": 1.02, "path_length": 0.3579, "joint_path_length": 1.3201, "peak_speed": 0.9933,
                 "min_person_distance": 0.1518, "violations": []}}
 
 
