@@ -7,6 +7,12 @@ integral loop on the measured normal force (the sum of pybullet's contact-point 
 between the robot's links and the part) until it holds at the wanted force. Once the force has
 settled the contact is sampled every few ticks (a held part and a still arm change nothing in
 between), so a long hold costs little. What touched the person in the meantime is summed too.
+
+A hold is a monitored motion like any other: every tick the person's clearance to the robot is measured
+as :class:`robots.follow.Motion` does (the collision checker's declared contacts are the only segments
+allowed closer), and the first breach of the safety monitor's distance is the hold's ``violation``: the
+caller stops the hold there, as the monitor stops a motion. The arm pressing still does not make a
+worker's hand sweeping through it safe.
 """
 
 from __future__ import annotations
@@ -36,6 +42,8 @@ class ContactStats:
     settle_seconds: float | None = None
     person_force: float = 0.0
     physics_steps: int = 0
+    min_person_distance: float = float("inf")
+    violations: list[str] = field(default_factory=list)
 
     def to_json(self, target: float) -> dict:
         held = self.samples[len(self.samples) // 4:] or [0.0]  # after the press has built up
@@ -43,7 +51,9 @@ class ContactStats:
                 "min_force": round(float(np.min(held)), 2), "max_force": round(float(np.max(self.samples or [0.0])), 2),
                 "hold_seconds": round(self.seconds, 2), "in_contact_seconds": round(self.in_contact_seconds, 2),
                 "settle_seconds": None if self.settle_seconds is None else round(self.settle_seconds, 2),
-                "person_contact_force": round(self.person_force, 2), "physics_steps": self.physics_steps}
+                "person_contact_force": round(self.person_force, 2), "physics_steps": self.physics_steps,
+                "min_person_distance": None if self.min_person_distance == float("inf") else round(self.min_person_distance, 4),
+                "violations": list(self.violations)}
 
 
 class ContactHold:
@@ -53,6 +63,7 @@ class ContactHold:
         from .bullet import p
 
         s = self.session = robot.session
+        self.robot = robot
         self.part, self.force = part, float(force)
         self.body = s.objects[part]
         self.q_surface, self.q_pressed = np.asarray(q_surface, float), np.asarray(q_pressed, float)
@@ -101,7 +112,27 @@ class ContactHold:
         if f > 0.2 * self.force:
             st.in_contact_seconds += dt
         s.sync()
+        self._watch_person()
         return f
+
+    @property
+    def violation(self) -> str:
+        """The first safety violation of the hold ("" while there is none)."""
+        return self.stats.violations[0] if self.stats.violations else ""
+
+    def _watch_person(self) -> None:
+        """The monitor's person check of this tick: within 0.2 m exactly every tick, up to 1 m every 10th."""
+        from .safety import Violation
+
+        st, checker = self.stats, self.robot.checker
+        horizon = 1.0 if self._tick % 10 == 0 else 0.2
+        d = checker.person_distance(horizon=horizon)
+        if d >= horizon:  # nothing within the horizon: unknown beyond it, not "at" it
+            d = float("inf") if horizon < 1.0 else horizon
+        st.min_person_distance = min(st.min_person_distance, d)
+        limit = self.robot.monitor.min_person_distance
+        if d < limit and not st.violations:
+            st.violations.append(Violation("person_distance", st.seconds, None, float(d), limit).describe())
 
     def in_contact(self) -> bool:
         return bool(self.stats.samples) and self.stats.samples[-1] > 0.2 * self.force

@@ -12,6 +12,15 @@ person:                            # standing: thighs and shins straight down, t
   points:
     offer: {frame: right_hand, offset: [0.14, 0.0, 0.06]}     # where a tool is held out: just in front of the working hand
     hand_side: {frame: right_hand, offset: [0.05, 0.12, 0.10]} # beside the hand, where a guide shows the next screw
+  reactions:                       # this worker's arms (the default vocabulary's angles are for a seated person)
+    withdraw_hand:                 # taking the part away: the hand comes back off the part toward the body (rest:
+      description: the right hand is pulled back off the part to the body   # simulation.yaml), not up over the bench
+      evidence: too_quick
+      when: [0.2, 0.5]
+      reflex: true
+      motion: {from: current, set: {right_shoulder_pitch: -56.3, right_shoulder_abduction: 2.6, right_elbow: 119.2}, rate: 200}
+      makes: {inside: {value: false, wait: 1.5}}
+      points: [right_hand, right_wrist]
 objects:
   pedestal: {shape: box, size: [0.24, 0.24, 0.88], pose: {xyz: [0.0, 0.0, 0.44]}, color: [0.3, 0.3, 0.32, 1]}
   bench: {shape: box, size: [0.50, 1.00, 0.88], pose: {xyz: [0.58, 0.0, 0.44]}, color: [0.7, 0.6, 0.45, 1]}

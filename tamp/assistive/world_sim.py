@@ -46,6 +46,7 @@ PICK_HOVER = 0.12  # m above a tool where the pick's transit ends and its descen
 GRASP_HEIGHT = 0.01  # m of the tool centre point above the tool's origin when the fingers close
 HOLD_FORCE = 10.0  # N the stabilising fingertips press the part with
 HOLD_CLEARANCE = 0.01  # m above the part's top where the descent to the contact stops
+CLEARANCE_WAIT = 3.0  # s the arm stands still at most, waiting for the worker to be clear of it before it moves off
 _IDLE: dict[tuple, object] = {}  # idle pybullet sessions by (scene file, robot): reused, reset to the scene
 
 
@@ -133,6 +134,7 @@ class SimBench(SteppedWorld):
         self.sim = WorkerSim(model, config.user, config.rng, self.settings, tuple(config.events))
         self._models: dict = {}
         self._hold = None
+        self._leave: np.ndarray | None = None  # the tool position above a hold where the way home starts (see _press)
         self._closing: tuple | None = None  # set while the arm is free (see _worker_tick)
         self._ready: str | None = None  # the tool prepared in the gripper for the retrieval expected next
         self._stopped = ""  # why a motion of this step was stopped by the safety monitor ("" while none was)
@@ -296,14 +298,14 @@ class SimBench(SteppedWorld):
         finally:
             self._closing = None
 
-    def _moving(self, motion, factor: float, t: list) -> StepRun:
+    def _moving(self, motion, factor: float, t: list, hold_at_end: bool = False) -> StepRun:
         """Follow ``motion`` tick by tick while the worker works; returns whether the subtask finished."""
         finished = False
         while not self._body_then(motion).ended:
             t[0] += self.session.dt
             if self._hold is not None:
                 self._hold.update(self.session.dt)
-            finished = self._worker_tick(self.session.dt, factor) or finished
+            finished = self._worker_tick(self.session.dt, factor, hold_at_end) or finished
             yield Tick(StepStatus.RUNNING, t[0], min(self.sim.progress, 0.99))
         res = motion.result
         self.violations += len(res.stats.violations)
@@ -357,13 +359,13 @@ class SimBench(SteppedWorld):
             s.robot.set_q(q0)
             s.sync()
 
-    def _run(self, motion, what: str, factor: float, t: list, stats: list) -> StepRun:
+    def _run(self, motion, what: str, factor: float, t: list, stats: list, hold_at_end: bool = False) -> StepRun:
         """Run one motion of a behaviour; returns (finished, why it failed or None). A motion the safety
         monitor stopped is remembered (``self._stopped``: why): the step then ends STOPPED, not FAILED, and the
         arm's only motion after it is the way home."""
         if motion.timed is None:
             return False, f"{what}: {motion.result.reason}"
-        finished = yield from self._moving(motion, factor, t)
+        finished = yield from self._moving(motion, factor, t, hold_at_end)
         out = motion.result.stats.to_json()
         out["violations"] = [f"{what}: {v}" for v in out.get("violations", [])]  # which motion, for the bench's list
         stats.append({**out, "planner": motion.result.planner, "motion": what})
@@ -477,6 +479,7 @@ class SimBench(SteppedWorld):
 
         s = self.session
         top = float(s.object_bounds(part)[1][2])
+        self._leave = s.robot.tool_pose()[:3, 3].copy()  # the way out of the hold is the way in: straight up to here
         finished, why = yield from self._run(self._vertical(top + HOLD_CLEARANCE), f"hold {part} (descent)", factor, t, stats)
         if why:
             return finished, why
@@ -496,19 +499,54 @@ class SimBench(SteppedWorld):
         return finished, None
 
     def _end_hold(self) -> dict:
+        """Stop pressing (the arm stays where the hold left it, until the way home rises from it); the hold's
+        measured contact."""
         if self._hold is None:
             return {}
         self._hold.release()
         out = self._hold.stats.to_json(HOLD_FORCE)
+        out["part"] = self._hold.part
         self._hold = None
+        return out
+
+    @staticmethod
+    def _with_hold(stats: dict, contact: dict) -> dict:
+        """The step's motion figures with the hold's: its contact, its closest approach and any violation."""
+        if not contact:
+            return stats
+        what = f"hold {contact['part']}"
+        hold = {"motion": what, "min_person_distance": contact["min_person_distance"],
+                "violations": [f"{what}: {v}" for v in contact["violations"]]}
+        return {**_merged(stats, hold), "contact": contact}
+
+    def _hold_stopped(self) -> str:
+        """Why the safety monitor stops the hold now ("" while it holds safely); remembered as a stop."""
+        if self._hold is None or not self._hold.violation:
+            return ""
+        self._stopped = self._stopped or f"hold {self._hold.part}: {self._hold.violation}"
+        return self._stopped
+
+    def _leave_hold(self, t: list, factor: float) -> StepRun:
+        """After a hold the way home starts straight up, the way the fingers came down, before any transit:
+        monitored like every motion (no contact with the person allowed), the worker working on meanwhile."""
+        start, self._leave = self._leave, None
+        if start is None:
+            return []
+        tool = self.session.robot.tool_pose()[:3, 3]
+        if np.linalg.norm(tool[:2] - start[:2]) > 0.01 or tool[2] >= start[2] - 1e-3:
+            return []  # the arm is elsewhere by now (a preempted step moved on)
+        self._checker_for(None)
+        out: list = []
+        _, why = yield from self._run(self._vertical(float(start[2])), "leave hold (rise)", factor, t, out,
+                                      hold_at_end=self._closing is None)
+        if why and not self._stopped:
+            log.warning("leaving the hold: %s", why)
         return out
 
     # ------------------------------------------------------------------ a step
     def _end_subtask(self, attempt: Attempt, t: list, events: list[str], stats: dict) -> StepRun:
         """The worker's skill took effect (:meth:`_close_subtask`), then the robot's way home (:meth:`_after_subtask`)."""
-        contact = self._end_hold()
-        if contact:
-            stats = {**stats, "contact": contact}
+        stats = self._with_hold(stats, self._end_hold())
         self._close_subtask(attempt, events)
         return (yield from self._after_subtask(t, events, stats))
 
@@ -573,7 +611,25 @@ class SimBench(SteppedWorld):
 
     def _go_home(self, t: list, factor: float = 1.0) -> StepRun:
         """Back to the home configuration while the worker goes on with the current subtask (at ``factor``:
-        with the help they have, e.g. the tool in hand)."""
+        with the help they have, e.g. the tool in hand). The arm first waits, still, until the worker is clear of it
+        (after a stop they may be right at it), and from a hold it rises off the part (:meth:`_leave_hold`)."""
+        yield from self._await_clearance(t, factor)
+        rise = yield from self._leave_hold(t, factor)
+        home = yield from self._transit_home(t, factor)
+        return _merged(home, *rise) if rise and home else (rise[0] if rise else home)
+
+    def _await_clearance(self, t: list, factor: float) -> StepRun:
+        """Stand still while the worker is within the person margin of the arm (no motion may start there), at
+        most CLEARANCE_WAIT seconds; the worker works on meanwhile."""
+        margin, waited = self.session.scene.person_margin, 0.0
+        while waited < CLEARANCE_WAIT and self.robot.checker.person_distance(horizon=margin) < margin:
+            waited += self.session.dt
+            t[0] += self.session.dt
+            self._tick()
+            self._worker_tick(self.session.dt, factor, hold_at_end=self._closing is None)
+            yield Tick(StepStatus.RUNNING, t[0], min(self.sim.progress, 0.99))
+
+    def _transit_home(self, t: list, factor: float) -> StepRun:
         if np.max(np.abs(self.session.robot.q() - self.home)) < 1e-3:
             return {}
         self._checker_for(None)
@@ -615,7 +671,7 @@ class SimBench(SteppedWorld):
         transit; the worker works on meanwhile) and the failure is evidence against the behaviour in this task
         state, as a rejection is (``WorkerSim.reject``: tried in this subtask, then counted by the learner). After a
         safety stop the held tool is not returned: the arm's only motion is the way home."""
-        self._end_hold()
+        contact = self._end_hold()
         self._pose_for_skill()
         back: list = []
         self._ready = None
@@ -626,7 +682,7 @@ class SimBench(SteppedWorld):
         home = yield from self._go_home(t)
         self.sim.reject(replace(tried, seconds=t[0]))
         events.append(f"{tried.behaviour} failed after {t[0]:.1f} s: {why}")
-        merged = _merged(stats[0], *stats[1:], home) if stats else home
+        merged = self._with_hold(_merged(stats[0], *stats[1:], home) if stats else home, contact)
         status = StepStatus.STOPPED if self._stopped else StepStatus.FAILED
         return StepResult(status, t[0], tuple(events), merged, reason=self._stopped or why)
 
@@ -706,7 +762,10 @@ class SimBench(SteppedWorld):
             while True:
                 t[0] += dt
                 in_phase += dt
-                if self._work(slow):
+                done = self._work(slow)
+                if self._hold_stopped():  # the worker came too close to the holding arm: a safety stop
+                    return (yield from self._failed(t, events, [stats], self._stopped, tried))
+                if done:
                     return (yield from self._end_subtask(Attempt(behaviour, inst, t[0], "waited", monitor.confidence, target), t, events, stats))
                 if engage is not None and in_phase >= engage:
                     if tool is not None:
@@ -721,17 +780,14 @@ class SimBench(SteppedWorld):
                     events.append(f"{behaviour} rejected: the worker {PHRASES.get(rejects, rejects)} (confidence {monitor.confidence:.2f} "
                                   f"after {in_phase:.1f} s in {b.phases[b.worker_phase].name})")
                     contact = self._end_hold()
-                    self._pose_for_skill()  # the worker goes back to the work while the arm retreats
+                    self._pose_for_skill()  # the worker goes back to the work while the arm rises and goes home
                     back: list = []
                     if tool is not None and tool in self.session.held and not self._stopped:  # the tool nobody took: to the rack
                         _, not_back = yield from self._put_back(tool, slow, t, back)
                         events.append(f"returned the {tool} to the rack" if not not_back else
                                       f"the {tool} is not back on the rack: {not_back}")
                     home = yield from self._go_home(t)
-                    out = _merged(stats, *back, home)
-                    if contact:
-                        out["contact"] = contact
-                    return self._step_end(t, events, out)
+                    return self._step_end(t, events, self._with_hold(_merged(stats, *back, home), contact))
                 yield Tick(StepStatus.RUNNING, t[0], min(sim.progress, 0.99))
             factor = sim.help_factor(behaviour, inst, target)
             if tool is not None:  # the worker has the tool: the arm is free to tidy and go home meanwhile
@@ -744,7 +800,10 @@ class SimBench(SteppedWorld):
                     return (yield from self._failed(t, events, [stats], self._stopped, tried))
             while True:
                 # a stabilising hold helps only while its contact holds
-                if self._work(factor if self._hold is None or self._hold.in_contact() else 1.0):
+                done = self._work(factor if self._hold is None or self._hold.in_contact() else 1.0)
+                if self._hold_stopped():
+                    return (yield from self._failed(t, events, [stats], self._stopped, tried))
+                if done:
                     break
                 t[0] += dt
                 yield Tick(StepStatus.RUNNING, t[0], min(sim.progress, 0.99))

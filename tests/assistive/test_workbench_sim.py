@@ -224,3 +224,86 @@ def test_a_safety_stop_while_returning_a_tool_ends_the_step(domain):
         assert not any(e.startswith(("returned the", "prepared the")) for e in result.events)
     finally:
         w.close()
+
+
+def _tool_paths(w) -> list[list[np.ndarray]]:
+    """The tool positions the safety monitor sees, one list per motion (a fresh list at each monitor reset)."""
+    monitor, paths = w.robot.monitor, []
+    reset, check = monitor.reset, monitor.check
+
+    def recording_reset(q, tool):
+        paths.append([np.asarray(tool, float)])
+        reset(q, tool)
+
+    def recording_check(t, q, tool, dist):
+        paths[-1].append(np.asarray(tool, float))
+        return check(t, q, tool, dist)
+
+    monitor.reset, monitor.check = recording_reset, recording_check
+    return paths
+
+
+@pytest.mark.slow
+@pytest.mark.sim
+def test_a_rejected_hold_rises_off_the_part_before_the_way_home(domain):
+    """ben (sore wrist) takes the part away from the stabilising hold at drill(left): the rejection is recognised,
+    the fingers leave the part straight up the way they came down, and only then does the transit home start,
+    all of it monitored and clear of his hand (the old way home started beside it and was stopped at once)."""
+    from tamp.assistive.model import WAIT
+    from tamp.assistive.state import Attempt
+    from tamp.sdk import Step
+
+    ben = domain.load_user(DOMAIN.parent / "users" / "ben_sore.yaml")
+    w = open_world(domain, WorldConfig("sim", ben, np.random.default_rng(21), ()))
+    try:
+        w._close_subtask(Attempt(WAIT, WAIT, 5.0, "waited", 0.0, "place_base()"), [])  # the base in the jig
+        while w.person.moving:
+            w._tick()
+        assert w.sim.skill.label == "drill(left)"
+        paths = _tool_paths(w)
+        result = w.execute(Step("hold_part", ("hold_part_ben", "drill(left)"), motion=True))
+        assert result.status.value == "succeeded" and result.motion["violations"] == []
+        assert any(e.startswith("hold_part rejected") for e in result.events)
+        # the motions: the behaviour's own, the descent onto the part, the rise off it, the transit home
+        assert len(paths) == 4
+        descent, rise, home = (np.array(p) for p in paths[1:])
+        assert np.ptp(rise[:, 0]) < 0.005 and np.ptp(rise[:, 1]) < 0.005  # straight up
+        assert rise[-1, 2] - rise[0, 2] > 0.04 and abs(rise[-1, 2] - descent[0, 2]) < 0.005  # back where it came down
+        assert np.linalg.norm(home[-1] - home[0]) > 0.1 and np.max(np.abs(w.session.robot.q() - w.home)) < 1e-3
+        assert result.motion["contact"]["violations"] == [] and result.motion["contact"]["hold_seconds"] > 0.5
+    finally:
+        w.close()
+
+
+@pytest.mark.slow
+@pytest.mark.sim
+def test_a_hold_is_monitored_and_stopped_when_the_worker_comes_too_close(domain):
+    """During ana's stabilising hold her right hand is raised forward over the bench, into the holding gripper
+    (the seated person's pulling-back posture, which sweeps through the arm at this bench). The hold is a monitored
+    motion: the stop ends it, the step is STOPPED with the hold's violation, and the arm still rises off the part
+    and goes home. The old hold measured nothing and the subtask ended helped."""
+    from tamp.assistive.model import WAIT
+    from tamp.assistive.state import Attempt
+    from tamp.sdk import Step
+
+    w = open_world(domain, WorldConfig("sim", _ana(domain), np.random.default_rng(7), ()))
+    try:
+        w._close_subtask(Attempt(WAIT, WAIT, 5.0, "waited", 0.0, "place_base()"), [])
+        while w.person.moving:
+            w._tick()
+        assert w.sim.skill.label == "drill(left)"
+        w.start(Step("hold_part", ("hold_part_ana", "drill(left)"), motion=True))
+        reached = False
+        while not w.update().status.ended:
+            if w._hold is not None and not reached:  # pressing: the hand comes up and over
+                reached = True
+                w.person.target = w.person.nominal.with_(right_shoulder_pitch=0.05, right_shoulder_abduction=0.1, right_elbow=1.5)
+                w.person.rate = 3.5
+        result = w.result()
+        assert reached and result.status.value == "stopped" and result.reason.startswith("hold base: person_distance")
+        assert result.motion["contact"]["violations"] and result.motion["contact"]["min_person_distance"] < 0.02
+        assert any(v.startswith("hold base: person_distance") for v in result.motion["violations"])
+        assert np.max(np.abs(w.session.robot.q() - w.home)) < 1e-3
+        assert [a.outcome for a in w.sim.attempts] == ["failed"]  # counted against the hold here, as a failed motion is
+    finally:
+        w.close()
