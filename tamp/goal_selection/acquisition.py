@@ -198,7 +198,12 @@ def acquire(user: SimUser, base: Scene, rng: np.random.Generator, profile_config
             anneal_config: AnnealConfig = AnnealConfig(), config: AcquisitionConfig = AcquisitionConfig(),
             tests: list[tuple[Scene, TidyState]] | None = None, until_good: bool = True,
             max_interactions: int | None = None) -> Acquired:
-    """Interact until the profile is good on ``tests`` (or for ``max_interactions`` without tests)."""
+    """Interact until the profile is good on ``tests`` (or for ``max_interactions`` without tests).
+
+    Scoring the test scenes draws from its own stream, spawned from ``rng`` without advancing it, so
+    measuring the curve never changes what is taught; every score restarts that stream (common random
+    numbers), so two points of the curve differ by their profiles, not by the annealer's draws."""
+    scoring = rng.spawn(1)[0].bit_generator.seed_seq
     names = feature_map(base).names
     data = Dataset.empty(len(names))
     profile = fit_profile(data, names, profile_config)
@@ -219,7 +224,7 @@ def acquire(user: SimUser, base: Scene, rng: np.random.Generator, profile_config
         spoken.append(len(inter.instructions))
         outcomes.append(inter.outcomes)
         if tests is not None:
-            curve.append(success_rate(user, profile, tests, rng, anneal_config))
+            curve.append(success_rate(user, profile, tests, np.random.default_rng(scoring), anneal_config))
             log.info("%s: interaction %d, %d instructions, success %.2f", user.name, k, len(inter.instructions),
                      curve[-1])
             if until_good and curve[-1] >= user.target_fraction:

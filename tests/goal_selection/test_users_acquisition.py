@@ -54,6 +54,15 @@ def test_acquired_profile_self_selects_goals_the_user_accepts(base):
     assert success_rate(TOP_RIGHT, acq.profile, wide, np.random.default_rng(0), AnnealConfig()) >= 0.6
 
 
+def test_scoring_the_curve_does_not_change_what_is_taught(base):
+    unscored = acquire(TOP_RIGHT, base, np.random.default_rng(4), until_good=False, max_interactions=2)
+    tests = held_out_scenes(base, 3, np.random.default_rng(9))
+    scored = acquire(TOP_RIGHT, base, np.random.default_rng(4), tests=tests, until_good=False, max_interactions=2)
+    assert len(scored.curve) == 2
+    assert scored.outcomes == unscored.outcomes
+    assert np.array_equal(scored.dataset.features, unscored.dataset.features)
+
+
 def test_without_teaching_the_prior_profile_does_not_tidy(base):
     from tamp.goal_selection.features import feature_map
     from tamp.goal_selection.profile import Dataset, fit_profile
