@@ -133,6 +133,8 @@ def build_parser(help_requested: bool = True) -> argparse.ArgumentParser:
     p.add_argument("--max-steps", type=_count(1))
     p.add_argument("--max-replans", type=_count(0))
     p.add_argument("--no-adapt", action="store_true", help="never change the user model during the run")
+    p.add_argument("--events", type=_input_path,
+                   help="a YAML file of what the person does and says during the run (a scenario's events: syntax)")
     _budget_options(p)
     p.add_argument("--anytime", action="store_true",
                    help="when a solve runs out of budget, act on its best policy so far (replanning where it has no step)")

@@ -213,8 +213,23 @@ def check_writable_folder(flag: str, folder: Path | None) -> None:
                             f"give {flag} a path in a folder you can write") from None
 
 
+def load_run_events(domain: Domain, path: Path) -> tuple:
+    """``tamp run --events FILE``: what the person does and says during the run, in a scenario's
+    ``events:`` syntax (a bare list, or a mapping with ``events:``), checked before the run starts."""
+    node = load_file(path, "events file", finite=True)
+    if isinstance(node, YMap):
+        extra = [k for k in node if k != "events"]
+        if extra or "events" not in node:
+            where = node.where_key(extra[0]) if extra else node.pos
+            raise InputError.at(path, *(where or (None, None)), "an events file holds only 'events:'",
+                                "write 'events:' followed by a list, as in a scenario")
+        node = node["events"]
+    return tuple(domain.load_events(node, path))
+
+
 def cmd_run(args) -> int:
     domain, user = _domain_and_user(args)
+    events = load_run_events(domain, args.events) if args.events else ()
     store = ProfileStore(args.profile_dir) if args.person else None
     continuing = ""
     if store is not None:
@@ -236,8 +251,8 @@ def cmd_run(args) -> int:
     if args.gui and not os.environ.get("DISPLAY"):
         raise InputError.at("<command line>", None, None, "--gui needs a display, and DISPLAY is not set",
                             "run without --gui (pybullet DIRECT), or start an X server / set DISPLAY")
-    config = WorldConfig(world_name, user, np.random.default_rng(args.seed), gui=args.gui, snapshot_dir=args.snapshots,
-                         dynamics=args.dynamics)
+    config = WorldConfig(world_name, user, np.random.default_rng(args.seed), events, gui=args.gui,
+                         snapshot_dir=args.snapshots, dynamics=args.dynamics)
     if args.trace and args.trace.is_dir():
         raise InputError.at(args.trace, None, None, "is a directory, not a file", "give a file name such as run.jsonl")
     for flag, folder in (("--trace", args.trace.parent if args.trace else None), ("--snapshots", args.snapshots),

@@ -95,6 +95,38 @@ def test_tidying_second_visit_reuses_the_learned_profile(tmp_path, monkeypatch):
     assert domain.profile_for(again) is again.learned
 
 
+def test_a_correction_given_during_tamp_run_reaches_the_persons_profile(tmp_path, capsys):
+    tidying = ROOT / "domains" / "tidying"
+    events = tmp_path / "corrections.yaml"
+    events.write_text("events:\n  - {after: place, move: {pink_block: [0, 0]}, say: this is not tidy}\n")
+    args = ["run", str(tidying / "domain.yaml"), "--world", "symbolic", "--user", "top_right", "--person", "fay",
+            "--profile-dir", str(tmp_path / "people")]
+    assert main(args + ["--events", str(events)]) == 0
+    out = capsys.readouterr().out
+    assert "placement is labelled bad" in out and "profile refitted" in out and "kept in" in out
+    domain = load_domain(tidying)
+    user = domain.load_user(tidying / "users" / "top_right.yaml")
+    corrected = recall(ProfileStore(tmp_path / "people"), "fay", domain, user).learned
+    taught = domain.profile_for(user)
+    assert len(corrected.points) > len(taught.points)  # the run's labels are in the kept profile
+    assert main(args) == 0
+    assert "continuing from fay's profile" in capsys.readouterr().out
+
+
+def test_a_broken_events_file_is_bad_input_before_anything_runs(tmp_path, capsys):
+    events = tmp_path / "corrections.yaml"
+    events.write_text("events:\n  - {after: place, move: {green_thing: [0, 0]}}\n")
+    trace = tmp_path / "run.jsonl"
+    assert main(["run", str(ROOT / "domains" / "tidying" / "domain.yaml"), "--world", "symbolic",
+                 "--events", str(events), "--trace", str(trace)]) == 2
+    err = capsys.readouterr().err
+    assert "corrections.yaml:2:" in err and "unknown object 'green_thing'" in err and "Traceback" not in err
+    assert not trace.exists()
+    events.write_text("event: []\n")
+    assert main(["run", str(SHOE / "domain.yaml"), "--world", "symbolic", "--events", str(events)]) == 2
+    assert "corrections.yaml:1:1" in capsys.readouterr().err
+
+
 @pytest.mark.slow
 @pytest.mark.xfail(strict=True, reason="issue 14: at the seed-0 start the broken-arm policy executes at once (p = 0.44 last session, 0.33 with this session's policy; the nearest hanging-arm islands are not judged feasible enough), so the first visit makes no request (open)")
 def test_backpack_second_visit_starts_from_the_refined_q_weights(tmp_path):
