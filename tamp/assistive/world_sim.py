@@ -276,27 +276,39 @@ class SimBench(SteppedWorld):
         return done
 
     def _free_arm(self, closing: tuple, factor: float, t: list, events: list, prepare: str | None) -> StepRun:
-        """The arm is free while the worker works (they have the tool, or nothing is helping): tools lying about
-        go back to the rack, the tool of the retrieval the policy expects next (``prepare``) is picked, and the
-        arm goes home. Returns (the motions' figures, whether the subtask closed)."""
+        """The arm is free while the worker works (they have the tool, or nothing is helping): the tool of the
+        retrieval the policy expects next (``prepare``) is picked first, from wherever it lies, since the next
+        help waits for it; with the gripper still empty the tools lying about go back to the rack; then the arm
+        goes home, unless the worker has moved on meanwhile and the arm holds the prepared tool: then the next
+        help starts from here (a way home and back would only delay it). Returns (the motions' figures, whether
+        the subtask closed)."""
         self._closing = closing + (t, events, False)
         try:
             chores: list = []
-            yield from self._tidy(factor, t, chores, events, keep=prepare)
-            s = self.session
-            if prepare is not None and not self._stopped and not self._closing[-1] and prepare not in s.carried_by_person \
-                    and prepare not in s.held:
-                _, why = yield from self._pick(prepare, factor, t, chores)
-                if why:
-                    events.append(f"the {prepare} is not prepared: {why}")
-                else:
-                    events.append(f"prepared the {prepare}")
-            if prepare is not None and prepare in s.held:
+            yield from self._prepare(prepare, factor, t, chores, events)
+            if prepare is None or prepare not in self.session.held:  # the gripper is free for the chores
+                yield from self._tidy(factor, t, chores, events, keep=prepare)
+                yield from self._prepare(prepare, factor, t, chores, events)  # a tool that was held before is back now
+            if prepare is not None and prepare in self.session.held:
                 self._ready = prepare
-            home = yield from self._go_home(t, factor)
+            home = {} if self._waits_ready() else (yield from self._go_home(t, factor))
             return [*chores, home] if home else chores, self._closing[-1]
         finally:
             self._closing = None
+
+    def _waits_ready(self) -> bool:
+        """Whether the arm holds the tool prepared for the retrieval expected next while the worker is already on
+        that next subtask (waiting for help): the next step starts from where the arm is, not from home."""
+        closed = self._closing is None or self._closing[-1]
+        return closed and self._ready is not None and self._ready in self.session.held
+
+    def _prepare(self, tool: str | None, factor: float, t: list, stats: list, events: list) -> StepRun:
+        """Pick ``tool`` into the empty gripper from wherever it lies, while the current subtask is still on."""
+        s = self.session
+        if tool is None or self._stopped or self._closing[-1] or s.held or tool in s.carried_by_person:
+            return
+        _, why = yield from self._pick(tool, factor, t, stats)
+        events.append(f"the {tool} is not prepared: {why}" if why else f"prepared the {tool}")
 
     def _moving(self, motion, factor: float, t: list, hold_at_end: bool = False) -> StepRun:
         """Follow ``motion`` tick by tick while the worker works; returns whether the subtask finished."""
@@ -574,9 +586,9 @@ class SimBench(SteppedWorld):
             events.append(f"returned the {tool} to the rack" if not why else f"the {tool} is not back on the rack: {why}")
         if back:
             stats = _merged(stats, *back)
-        home = yield from self._go_home(t)
-        yield from self._arm_settles(t)
-        stats = {**_merged(stats, home), "sensing_match": self._sensed_atoms() == self.sim.observe().atoms}
+        home = {} if self._waits_ready() else (yield from self._go_home(t))
+        still = yield from self._arm_settles(t)
+        stats = {**_merged(stats, home, still), "sensing_match": self._sensed_atoms() == self.sim.observe().atoms}
         return self._step_end(t, events, stats)
 
     def _step_end(self, t: list, events: list[str], stats: dict) -> StepResult:
@@ -597,17 +609,29 @@ class SimBench(SteppedWorld):
             s.drop(tool)
 
     def _arm_settles(self, t: list, limit: float = 1.0) -> StepRun:
-        """The worker's arm reaches the next skill's posture (the robot observes it after that)."""
-        waited = 0.0
+        """The worker's arm reaches the next skill's posture (the robot observes it after that). An arm that waits
+        away from home (holding a prepared tool) is watched like a motion: the worker's clearance every tick.
+        Returns those figures ({} at home)."""
+        waited, away = 0.0, np.max(np.abs(self.session.robot.q() - self.home)) >= 1e-3
+        closest, what = math.inf, f"wait with the {self._ready}"
         while self.person.moving and waited < limit:
             waited += self.session.dt
             t[0] += self.session.dt
             self._tick()
+            if away:
+                closest = min(closest, self.robot.checker.person_distance(horizon=0.2))
             if self.sim.skill is not None:
                 self.sim.progress = min(self.sim.progress + self.session.dt / self.sim.work, 0.999)
                 self.sim.elapsed += self.session.dt
                 self.sim.clock += self.session.dt
             yield Tick(StepStatus.RUNNING, t[0], min(self.sim.progress, 0.99))
+        if not away:
+            return {}
+        limit = self.robot.monitor.min_person_distance
+        bad = [f"{what}: person_distance: {closest:.4g} exceeds {limit:.4g}"] if closest < limit else []
+        if bad:
+            self._stopped = self._stopped or bad[0]
+        return {"motion": what, "min_person_distance": None if closest == math.inf else round(closest, 4), "violations": bad}
 
     def _go_home(self, t: list, factor: float = 1.0) -> StepRun:
         """Back to the home configuration while the worker goes on with the current subtask (at ``factor``:
@@ -639,7 +663,7 @@ class SimBench(SteppedWorld):
             return {"home": back.result.reason}
         while not self._body_then(back).ended:
             t[0] += self.session.dt
-            self._worker_tick(self.session.dt, factor, hold_at_end=True)
+            self._worker_tick(self.session.dt, factor, hold_at_end=self._closing is None)  # a free arm: the worker goes on
             yield Tick(StepStatus.RUNNING, t[0], min(self.sim.progress, 0.99))
         self.violations += len(back.result.stats.violations)
         if back.result.status.name == "STOPPED":
