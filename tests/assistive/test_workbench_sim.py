@@ -307,3 +307,62 @@ def test_a_hold_is_monitored_and_stopped_when_the_worker_comes_too_close(domain)
         assert [a.outcome for a in w.sim.attempts] == ["failed"]  # counted against the hold here, as a failed motion is
     finally:
         w.close()
+
+
+@pytest.mark.slow
+@pytest.mark.sim
+def test_the_free_arm_never_holds_the_worker_back(domain):
+    """While ana works unhelped (a wait step) the free arm returns the drill she laid down and goes home. Her
+    subtask is done while the arm is on its way home: it closes then, after exactly the work it needed, not when
+    the arm arrives (the old way home held her at 99.9 % until then)."""
+    from tamp.assistive.model import WAIT
+    from tamp.assistive.state import Attempt
+    from tamp.sdk import Step
+
+    w = open_world(domain, WorldConfig("sim", _ana(domain), np.random.default_rng(4), ()))
+    try:
+        w._close_subtask(Attempt(WAIT, WAIT, 5.0, "waited", 0.0, "place_base()"), [])
+        w._set_down("drill", dict(w.settings.set_down))  # as if ana had drilled
+        while w.person.moving:
+            w._tick()
+        label, paths = w.sim.skill.label, _tool_paths(w)
+        w.sim.work = 6.0  # s: done after the drill's return (pick and put back, about 5 s), before the arm is home
+        result = w.execute(Step(WAIT, (WAIT, label), motion=True))
+        assert result.status.value == "succeeded" and "returned the drill to the rack" in result.events
+        assert len(paths) == 7 and len(paths[-1]) > 20  # pick (3 motions), return (3), and a real way home
+        done = next(s for s in w.sim.history if s.skill == label)
+        assert abs(done.duration - 6.0) < 0.05  # her own work, not the arm's chores
+    finally:
+        w.close()
+
+
+@pytest.mark.slow
+@pytest.mark.sim
+def test_a_tool_prepared_when_the_worker_moved_on_is_handed_over_from_where_it_is(domain):
+    """ana takes the drill; the free arm prepares the driver the policy expects for fasten(left) next. She finishes
+    drilling while it is lifted: the arm does not go home and back, it waits there with the driver (watched for
+    her clearance) and the next step hands it over from there, without a pick."""
+    from tamp.assistive.model import WAIT
+    from tamp.assistive.state import Attempt
+    from tamp.sdk import Step
+
+    w = open_world(domain, WorldConfig("sim", _ana(domain), np.random.default_rng(4), ()))
+    try:
+        w._close_subtask(Attempt(WAIT, WAIT, 5.0, "waited", 0.0, "place_base()"), [])
+        while w.person.moving:
+            w._tick()
+        assert w.sim.skill.label == "drill(left)"
+        w.sim.work = 6.5  # s: done during the driver's pick
+        first = w.execute(Step("hand_tool", ("hand_tool_ana", "drill(left)", "hand_tool", "fasten(left)"), motion=True))
+        assert first.status.value == "succeeded" and "prepared the driver" in first.events
+        assert "ana finished drill(left) in" in " ".join(first.events)
+        assert "driver" in w.session.held and np.max(np.abs(w.session.robot.q() - w.home)) > 0.1  # not home
+        assert first.motion["min_person_distance"] > 0.02 and first.motion["violations"] == []
+        assert w.sim.skill.label == "fasten(left)"  # her ordering (this seed's draw)
+        paths = _tool_paths(w)
+        lifted = w.session.robot.tool_pose()[:3, 3]
+        second = w.execute(Step("hand_tool", ("hand_tool_ana", "fasten(left)"), motion=True))
+        assert "the driver was ready in the gripper" in second.events and "ana takes the driver" in second.events
+        assert np.linalg.norm(paths[0][0] - lifted) < 1e-3  # the handover starts where the arm waited
+    finally:
+        w.close()
