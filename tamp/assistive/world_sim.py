@@ -7,11 +7,12 @@ per control tick. Retrieval first picks the tool where it lies (an OMPL transit 
 collision-checked descent, the grasp, the lift), then hands it over (the worker takes it from the
 gripper: ``take_object``) or sets it down on the tray (the worker picks it up there). The worker lays a
 used tool down (``set_down:``) and the robot returns it to the rack by a real pick and place whenever its arm
-is free (the worker has the next tool, or it waits); the worker's body moves on during the arm's motions.
+is free (the worker has the next tool, or it waits), after preparing the tool the policy expects next; the
+worker's body moves on during the arm's motions.
 A failed motion sends the arm home and counts against the behaviour like a rejection (:meth:`SimBench._failed`).
 Stabilisation presses the fingertips onto the part and holds it under a contact force measured
-in pybullet (:class:`robots.contact.ContactHold`); the worker's work goes faster only while that
-contact holds. Every atom the robot sees is sensed from the scene with the domain's ``sensing:``
+in pybullet (:class:`robots.contact.ContactHold`, watched for the worker's clearance like a motion); the
+worker's work goes faster only while that contact holds, and the way home rises off the part first. Every atom the robot sees is sensed from the scene with the domain's ``sensing:``
 tests: the part positions the worker's finished skills leave (``effects:`` in ``simulation.yaml``),
 the tool in the worker's hand, the worker's hand at a plate. Rejecting, the worker ignores a
 handover, takes the part away (``withdraw_hand``) or pushes the arm away (``push_arm_away``); the
