@@ -614,7 +614,7 @@ class SimBench(SteppedWorld):
         away from home (holding a prepared tool) is watched like a motion: the worker's clearance every tick.
         Returns those figures ({} at home)."""
         waited, away = 0.0, np.max(np.abs(self.session.robot.q() - self.home)) >= 1e-3
-        closest, what = math.inf, f"wait with the {self._ready}"
+        closest, what = math.inf, f"wait with the {self._ready}" if self._ready else "wait away from home"
         while self.person.moving and waited < limit:
             waited += self.session.dt
             t[0] += self.session.dt
