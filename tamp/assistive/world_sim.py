@@ -287,7 +287,9 @@ class SimBench(SteppedWorld):
         try:
             chores: list = []
             yield from self._prepare(prepare, factor, t, chores, events)
-            if prepare is None or prepare not in self.session.held:  # the gripper is free for the chores
+            # the chores wait while the next help's tool is in the worker's hand: it is laid down when the subtask is
+            # done, and the arm must be free to bring it then
+            if prepare is None or (prepare not in self.session.held and prepare not in self.session.carried_by_person):
                 yield from self._tidy(factor, t, chores, events, keep=prepare)
                 yield from self._prepare(prepare, factor, t, chores, events)  # a tool that was held before is back now
             if prepare is not None and prepare in self.session.held:
