@@ -71,6 +71,7 @@ class SearchGraph:
         self.expanded = 0
         self._limit: int | None = None  # expansions allowed in total during the current solve
         self._max_states: int | None = None
+        self._last_system: tuple[bytes, bytes, bytes] | None = None  # what _evaluate solved last
 
     # -- nodes
     def node(self, s: int) -> int:
@@ -314,7 +315,10 @@ class SearchGraph:
 
     def _evaluate(self, ids: np.ndarray, v: np.ndarray, pol: np.ndarray) -> bool:
         """Set ``v`` on ``ids`` to the exact value of the greedy policy there (other nodes held fixed),
-        by one sparse solve; False (``v`` unchanged) when the system is singular or improper."""
+        by one sparse solve; False (``v`` unchanged) when the system is singular or improper, or is the
+        one solved last time: a sparse solve is exact only to rounding amplified along long chains
+        (1.8e-10 at triangle p70's -555), which backups since then may have removed and a second solve
+        would put back, so the search never met its 1e-10 residual."""
         import scipy.sparse as sp
         import scipy.sparse.linalg as spl
 
@@ -334,6 +338,10 @@ class SearchGraph:
         b[acts] = np.asarray(self.row_reward)[rows]
         inside = where[succ] >= 0
         b += np.bincount(src[~inside], weights=prob[~inside] * v[succ[~inside]], minlength=n)
+        system = (ids.tobytes(), chosen.tobytes(), b.tobytes())
+        if system == self._last_system:
+            return False
+        self._last_system = system
         a = (sp.identity(n, format="csr")
              - sp.csr_matrix((prob[inside], (src[inside], where[succ[inside]])), shape=(n, n))).tocsc()
         with warnings.catch_warnings():  # a singular system (an improper loop) is answered below
