@@ -88,6 +88,23 @@ def test_near_ties_do_not_keep_policy_iteration_busy(n, monkeypatch):
     assert len(solves) <= 3
 
 
+def test_the_same_evaluation_system_is_not_solved_again():
+    """A sparse solve is exact only to rounding amplified along long chains; solving the same system
+    again would undo what backups since then settled (triangle p70 looped so for 10 minutes)."""
+    g = SearchGraph(_NearTieLoops(8), _Zero())
+    g.solve(0)
+    ids = np.asarray([i for i in range(len(g.masks)) if g.first[i] >= 0], dtype=np.int64)
+    v, pol = np.asarray(g.v), np.asarray(g.pol, dtype=np.int64)
+    g._last_system = None
+    assert g._evaluate(ids, v, pol)
+    solved = v.copy()
+    v[ids] += 1e-12  # what later backups would have moved
+    assert not g._evaluate(ids, v, pol)  # the same policy, the same fixed values: nothing to solve
+    assert np.array_equal(v[ids], solved[ids] + 1e-12)
+    pol[ids[0]] = g.first[ids[0]] + 1  # another policy is a new system
+    assert g._evaluate(ids, v, pol)
+
+
 @pytest.mark.parametrize("seed", range(40))
 def test_batched_h_max_and_relevance_equal_the_per_state_fixpoints(seed):
     domain, user = random_domain(np.random.default_rng(seed))
