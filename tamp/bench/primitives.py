@@ -16,7 +16,7 @@
   K is chosen in each fold from the nine training demonstrations only, by cross-validated
   reproduction error), per primitive on the position-only ``demos/`` sets and on the shipped pose
   sets (``demos_pose/``, approach and insertion with the tool's orientation), and on synthetic
-  two-frame 2-D position + velocity sets (seed 7; seeds 2027, 4242 and 6151 held out, each fixed
+  two-frame 2-D position + velocity sets (seed 7; seeds 2027, 4242, 6151 and 9467 held out, each fixed
   before its results were seen); BIC's choice for comparison. Per set the folds' noise: auto's
   paired per-fold difference to the best fixed K with its standard error, and the RMSE of a K chosen
   for each fold from the other folds' fixed-K results (a selection that never sees its test fold).
@@ -218,6 +218,8 @@ def _model_selection(names: tuple[str, ...], held_out: bool) -> dict:
         # 6151 in session 6 before any of its results were seen (4242's fixed-K rows had been seen in a log)
         sets["synthetic_2d_seed4242_held_out"] = reach_2d(10, np.random.default_rng(4242))
         sets["synthetic_2d_seed6151_held_out"] = reach_2d(10, np.random.default_rng(6151))
+        # 9467 fixed in session 7 before any of its results were seen, with 6151 kept unseen while the rule changed
+        sets["synthetic_2d_seed9467_held_out"] = reach_2d(10, np.random.default_rng(9467))
     rows = {name: _selection_row(demos) for name, demos in sets.items()}
     return {"criterion": "leave-one-out RMSE; auto picks K per fold from the training demos only",
             "per_set": rows, "pass": all(r["pass"] for r in rows.values()),
