@@ -351,7 +351,9 @@ class TPHSMM:
         (so a motion that was held up resumes where it is, not where the clock says).
 
         ``on_schedule``: the caller knows the motion kept to its timing (it executed the reference on
-        its own clock), so the state comes from the forward variable alone. The likelihood of one
+        its own clock), so the state comes from the forward variable alone and the rest keeps the
+        schedule ``generate`` planned (the same state sequence from the elapsed step on, so the learned
+        duration holds however often the rest is regenerated). The likelihood of one
         sample under the states' full Gaussians is overconfident (log-likelihood gaps of hundreds
         against a prior's few units): a tool exactly on its reference just past a state boundary is
         judged to be in the state before, and after a moved frame the rest ran 0.4 s over the
@@ -376,10 +378,18 @@ class TPHSMM:
         loglik = np.array([gauss_logpdf(y[None], mean[i], cov[i])[0] for i in range(self.n_states)])
         post = np.log(prior + 1e-12) + (0.0 if on_schedule else loglik)
         state = int(np.argmax(post))
-        spent = time_in_state(dm, k, state) if prior[state] > 1e-6 else 0
         moving = [f for f in frames if not isinstance(f, Frame)]
         rest = int(n_steps) - k if n_steps else (int(np.asarray(moving[0][1]).shape[0]) if moving else None)
-        seq = resume_sequence(dm, state, spent, rest)
+        if on_schedule:
+            # the tail of the schedule ``generate`` executed, so regenerating never moves the planned end: the
+            # residual duration given the time spent, E[D - s | D > s], exceeds the nominal remainder near a
+            # state's mean end (eight regenerations in 0.3 s had moved insert_shoe's end from 2.0 to 2.09 s)
+            total = k + rest if rest is not None else dm.expected_steps()
+            seq = state_sequence(dm, max(total, k + 2))[k:]
+            state = int(seq[0])
+        else:
+            spent = time_in_state(dm, k, state) if prior[state] > 1e-6 else 0
+            seq = resume_sequence(dm, state, spent, rest)
         ref_mean, ref_prec = self._references(frames, seq, duration_scale)
         ref_prec = self._off_path(ref_prec, x, mean[state], cov[state])
         return self._track(seq, ref_mean, ref_prec, x, dt, t0=k * dt, duration_scale=duration_scale, end_weight=END_WEIGHT)

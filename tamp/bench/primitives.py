@@ -168,14 +168,46 @@ def _bic_choice(demos) -> int:
     return min(bic, key=bic.get)
 
 
+class _SharedFits:
+    """A TP-HSMM fit is deterministic in (K, the training demonstrations): the fixed-K runs and the
+    selection's inner folds fit the same models again and again (the model without demos i and j is
+    fitted for outer fold i and for outer fold j), so each is fitted once per set. ``make(K)`` is a
+    stand-in for ``TPHSMM(K)`` whose ``fit`` returns the shared fitted model."""
+
+    def __init__(self):
+        self.models: dict[tuple, TPHSMM] = {}
+        self.fit_cpu: dict[tuple, float] = {}
+        self.cpu_s = 0.0  # CPU spent fitting
+        self.charged_s = 0.0  # CPU the fits asked for would have cost unshared
+
+    def make(self, K: int):
+        shared = self
+
+        class _Unfitted:
+            n_states = K
+
+            def fit(self, demos, progress=None) -> TPHSMM:
+                key = (K, tuple(id(d) for d in demos))
+                if key not in shared.models:
+                    t0 = time.process_time()
+                    shared.models[key] = TPHSMM(K).fit(demos)
+                    shared.fit_cpu[key] = time.process_time() - t0
+                    shared.cpu_s += shared.fit_cpu[key]
+                shared.charged_s += shared.fit_cpu[key]
+                return shared.models[key]
+        return _Unfitted()
+
+
 def _selection_row(demos) -> dict:
-    runs = {K: leave_one_out(demos, lambda K=K: TPHSMM(K)) for K in CANDIDATES}
+    fits = _SharedFits()
+    runs = {K: leave_one_out(demos, lambda K=K: fits.make(K)) for K in CANDIDATES}
     fixed = {K: r["rmse_m"] for K, r in runs.items()}
     folds = {K: np.array(r["rmse_per_fold_m"]) for K, r in runs.items()}
     best = min(fixed, key=fixed.get)
-    t0 = time.process_time()
-    auto = leave_one_out(demos, AutoStates)
-    cpu = (time.process_time() - t0) / len(demos)
+    # CPU of one selection as `tamp learn` runs it, unshared: the fits it asked for at their cost, plus its scoring
+    fitted, charged, t0 = fits.cpu_s, fits.charged_s, time.process_time()
+    auto = leave_one_out(demos, lambda: AutoStates(make=fits.make))
+    cpu = ((fits.charged_s - charged) + (time.process_time() - t0) - (fits.cpu_s - fitted)) / len(demos)
     return {"fixed_k_rmse_m": {str(k): v for k, v in fixed.items()}, "best_fixed_k": best, "best_fixed_rmse_m": fixed[best],
             "auto_rmse_m": auto["rmse_m"], "auto_final_error_m": auto["final_error_m"], "auto_k_per_fold": auto["states_per_fold"],
             "auto_over_best": round(auto["rmse_m"] / max(fixed[best], 1e-12), 3), "auto_cpu_s_per_selection": round(cpu, 2),

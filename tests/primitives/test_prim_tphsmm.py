@@ -99,8 +99,9 @@ def test_online_on_schedule_resumes_the_state_the_clock_says(reach):
     for k in np.flatnonzero(np.diff(full.states))[1:-1] + 3:
         state = np.r_[full.x[k], full.dx[k]]
         rest = m.generate_online(d.frames, state, elapsed=full.t[k], on_schedule=True)
-        n = len(rest.t)  # the residual duration's expectation, rounded: within a few steps of the nominal
-        assert abs(n - (len(full.t) - k)) <= 3 and np.allclose(rest.x, full.x[k:k + n], atol=5e-3)
+        n = len(rest.t)  # the nominal schedule's tail: the learned duration is kept
+        assert n == len(full.t) - k and np.array_equal(rest.states, full.states[k:])
+        assert np.allclose(rest.x, full.x[k:], atol=5e-3)
         # the frame moved: the rest keeps the learned duration and ends where the from-scratch motion does
         rest2 = m.generate_online(moved, state, elapsed=full.t[k], on_schedule=True)
         assert len(rest2.t) == n and np.linalg.norm(rest2.x[-1] - goal) < 3e-3
