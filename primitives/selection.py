@@ -1,17 +1,23 @@
 """Choosing the number of TP-HSMM states K from the demonstrations (``states: auto``).
 
-Criterion: cross-validated reproduction error, with whole demonstrations as the folds. For each
-candidate K the model is fitted without the fold's demonstrations, and each held-out one is
-reproduced from its own frames and start only (the duration model gives the state sequence, LQT
-the motion); the score is the mean RMSE over time. K with the lowest score wins.
+Criterion: leave-one-out reproduction error, the protocol the primitive is judged by (``tamp bench
+primitives``, :func:`primitives.evaluate.leave_one_out`). For each candidate K the model is fitted
+without one demonstration, which is then reproduced from its own frames and start only (the
+duration model gives the state sequence, LQT the motion, :func:`primitives.evaluate.reproduce`);
+the score is the mean over the demonstrations of the RMSE over time. K with the lowest score wins,
+so the K chosen from all the demonstrations is the best fixed K of their leave-one-out table.
 
-Why not BIC: the samples of a demonstration are not independent (200 samples of one smooth
-motion carry far less than 200 samples' information), so the likelihood gain of every extra state
-outweighs BIC's log N penalty and BIC picks the largest candidate on every shipped set (measured
-in ``tamp bench primitives``). Why not the cross-validated likelihood: it scores the mixture alone,
-not the timing and LQT synthesis the robot executes, and its best K missed the best reproduction
-on four of six sets. The reproduction error is what the primitive is for; it costs a few fits per
-candidate, and the scan stops once ``patience`` further candidates have not improved on the best.
+Why leave-one-out rather than k-fold: a 5-fold split trains on 80 % of the demonstrations, and
+fewer demonstrations support fewer states, so its K curve is the one of a smaller set; its
+partition into folds also adds a noise leave-one-out does not have (5-fold selection ended 0.5-9 %
+behind the best fixed K on every set). Why not BIC: the samples of a demonstration are not
+independent (200 samples of one smooth motion carry far less than 200 samples' information), so
+the likelihood gain of every extra state outweighs BIC's log N penalty and BIC picks the largest
+candidate on every shipped set (measured in ``tamp bench primitives``). Why not the cross-validated
+likelihood: it scores the mixture alone, not the timing and LQT synthesis the robot executes.
+Every candidate is scored (no early stop): the reproduction error's K curve is not unimodal (a fit
+that lands in a poor EM optimum at one K makes a dip after a rise), and stopping early missed
+the best K. Cost: one fit per demonstration and candidate.
 """
 
 from __future__ import annotations
@@ -40,10 +46,12 @@ class Selection:
     scores: tuple[tuple[int, float], ...]  # (K, mean held-out RMSE) in the order tried
     folds: int
     warnings: tuple[str, ...] = ()
+    leave_one_out: bool = False  # one fold per demonstration
 
     def describe(self) -> str:
         table = ", ".join(f"K={k}: {s * 100:.2f} cm" for k, s in self.scores)
-        return f"K={self.n_states} by {self.folds}-fold cross-validated reproduction RMSE ({table})"
+        how = "leave-one-out" if self.leave_one_out else f"{self.folds}-fold"
+        return f"K={self.n_states} by {how} cross-validated reproduction RMSE ({table})"
 
 
 def supported_states(demos: Sequence, candidates: Sequence[int] = CANDIDATES) -> int:
@@ -75,7 +83,8 @@ def _cv_rmse(demos: DemoSet, K: int, folds: int, make: Callable[[int], TPHSMM]) 
     errors = []
     for f in range(folds):
         held = [i for i in range(len(demos)) if i % folds == f]
-        train = DemoSet(tuple(d for i, d in enumerate(demos) if i % folds != f), demos.fields, demos.frame_names)
+        train = DemoSet(tuple(d for i, d in enumerate(demos) if i % folds != f), demos.fields, demos.frame_names,
+                        demos.meta, demos.source)
         model = make(K).fit(train)
         n = model.layout.n_pos
         for i in held:
@@ -85,14 +94,16 @@ def _cv_rmse(demos: DemoSet, K: int, folds: int, make: Callable[[int], TPHSMM]) 
     return float(np.mean(errors))
 
 
-def select_states(demos: DemoSet, candidates: Sequence[int] = CANDIDATES, folds: int = 5, patience: int = 3,
-                  make: Callable[[int], TPHSMM] = TPHSMM, progress: Callable[[int, int], None] | None = None) -> Selection:
-    """K by cross-validated reproduction RMSE (module docstring). ``make(K)`` builds an unfitted model;
-    ``progress(done, total)`` is called after each candidate."""
+def select_states(demos: DemoSet, candidates: Sequence[int] = CANDIDATES, folds: int | None = None,
+                  patience: int | None = None, make: Callable[[int], TPHSMM] = TPHSMM,
+                  progress: Callable[[int, int], None] | None = None) -> Selection:
+    """K by leave-one-out reproduction RMSE (module docstring); ``folds`` (k-fold instead) and
+    ``patience`` (stop after that many candidates without improvement) trade accuracy for time.
+    ``make(K)`` builds an unfitted model; ``progress(done, total)`` is called after each candidate."""
     if len(demos) < 2:
         raise PrimitiveError(f"{len(demos)} demonstration(s): choosing K needs at least 2 to hold one out",
                              "demos", "record more demonstrations, or set states: to a number")
-    folds = max(2, min(int(folds), len(demos)))
+    folds = len(demos) if folds is None else max(2, min(int(folds), len(demos)))
     smallest_train = len(demos) - -(-len(demos) // folds)
     cap = supported_states([demos[i] for i in range(smallest_train)], candidates)
     tried = [k for k in sorted(set(int(k) for k in candidates)) if k <= cap] or [min(candidates)]
@@ -111,18 +122,19 @@ def select_states(demos: DemoSet, candidates: Sequence[int] = CANDIDATES, folds:
             best, since = (K, score), 0
         else:
             since += 1
-            if since >= patience:
+            if patience is not None and since >= patience:
                 break
     if best[0] == tried[-1] and len(scores) == len(tried) and tried[-1] < max(candidates):
         warnings.append(f"the best K is the largest the data supports ({best[0]}): more demonstrations may support more states")
-    return Selection(best[0], tuple(scores), folds, tuple(warnings))
+    return Selection(best[0], tuple(scores), folds, tuple(warnings), folds == len(demos))
 
 
 class AutoStates:
     """An unfitted TP-HSMM whose K is chosen at fit time: ``AutoStates().fit(demos)`` returns the
     TP-HSMM fitted with the selected K (the selection is kept in :attr:`selection`)."""
 
-    def __init__(self, make: Callable[[int], TPHSMM] = TPHSMM, candidates: Sequence[int] = CANDIDATES, folds: int = 5):
+    def __init__(self, make: Callable[[int], TPHSMM] = TPHSMM, candidates: Sequence[int] = CANDIDATES,
+                 folds: int | None = None):
         self.make, self.candidates, self.folds = make, tuple(candidates), folds
         self.selection: Selection | None = None
 

@@ -7,7 +7,7 @@ A domain's ``primitives:`` section maps a primitive name to its spec::
       grasp_cup: {demos: demos/grasp_cup, model: tp-hsmm, states: 6}     # a fixed number of states
       strap: {demos: demos/strap, model: promp, observed: [shoulder, elbow, hand], basis: 15}
 
-``states: auto`` picks K per primitive by cross-validated reproduction error over the
+``states: auto`` picks K per primitive by leave-one-out reproduction error over the
 demonstrations (:mod:`primitives.selection` says why); the result and the candidates' scores are
 reported, and a fixed K the data cannot support gets a warning.
 
@@ -109,7 +109,7 @@ def check_demos(domain_dir: Path, specs: Mapping[str, Mapping]) -> None:
 
 
 AUTO = "auto"
-SELECTION = "cross-validated reproduction RMSE, v1"  # part of the cache key: a new criterion refits
+SELECTION = "leave-one-out reproduction RMSE, every candidate, v2"  # part of the cache key: a new criterion refits
 
 
 def _tphsmm(spec: Mapping, n_states: int | None = None) -> TPHSMM:

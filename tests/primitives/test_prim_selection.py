@@ -7,7 +7,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from primitives import DemoSet, PrimitiveError, save_demos
+from primitives import DemoSet, PrimitiveError, TPHSMM, save_demos
+from primitives.evaluate import leave_one_out
 from primitives.selection import AutoStates, select_states, support_warnings
 from primitives.teacher import reach_2d
 from tamp.cli import main
@@ -28,6 +29,14 @@ def test_selection_scores_candidates_on_held_out_folds_and_picks_the_lowest(reac
     assert sel.n_states == min(scores, key=scores.get)
     assert scores[2] > scores[sel.n_states]  # two states cannot shape a via point and a final approach
     assert f"K={sel.n_states} by 3-fold" in sel.describe()
+
+
+def test_by_default_the_choice_is_the_best_k_of_the_leave_one_out_table(reach):
+    # the criterion is the protocol the primitive is judged by: each candidate's score is its leave-one-out RMSE
+    sel = select_states(reach, candidates=(2, 3, 4))
+    assert sel.folds == len(reach) and sel.leave_one_out and "by leave-one-out cross-validated" in sel.describe()
+    table = {K: leave_one_out(reach, lambda K=K: TPHSMM(K))["rmse_m"] for K in (2, 3, 4)}
+    assert {K: round(v, 5) for K, v in sel.scores} == table and sel.n_states == min(table, key=table.get)
 
 
 def test_the_scan_stops_after_patience_candidates_without_improvement(reach):
