@@ -13,9 +13,10 @@
 - Speed modulation: generated durations against the declared factors, and the spatial path
   difference between speed levels.
 - Model selection: leave-one-out RMSE of every fixed K in 3..12 against ``states: auto`` (whose
-  K is chosen in each fold from the nine training demonstrations only, by cross-validated
-  reproduction error), per primitive on the position-only ``demos/`` sets and on the shipped pose
-  sets (``demos_pose/``, approach and insertion with the tool's orientation), and on synthetic
+  K is chosen in each fold from the nine training demonstrations only, by their own leave-one-out
+  reproduction error; each fit is shared, see ``_SharedFits``), per primitive on the position-only ``demos/`` sets and on the shipped pose
+  sets (``demos_pose/``, approach and insertion with the tool's orientation), the cup handover's two
+  primitives (``states: auto`` in its domain), and on synthetic
   two-frame 2-D position + velocity sets (seed 7; seeds 2027, 4242, 6151 and 9467 held out, each fixed
   before its results were seen); BIC's choice for comparison. Per set the folds' noise: auto's
   paired per-fold difference to the best fixed K with its standard error, and the RMSE of a K chosen
@@ -38,7 +39,7 @@ import numpy as np
 from primitives import Frame, InteractionProMP, TPHSMM, load_demos
 from primitives.evaluate import by_arc_length as _arc, leave_one_out, rms as _rms, world_frame_only
 from primitives.lqt import integrator, lqt_batch, lqt_riccati
-from primitives.selection import CANDIDATES, AutoStates
+from primitives.selection import CANDIDATES, AutoStates, select_states
 from primitives.teacher import SHOE_PRIMITIVES, random_frames_set, reach_2d
 
 ROOT = Path(__file__).resolve().parents[2] / "domains"
@@ -206,12 +207,15 @@ def _selection_row(demos) -> dict:
     best = min(fixed, key=fixed.get)
     # CPU of one selection as `tamp learn` runs it, unshared: the fits it asked for at their cost, plus its scoring
     fitted, charged, t0 = fits.cpu_s, fits.charged_s, time.process_time()
-    auto = leave_one_out(demos, lambda: AutoStates(make=fits.make))
+    auto = leave_one_out(demos, lambda: AutoStates(make=fits.make, candidates=CANDIDATES))
     cpu = ((fits.charged_s - charged) + (time.process_time() - t0) - (fits.cpu_s - fitted)) / len(demos)
+    # what `tamp learn` ships: K chosen from all the demonstrations (the fixed-K runs' own fits)
+    learned = select_states(demos, CANDIDATES, make=fits.make).n_states
     return {"fixed_k_rmse_m": {str(k): v for k, v in fixed.items()}, "best_fixed_k": best, "best_fixed_rmse_m": fixed[best],
             "auto_rmse_m": auto["rmse_m"], "auto_final_error_m": auto["final_error_m"], "auto_k_per_fold": auto["states_per_fold"],
             "auto_over_best": round(auto["rmse_m"] / max(fixed[best], 1e-12), 3), "auto_cpu_s_per_selection": round(cpu, 2),
             "noise": _fold_noise(np.array(auto["rmse_per_fold_m"]), folds, best),
+            "learned_k_from_all_demos": learned, "learned_k_is_best_fixed": bool(fixed[learned] <= fixed[best]),
             "bic_k": _bic_choice(demos), "pass": bool(auto["rmse_m"] <= fixed[best])}
 
 
@@ -243,6 +247,8 @@ SHIPPED_POSE = ("approach_foot", "insert_shoe")
 def _model_selection(names: tuple[str, ...], held_out: bool) -> dict:
     sets = {name: load_demos(SHOE / "demos" / name) for name in names}
     sets.update({f"{name}_pose_shipped": load_demos(SHOE / "demos_pose" / name) for name in SHIPPED_POSE if name in names})
+    if held_out:  # the cup handover's primitives, learned with states: auto
+        sets.update({f"{name}_cup_handover": load_demos(CUP / "demos" / name) for name in ("grasp_cup", "offer_cup")})
     sets["synthetic_2d_seed7"] = reach_2d(10, np.random.default_rng(7))
     if held_out:
         sets["synthetic_2d_seed2027_held_out"] = reach_2d(10, np.random.default_rng(2027))
@@ -255,6 +261,7 @@ def _model_selection(names: tuple[str, ...], held_out: bool) -> dict:
     rows = {name: _selection_row(demos) for name, demos in sets.items()}
     return {"criterion": "leave-one-out RMSE; auto picks K per fold from the training demos only",
             "per_set": rows, "pass": all(r["pass"] for r in rows.values()),
+            "learned_k_is_best_fixed_on_every_set": all(r["learned_k_is_best_fixed"] for r in rows.values()),
             "worst_auto_over_best": max(r["auto_over_best"] for r in rows.values()),
             "fixed_k_chosen_elsewhere": _chosen_elsewhere(rows)}
 
