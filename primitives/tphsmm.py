@@ -383,7 +383,7 @@ class TPHSMM:
         if on_schedule:
             # the tail of the schedule ``generate`` executed, so regenerating never moves the planned end: the
             # residual duration given the time spent, E[D - s | D > s], exceeds the nominal remainder near a
-            # state's mean end (it moved insert_shoe's planned end by up to 0.07 s between regenerations)
+            # state's mean end (it moved insert_shoe's planned end by a few hundredths of a second per regeneration)
             total = k + rest if rest is not None else dm.expected_steps()
             seq = state_sequence(dm, max(total, k + 2))[k:]
             state = int(seq[0])
