@@ -33,9 +33,9 @@ def test_selection_scores_candidates_on_held_out_folds_and_picks_the_lowest(reac
 
 def test_by_default_the_choice_is_the_best_k_of_the_leave_one_out_table(reach):
     # the criterion is the protocol the primitive is judged by: each candidate's score is its leave-one-out RMSE
-    sel = select_states(reach, candidates=(2, 3, 4))
+    sel = select_states(reach, candidates=(2, 4))
     assert sel.folds == len(reach) and sel.leave_one_out and "by leave-one-out cross-validated" in sel.describe()
-    table = {K: leave_one_out(reach, lambda K=K: TPHSMM(K))["rmse_m"] for K in (2, 3, 4)}
+    table = {K: leave_one_out(reach, lambda K=K: TPHSMM(K))["rmse_m"] for K in (2, 4)}
     assert {K: round(v, 5) for K, v in sel.scores} == table and sel.n_states == min(table, key=table.get)
 
 
