@@ -78,7 +78,9 @@ def test_plan_limits_are_validated_with_their_line(tmp_path, capsys):
 @pytest.mark.slow
 @pytest.mark.parametrize("command", ["plan", "run"])
 def test_the_8x8_grid_with_4_objects_that_crashed_now_ends_with_its_budget(tmp_path, capsys, command):
+    # it needs about 10 CPU-s: the default 10 s budget ran out only on a slow or loaded machine, so the
+    # budget is given, at a fifth of that
     path = _write_grid(tmp_path, 8, 4)
-    assert main([command, str(path)]) == 1
+    assert main([command, str(path), "--cpu-time", "2"]) == 1
     out, err = capsys.readouterr()
-    assert "Traceback" not in err and "budget" in out and ("10 s" in out or "5000000 states" in out), out
+    assert "Traceback" not in err and "budget" in out and "2 CPU-s" in out, out
