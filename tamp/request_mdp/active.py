@@ -5,10 +5,11 @@ pool of candidate poses, half where the current policies execute in the simulati
 domain's, and one per limitation a shipped person declares, e.g. the broken arm's costly raise: that
 policy executes with the arm hanging, where the feasible poses are small islands) and half random
 poses of the training people with the arm raised and hanging in equal parts (start areas
-widened by ``WIDEN``: requests take people beyond them); the ``batch`` candidates with the largest
-p (1 - p), spread out by farthest-point selection among the most uncertain, are labelled by the
-pybullet strap check; the classifier is refitted on every label so far (same grid search), and
-stage 2 is rerun with it so the next pool follows the new policy.
+widened by ``WIDEN``: requests take people beyond them); among the most uncertain candidates (largest
+p (1 - p)), ``batch`` are picked by farthest-point selection from every pose labelled so far (so labels
+go where the data are thin, not next to earlier ones) and labelled by the pybullet strap check;
+the classifier is refitted on every label so far (same grid search), and stage 2 is rerun with it so
+the next pool follows the new policy.
 """
 
 from __future__ import annotations
@@ -49,13 +50,20 @@ def executed_poses(q: QFunction, sim: Simulator, n: int, max_steps: int, rng: np
     return np.concatenate(out) if out else np.zeros((0, x.shape[1]))
 
 
-def select(classifier: SuccessClassifier, candidates: np.ndarray, batch: int) -> np.ndarray:
-    """Indices of ``batch`` candidates: most uncertain first, then each farthest from those already picked."""
+def select(classifier: SuccessClassifier, candidates: np.ndarray, batch: int,
+           labelled: np.ndarray | None = None) -> np.ndarray:
+    """Indices of ``batch`` candidates among the most uncertain, each in turn the one farthest from every
+    pose already labelled (``labelled``) and already picked: uncertainty alone keeps labelling next to
+    earlier labels, while the hanging-arm feasible islands are a few cm across and fall between them.
+    Without ``labelled`` the most uncertain candidate comes first."""
     p = classifier.probability(candidates)
     short = np.argsort(-(p * (1.0 - p)))[:SHORTLIST * batch]
     z = (candidates[short] - classifier.mean) / classifier.scale
-    picked = [0]
-    dist = np.linalg.norm(z - z[0], axis=1)
+    dist = np.full(len(short), np.inf)  # all equal: the first pick is the most uncertain
+    if labelled is not None and len(labelled):
+        known = (np.asarray(labelled) - classifier.mean) / classifier.scale
+        dist = np.min(np.linalg.norm(z[:, None, :] - known[None, :, :], axis=2), axis=1)
+    picked: list[int] = []
     while len(picked) < min(batch, len(short)):
         k = int(np.argmax(dist))
         picked.append(k)
@@ -96,7 +104,7 @@ def refine(spec: Spec, s1: Stage1, retrain: Callable[..., QFunction], labels: in
         share = POOL // 2 // len(policies)
         pool = np.concatenate([executed_poses(qp, sim, share, spec.learning.max_steps, rng) for qp in policies]
                               + [posture_poses(people, POOL // 2, rng, widen=WIDEN)])
-        chosen = pool[select(s1.classifier, pool, k)]
+        chosen = pool[select(s1.classifier, pool, k, np.array(poses))]
         found = check.feasible_all(chosen)  # sweep jobs when a backend is current
         poses.extend(chosen)
         known.extend(int(f) for f in found)

@@ -113,6 +113,22 @@ def test_active_selection_takes_the_most_uncertain_poses_spread_apart(stage1):
     assert u[chosen[0]] == u.max()
 
 
+def test_active_selection_goes_where_nothing_is_labelled_yet(stage1):
+    from tamp.request_mdp.active import select
+
+    clf = stage1.classifier
+    rng = np.random.default_rng(1)
+    pool = stage1.starts[rng.integers(0, len(stage1.starts), 400)] + rng.normal(0, 0.05, (400, 9))
+    p = clf.probability(pool)
+    most = np.argsort(-(p * (1 - p)))[:20]  # half the shortlist of 4 x 10 is labelled already
+    chosen = select(clf, pool, 10, labelled=pool[most])
+    assert len(set(chosen.tolist())) == 10 and not set(chosen.tolist()) & set(most.tolist())
+    z = (pool - clf.mean) / clf.scale
+    gap = np.linalg.norm(z[:, None] - z[most][None], axis=2).min(1)
+    short = np.argsort(-(p * (1 - p)))[:40]
+    assert gap[chosen[0]] == gap[short].max()  # the first pick is the uncertain pose farthest from every label
+
+
 def test_calibration_metrics_bin_predictions_against_the_labels(stage1):
     from tamp.request_mdp.simrefine import metrics
 

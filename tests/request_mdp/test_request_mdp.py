@@ -16,7 +16,7 @@ from tamp.kinds import load_domain
 from tamp.yamlsource import load_text
 
 ROOT = Path(__file__).resolve().parents[2] / "domains" / "backpack"
-STAGE3 = "  active_labels: 600 "
+STAGE3 = "  active_labels: 1000 "
 
 
 @pytest.fixture(scope="module")
@@ -297,7 +297,7 @@ def test_learn_with_active_pybullet_labels_caches_a_refitted_classifier(tmp_path
     d = tmp_path / "backpack"
     shutil.copytree(ROOT, d, ignore=shutil.ignore_patterns("cache"))
     text = (d / "domain.yaml").read_text().replace(STAGE3, "  active_labels: 30 ").replace("iterations: 30000", "iterations: 3000")
-    (d / "domain.yaml").write_text(text.replace("  active_batch: 40 ", "  active_batch: 15 "))
+    (d / "domain.yaml").write_text(text.replace("  active_batch: 80 ", "  active_batch: 15 "))
     dom = load_domain(d)
     seen = _Seen()
     report = learn(dom, progress=seen)
