@@ -29,15 +29,16 @@ learning:
   online_step_size: 0.3               # stage 3: refinement with the person (eq. 2 on real steps)
   planning_steps: 50                  # Dyna planning updates per real step, with the adapted model
   exact_execute: true                 # Q(x, EXECUTE) is its average cost from the classifier (false: approximated by the features, as the paper; with it the scenarios fail)
-  active_labels: 1000                 # stage 3: `tamp learn` labels this many poses by the pybullet strap check where the classifier is unsure (~0.25 s cpu each; 0 = off)
-  active_batch: 80                    # per round; the classifier is refitted and stage 2 rerun after each
+  active_labels: 400                  # stage 3: `tamp learn` labels this many more poses by the pybullet strap check where the classifier is unsure (~0.25 s cpu each; 0 = stage 3 off)
+  active_batch: 100                   # per round; the classifier is refitted and stage 2 rerun after each
   seed: 0
 models:
   kde: {bandwidths: [0.005, 0.01, 0.02, 0.03, 0.05, 0.08], folds: 5}
-  svm: {C: [0.1, 1, 10, 100, 1000, 10000], gamma: [0.01, 0.03, 0.1, 0.3, 1], folds: 4}
+  svm: {C: [0.1, 1, 10, 100, 1000], gamma: [0.01, 0.03, 0.1, 0.3, 1], folds: 4}
 data:
   responses: data/responses.csv       # recorded (pose before, request, pose after)
   poses: data/poses.csv               # labelled poses: is the strap motion feasible there?
+  stage3_labels: data/stage3_labels.csv   # pybullet labels kept from earlier stage-3 runs (`datagen --keep-stage3`); stage 3 starts from them
   people: [cooperative, noisy]        # whose recordings build the response model (two users, as in the paper)
   per_request: 50
   labelled: 96                        # the 2 x 23 demonstrations (both postures) and 50 random start poses

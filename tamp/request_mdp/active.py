@@ -5,11 +5,14 @@ pool of candidate poses, half where the current policies execute in the simulati
 domain's, and one per limitation a shipped person declares, e.g. the broken arm's costly raise: that
 policy executes with the arm hanging, where the feasible poses are small islands) and half random
 poses of the training people with the arm raised and hanging in equal parts (start areas
-widened by ``WIDEN``: requests take people beyond them); among the most uncertain candidates (largest
-p (1 - p)), ``batch`` are picked by farthest-point selection from every pose labelled so far (so labels
-go where the data are thin, not next to earlier ones) and labelled by the pybullet strap check;
-the classifier is refitted on every label so far (same grid search), and stage 2 is rerun with it so
-the next pool follows the new policy.
+widened by ``WIDEN``: requests take people beyond them); the ``batch`` candidates with the largest
+p (1 - p), spread out by farthest-point selection among the most uncertain, are labelled by the
+pybullet strap check; the classifier is refitted on every label so far (same grid search), and
+stage 2 is rerun with it so the next pool follows the new policy.
+
+The labels are costly (a strap check each) and a fact of the pybullet world, so the domain may keep
+those of earlier runs (``data.stage3_labels``, written by ``datagen --keep-stage3``): stage 3 then
+fits the classifier on them first and adds ``labels`` more where it is still unsure.
 """
 
 from __future__ import annotations
@@ -50,20 +53,13 @@ def executed_poses(q: QFunction, sim: Simulator, n: int, max_steps: int, rng: np
     return np.concatenate(out) if out else np.zeros((0, x.shape[1]))
 
 
-def select(classifier: SuccessClassifier, candidates: np.ndarray, batch: int,
-           labelled: np.ndarray | None = None) -> np.ndarray:
-    """Indices of ``batch`` candidates among the most uncertain, each in turn the one farthest from every
-    pose already labelled (``labelled``) and already picked: uncertainty alone keeps labelling next to
-    earlier labels, while the hanging-arm feasible islands are a few cm across and fall between them.
-    Without ``labelled`` the most uncertain candidate comes first."""
+def select(classifier: SuccessClassifier, candidates: np.ndarray, batch: int) -> np.ndarray:
+    """Indices of ``batch`` candidates: most uncertain first, then each farthest from those already picked."""
     p = classifier.probability(candidates)
     short = np.argsort(-(p * (1.0 - p)))[:SHORTLIST * batch]
     z = (candidates[short] - classifier.mean) / classifier.scale
-    dist = np.full(len(short), np.inf)  # all equal: the first pick is the most uncertain
-    if labelled is not None and len(labelled):
-        known = (np.asarray(labelled) - classifier.mean) / classifier.scale
-        dist = np.min(np.linalg.norm(z[:, None, :] - known[None, :, :], axis=2), axis=1)
-    picked: list[int] = []
+    picked = [0]
+    dist = np.linalg.norm(z - z[0], axis=1)
     while len(picked) < min(batch, len(short)):
         k = int(np.argmax(dist))
         picked.append(k)
@@ -83,6 +79,16 @@ def declared_limitations(spec: Spec) -> list[dict[str, float]]:
     return out
 
 
+def labelled_so_far(spec: Spec) -> tuple[list, list, int]:
+    """The poses and labels of poses.csv, then the stage-3 labels kept from earlier runs
+    (``data.stage3_labels``), and how many of those there are."""
+    poses, known = (list(a) for a in read_poses(spec.data.poses))
+    if spec.data.stage3 is None:
+        return poses, known, 0
+    more, labels = read_poses(spec.data.stage3)
+    return poses + list(more), known + [int(v) for v in labels], len(labels)
+
+
 def refine(spec: Spec, s1: Stage1, retrain: Callable[..., QFunction], labels: int, batch: int, seed: int,
            check, on_label: Callable[[int, int], None] | None = None) -> tuple[Stage1, QFunction, dict]:
     """``labels`` pybullet labels in rounds of ``batch``; returns the stage-1 models with the refitted
@@ -91,12 +97,14 @@ def refine(spec: Spec, s1: Stage1, retrain: Callable[..., QFunction], labels: in
     rng = np.random.default_rng(seed)
     people = [p for name, p in load_people(spec).items() if name in spec.data.people]
     limitations = declared_limitations(spec)
-    poses, known = read_poses(spec.data.poses)
-    poses, known = list(poses), list(known)
+    poses, known, kept = labelled_so_far(spec)
+    m = spec.models
+    if kept:  # continue where the kept stage-3 labels left off
+        clf = fit_classifier(np.array(poses), np.array(known), m.svm_C, m.svm_gamma, m.svm_folds, int(rng.integers(2 ** 31)))
+        s1 = replace(s1, classifier=clf, labelled=(np.array(poses), np.array(known)))
     q = retrain(s1)
     rounds = []
     done = 0
-    m = spec.models
     while done < labels:
         k = min(batch, labels - done)
         sim = Simulator.of(s1)
@@ -104,7 +112,7 @@ def refine(spec: Spec, s1: Stage1, retrain: Callable[..., QFunction], labels: in
         share = POOL // 2 // len(policies)
         pool = np.concatenate([executed_poses(qp, sim, share, spec.learning.max_steps, rng) for qp in policies]
                               + [posture_poses(people, POOL // 2, rng, widen=WIDEN)])
-        chosen = pool[select(s1.classifier, pool, k, np.array(poses))]
+        chosen = pool[select(s1.classifier, pool, k)]
         found = check.feasible_all(chosen)  # sweep jobs when a backend is current
         poses.extend(chosen)
         known.extend(int(f) for f in found)
@@ -116,6 +124,7 @@ def refine(spec: Spec, s1: Stage1, retrain: Callable[..., QFunction], labels: in
                        "svm_gamma": clf.gamma, "cv_accuracy": round(clf.cv_accuracy, 3)})
         if on_label is not None:
             on_label(done, labels)
-    report = {"active_labels": done, "candidates_from_limitations": limitations, "labels_total": len(known), "feasible_fraction_of_active": round(
+    report = {"active_labels": done, "kept_stage3_labels": kept, "candidates_from_limitations": limitations,
+              "labels_total": len(known), "feasible_fraction_of_active": round(
         float(np.mean(known[-done:])) if done else 0.0, 3), "rounds": rounds}
     return s1, q, report

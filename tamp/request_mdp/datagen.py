@@ -1,7 +1,8 @@
 """Record the data the backpack domain learns from, with the simulated people and the pybullet check.
 
     python -m tamp.request_mdp.datagen domains/backpack [--seed 0]
-    python -m tamp.request_mdp.datagen domains/backpack --relabel   # poses.csv judged again by the current check
+    python -m tamp.request_mdp.datagen domains/backpack --relabel   # poses.csv (and stage3_labels.csv) judged again by the current check
+    python -m tamp.request_mdp.datagen domains/backpack --keep-stage3 CACHE...   # keep stage 3's pybullet labels
 
 writes into the domain's data/ folder:
 - responses.csv: for every simulated person and request, ``per_request`` recorded responses
@@ -17,6 +18,8 @@ writes into the domain's data/ folder:
 - poses.csv: ``labelled`` poses with a feasibility label: the demonstrations' poses and random start
   poses, all labelled by running the strap motion as executed in the sim check (IK-feasible,
   collision-free, reaches the shoulder; the ProMP-seeded path, else the teacher's search);
+- stage3_labels.csv (``--keep-stage3``): the pybullet labels stage 3 of `tamp learn` gathered where the
+  classifier was unsure, kept so later runs start from them instead of labelling the same places again;
 - manifest.yaml: how and when the files were made.
 """
 
@@ -134,35 +137,75 @@ def _write_poses(path: Path, labelled: list[tuple]) -> None:
 
 
 def relabel(spec: Spec, command: str | None = None) -> dict:
-    """Judge the poses of poses.csv again with the current strap check (the motion the robot executes
-    now), keeping the poses and their sources; the manifest says how many labels changed. Labels made
-    by an older check are noise for the classifier (14 of the 96 shipped ones changed)."""
+    """Judge the poses of poses.csv (and of the kept stage-3 labels, ``data.stage3_labels``) again with the
+    current strap check (the motion the robot executes now), keeping the poses and their sources; the
+    manifest says how many labels changed. Labels made by an older check are noise for the classifier
+    (14 of the 96 shipped ones changed)."""
     from .strap import rig_for
 
-    with spec.data.poses.open(newline="") as f:
-        rows = list(csv.DictReader(f))
+    files = [("poses", spec.data.poses)] + ([("stage3_labels", spec.data.stage3)]
+                                           if spec.data.stage3 is not None and spec.data.stage3.exists() else [])
     promp = StrapPrimitive.load(spec.execute.demos)
     scene = rig_for(spec)
-    try:
-        labelled = []
-        for row in rows:
-            pose = np.array([float(row[c]) for c in POSE_COLUMNS])
-            v = scene.primitive_check(promp, pose)
-            labelled.append((pose, v.feasible, row["source"], v.reason))
-    finally:
-        scene.close()
-    changed = sum(int(row["feasible"]) != int(ok) for row, (_p, ok, _s, _w) in zip(rows, labelled))
-    _write_poses(spec.data.poses, labelled)
     manifest_path = spec.data.poses.parent / "manifest.yaml"
     manifest = yaml.safe_load(manifest_path.read_text())
-    positives = sum(1 for x in labelled if x[1])
-    manifest["poses"].update({"positive": positives, "negative": len(labelled) - positives, "relabelled": {
-        "by": command or f"python -m tamp.request_mdp.datagen domains/{spec.root.name} --relabel",
-        "at": datetime.now(timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ"), "changed": changed}})
+    try:
+        for entry, path in files:
+            with path.open(newline="") as f:
+                rows = list(csv.DictReader(f))
+            labelled = []
+            for row in rows:
+                pose = np.array([float(row[c]) for c in POSE_COLUMNS])
+                v = scene.primitive_check(promp, pose)
+                labelled.append((pose, v.feasible, row["source"], v.reason))
+            changed = sum(int(row["feasible"]) != int(ok) for row, (_p, ok, _s, _w) in zip(rows, labelled))
+            _write_poses(path, labelled)
+            positives = sum(1 for x in labelled if x[1])
+            manifest.setdefault(entry, {"file": path.name, "count": len(labelled)})
+            manifest[entry].update({"positive": positives, "negative": len(labelled) - positives, "relabelled": {
+                "by": command or f"python -m tamp.request_mdp.datagen domains/{spec.root.name} --relabel",
+                "at": datetime.now(timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ"), "changed": changed}})
+            log.info("relabelled %d poses of %s: %d changed, %d feasible", len(labelled), path.name, changed, positives)
+    finally:
+        scene.close()
     manifest["poses"]["label"] = ("the strap motion as executed is IK-feasible, collision-free and reaches the shoulder "
                                   "(ProMP-seeded IK, else the teacher's search)")
     write_text_atomic(manifest_path, yaml.safe_dump(manifest, sort_keys=False))
-    log.info("relabelled %d poses: %d changed, %d feasible", len(labelled), changed, positives)
+    return manifest
+
+
+def keep_stage3(spec: Spec, caches: list[Path], command: str) -> dict:
+    """Write ``data.stage3_labels``: the stage-3 pybullet labels of the given policy caches (those beyond
+    the poses of poses.csv and of the kept file itself, so keeping again adds only new ones), once each."""
+    from .learn import load_stage1
+    from .models import read_poses
+
+    if spec.data.stage3 is None:
+        raise ValueError(f"{spec.source}: no data.stage3_labels file declared (add stage3_labels: data/stage3_labels.csv)")
+    rows: dict[tuple, tuple] = {}  # keyed by the pose as written (5 decimals): each pose once
+    for pose, ok in zip(*read_poses(spec.data.poses)):
+        rows[tuple(np.round(pose, 5))] = (pose, bool(ok))
+    base = len(rows)  # the stage-1 labels are not kept again
+    labelled = [read_poses(spec.data.stage3)] if spec.data.stage3.exists() else []
+    for cache in caches:
+        s1 = load_stage1(Path(cache))
+        if s1.labelled is None:
+            raise ValueError(f"{cache}: the cache keeps no labels (retrain it with `tamp learn`)")
+        labelled.append(s1.labelled)
+    for poses, labels in labelled:
+        for pose, ok in zip(poses, labels):
+            rows.setdefault(tuple(np.round(pose, 5)), (np.asarray(pose), bool(ok)))
+    kept = [(pose, ok, "stage 3", "") for pose, ok in list(rows.values())[base:]]
+    _write_poses(spec.data.stage3, kept)
+    manifest_path = spec.data.poses.parent / "manifest.yaml"
+    manifest = yaml.safe_load(manifest_path.read_text())
+    positives = sum(1 for x in kept if x[1])
+    manifest["stage3_labels"] = {"file": spec.data.stage3.name, "count": len(kept), "positive": positives,
+                                 "negative": len(kept) - positives, "kept_by": command,
+                                 "at": datetime.now(timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ"),
+                                 "label": "as poses.csv: the strap check at poses stage 3 chose where the classifier was unsure"}
+    write_text_atomic(manifest_path, yaml.safe_dump(manifest, sort_keys=False))
+    log.info("kept %d stage-3 labels (%d feasible) in %s", len(kept), positives, spec.data.stage3)
     return manifest
 
 
@@ -173,9 +216,15 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("domain", type=Path)
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--relabel", action="store_true", help="only judge poses.csv again with the current strap check")
+    ap.add_argument("--keep-stage3", nargs="+", type=Path, metavar="CACHE",
+                    help="keep the stage-3 pybullet labels of these policy caches in data.stage3_labels")
     args = ap.parse_args(argv)
     logging.basicConfig(level=logging.INFO, format="%(message)s")
     domain = load_domain(args.domain)
+    if args.keep_stage3:
+        keep_stage3(domain.spec, args.keep_stage3, f"python -m tamp.request_mdp.datagen {args.domain} --keep-stage3 "
+                    + " ".join(str(c) for c in args.keep_stage3))
+        return 0
     if args.relabel:
         relabel(domain.spec, f"python -m tamp.request_mdp.datagen {args.domain} --relabel")
         return 0

@@ -44,7 +44,8 @@ def cache_key(spec: Spec, seed: int, p: int) -> str:
     settings = [asdict(spec.learning), asdict(spec.models), asdict(spec.cost), spec.discount,
                 spec.features.gamma, p, seed, list(spec.data.people), spec.actions,
                 declared_limitations(spec) if spec.learning.active_labels > 0 else []]
-    return artifacts.input_key((Path(spec.data.responses), Path(spec.data.poses)), settings, CACHE_FORMAT)
+    files = (Path(spec.data.responses), Path(spec.data.poses)) + ((Path(spec.data.stage3),) if spec.data.stage3 else ())
+    return artifacts.input_key(files, settings, CACHE_FORMAT)
 
 
 def _bar(progress: Progress | None) -> Progress:

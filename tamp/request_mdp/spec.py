@@ -77,6 +77,8 @@ class Data:
     per_request: int = 50
     labelled: int = 48
     demos: int = 23
+    # pybullet labels kept from earlier stage-3 runs (poses.csv's columns): stage 3 starts from them
+    stage3: Path | None = None
 
 
 @dataclass(frozen=True)
@@ -261,7 +263,7 @@ def parse_spec(node: YMap, source: Path, c: Collector) -> Spec:
                     r.number(svm, "folds", 4, 2, 50, integer=True))
     dn = r.mapping(node, "data", "data: {responses: data/responses.csv, poses: data/poses.csv, people: [...]}",
                    required=True)
-    r.keys(dn, ("responses", "poses", "people", "per_request", "labelled", "demos"), "data")
+    r.keys(dn, ("responses", "poses", "people", "per_request", "labelled", "demos", "stage3_labels"), "data")
     people = dn.get("people", [])
     if not isinstance(people, YList) or not people or not all(isinstance(p, str) for p in people):
         c.error(dn.where("people") if "people" in dn else dn.where(),
@@ -272,7 +274,8 @@ def parse_spec(node: YMap, source: Path, c: Collector) -> Spec:
                 r.path(dn, "poses", root, "data/poses.csv", must_exist=False), tuple(str(p) for p in people),
                 r.number(dn, "per_request", 50, 5, 10_000, integer=True),
                 r.number(dn, "labelled", 48, 10, 10_000, integer=True),
-                r.number(dn, "demos", 23, 3, 1_000, integer=True))
+                r.number(dn, "demos", 23, 3, 1_000, integer=True),
+                r.path(dn, "stage3_labels", root, "data/stage3_labels.csv", must_exist=False) if "stage3_labels" in dn else None)
     users = r.path(node, "users", root, "users")
     default_user = r.text(node, "default_user", "cooperative", "default_user: cooperative")
     scene = r.path(node, "scene", root, "scene.yaml") if "scene" in node else None

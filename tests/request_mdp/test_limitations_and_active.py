@@ -113,22 +113,6 @@ def test_active_selection_takes_the_most_uncertain_poses_spread_apart(stage1):
     assert u[chosen[0]] == u.max()
 
 
-def test_active_selection_goes_where_nothing_is_labelled_yet(stage1):
-    from tamp.request_mdp.active import select
-
-    clf = stage1.classifier
-    rng = np.random.default_rng(1)
-    pool = stage1.starts[rng.integers(0, len(stage1.starts), 400)] + rng.normal(0, 0.05, (400, 9))
-    p = clf.probability(pool)
-    most = np.argsort(-(p * (1 - p)))[:20]  # half the shortlist of 4 x 10 is labelled already
-    chosen = select(clf, pool, 10, labelled=pool[most])
-    assert len(set(chosen.tolist())) == 10 and not set(chosen.tolist()) & set(most.tolist())
-    z = (pool - clf.mean) / clf.scale
-    gap = np.linalg.norm(z[:, None] - z[most][None], axis=2).min(1)
-    short = np.argsort(-(p * (1 - p)))[:40]
-    assert gap[chosen[0]] == gap[short].max()  # the first pick is the uncertain pose farthest from every label
-
-
 def test_calibration_metrics_bin_predictions_against_the_labels(stage1):
     from tamp.request_mdp.simrefine import metrics
 
@@ -159,3 +143,28 @@ def test_the_decision_backs_each_request_up_once_through_the_response_model(doma
             assert v[i, a] == pytest.approx(want)
         assert v[i, -1] == pytest.approx(q.values(x[i])[0, -1])
     assert (look.greedy(q, x) == v.argmin(axis=1)).all()
+
+
+def test_kept_stage3_labels_are_added_once_and_start_stage3_and_key_the_cache(tmp_path, monkeypatch):
+    from types import SimpleNamespace
+
+    import tamp.request_mdp.learn as learn
+    from tamp.request_mdp.active import labelled_so_far
+    from tamp.request_mdp.datagen import keep_stage3
+    from tamp.request_mdp.models import read_poses
+
+    d = tmp_path / "backpack"
+    shutil.copytree(ROOT, d, ignore=shutil.ignore_patterns("cache"))
+    spec = load_domain(d).spec
+    stage1_poses, stage1_labels = read_poses(spec.data.poses)
+    kept_poses, kept_labels = read_poses(spec.data.stage3)
+    key = learn.cache_key(spec, 0, 150)
+    new = np.array([[0.5, 0.1 * k, 0.45, 0.5, 0.0, 0.15, 0.5, 0.0, -0.1] for k in range(3)])
+    cache = (np.concatenate([stage1_poses, kept_poses[:5], new]), np.concatenate([stage1_labels, kept_labels[:5], [1, 0, 1]]))
+    monkeypatch.setattr(learn, "load_stage1", lambda path: SimpleNamespace(labelled=cache))
+    keep_stage3(spec, [tmp_path / "a.npz", tmp_path / "b.npz"], "test")  # the same labels twice: kept once
+    poses, labels = read_poses(spec.data.stage3)
+    assert len(labels) == len(kept_labels) + 3 and np.allclose(poses[-3:], new) and list(labels[-3:]) == [1, 0, 1]
+    _poses, known, kept = labelled_so_far(spec)
+    assert kept == len(kept_labels) + 3 and len(known) == len(stage1_labels) + kept
+    assert learn.cache_key(spec, 0, 150) != key  # new kept labels retrain the policy

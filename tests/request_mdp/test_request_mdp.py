@@ -16,7 +16,7 @@ from tamp.kinds import load_domain
 from tamp.yamlsource import load_text
 
 ROOT = Path(__file__).resolve().parents[2] / "domains" / "backpack"
-STAGE3 = "  active_labels: 1000 "
+STAGE3 = "  active_labels: 400 "
 
 
 @pytest.fixture(scope="module")
@@ -297,11 +297,13 @@ def test_learn_with_active_pybullet_labels_caches_a_refitted_classifier(tmp_path
     d = tmp_path / "backpack"
     shutil.copytree(ROOT, d, ignore=shutil.ignore_patterns("cache"))
     text = (d / "domain.yaml").read_text().replace(STAGE3, "  active_labels: 30 ").replace("iterations: 30000", "iterations: 3000")
-    (d / "domain.yaml").write_text(text.replace("  active_batch: 80 ", "  active_batch: 15 "))
+    (d / "domain.yaml").write_text(text.replace("  active_batch: 100 ", "  active_batch: 15 "))
     dom = load_domain(d)
     seen = _Seen()
     report = learn(dom, progress=seen)
-    assert report["active_learning"]["labels_total"] == dom.spec.data.labelled + 30
+    kept = report["active_learning"]["kept_stage3_labels"]
+    assert kept > 0  # stage 3 starts from the labels the domain keeps (data/stage3_labels.csv)
+    assert report["active_learning"]["labels_total"] == dom.spec.data.labelled + kept + 30
     assert [r["labels"] for r in report["active_learning"]["rounds"]] == [15, 30]
     assert ("stage 3 pybullet labels", 15, 30) in seen.events and ("stage 3 pybullet labels", 30, 30) in seen.events
     _q, s1 = load_or_train(dom.spec)
@@ -310,7 +312,7 @@ def test_learn_with_active_pybullet_labels_caches_a_refitted_classifier(tmp_path
 
     base = fit_stage1(plain.spec, int(np.random.default_rng(0).integers(2 ** 31)))
     assert s1.classifier.support.shape != base.classifier.support.shape
-    assert s1.labelled is not None and len(s1.labelled[1]) == dom.spec.data.labelled + 30  # the labels are cached too
+    assert s1.labelled is not None and len(s1.labelled[1]) == dom.spec.data.labelled + kept + 30  # the labels are cached too
 
 
 def test_missing_recordings_say_how_to_record_them(tmp_path):

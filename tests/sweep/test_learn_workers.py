@@ -23,8 +23,8 @@ def _small_copy(where: Path) -> Path:
     shutil.copytree(BACKPACK, where, ignore=shutil.ignore_patterns("cache"))
     domain = where / "domain.yaml"
     text = domain.read_text(encoding="utf-8")
-    for old, new in (("iterations: 30000", "iterations: 1500"), ("active_labels: 1000", "active_labels: 16"),
-                     ("active_batch: 80", "active_batch: 16")):
+    for old, new in (("iterations: 30000", "iterations: 1500"), ("active_labels: 400", "active_labels: 16"),
+                     ("active_batch: 100", "active_batch: 16")):
         assert old in text
         text = text.replace(old, new)
     domain.write_text(text, encoding="utf-8")

@@ -33,3 +33,16 @@ poses:
     by: python -m tamp.request_mdp.datagen domains/backpack --relabel
     at: '2026-12-15T11:15:52Z'
     changed: 14
+stage3_labels:
+  file: stage3_labels.csv
+  count: 1572
+  positive: 727
+  negative: 845
+  kept_by: python -m tamp.request_mdp.datagen domains/backpack --keep-stage3 CACHE
+    CACHE
+  at: '2026-12-15T18:12:31Z'
+  label: 'as poses.csv: the strap check at poses stage 3 chose where the classifier
+    was unsure'
+  from: 'two `tamp learn` runs'' caches of session 7: main''s (600 labels in rounds
+    of 40) and one of 1000 labels in rounds of 80 whose selection also spread labels
+    away from earlier ones (28 poses in both, kept once)'
