@@ -128,7 +128,6 @@ def test_a_broken_events_file_is_bad_input_before_anything_runs(tmp_path, capsys
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason="issue 14: at the seed-0 start the broken-arm policy executes at once (p = 0.44 last session, 0.33 with this session's policy; the nearest hanging-arm islands are not judged feasible enough), so the first visit makes no request (open)")
 def test_backpack_second_visit_starts_from_the_refined_q_weights(tmp_path):
     from tamp.executive import run_seeded
 
