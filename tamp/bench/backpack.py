@@ -186,7 +186,7 @@ def _frozen(spec, q, person, seeds, check, look=None) -> dict:
     return {"success": round(float(np.mean(ok)), 3), "actions": round(float(np.mean(acts)), 3)}
 
 
-HOLDOUT_SEEDS = (13, 29)  # fresh pose draws: no pool or training draw uses them; 13 is the headline, 29 a second check
+HOLDOUT_SEEDS = (13, 29, 41)  # fresh pose draws: no pool or training draw uses them; 13 is the headline, 29 and 41 more checks
 
 
 def classifier_block(spec, s1, n: int) -> dict:
