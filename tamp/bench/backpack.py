@@ -1,8 +1,9 @@
 """Backpack request MDP (seed 000), pybullet first.
 
-- ``sim``: the deployed policy (what `tamp learn` caches: stages 1-3, Q(EXECUTE) approximated as in
-  the paper) run by the executive in the pybullet world, 100 seeds per shipped person, with the
-  paper's Table I beside 10-trial blocks; the fraction of start poses already feasible.
+- ``sim``: the deployed policy (what `tamp learn` caches: stages 1-3, Q(EXECUTE) as the domain's
+  ``exact_execute`` sets it: exact in the shipped domain) run by the executive in the pybullet world,
+  100 seeds per shipped person, with the paper's Table I beside 10-trial blocks; the fraction of start
+  poses already feasible.
 - ``variants``: the paper's variant and the exact variant (Q(EXECUTE) = its average cost) frozen,
   side by side on the same pybullet seeds; the baseline executes at once (no requests).
 - ``classifier``: the deployed and the stage-1 classifiers on 200 fresh pybullet-labelled poses
@@ -185,7 +186,7 @@ def _frozen(spec, q, person, seeds, check, look=None) -> dict:
     return {"success": round(float(np.mean(ok)), 3), "actions": round(float(np.mean(acts)), 3)}
 
 
-HOLDOUT_SEEDS = (13, 29)  # fresh pose draws: no pool or training draw uses them; 13 is the headline, 29 a second check
+HOLDOUT_SEEDS = (13, 29, 41)  # fresh pose draws: no pool or training draw uses them; 13 is the headline, 29 and 41 more checks
 
 
 def classifier_block(spec, s1, n: int) -> dict:

@@ -143,3 +143,28 @@ def test_the_decision_backs_each_request_up_once_through_the_response_model(doma
             assert v[i, a] == pytest.approx(want)
         assert v[i, -1] == pytest.approx(q.values(x[i])[0, -1])
     assert (look.greedy(q, x) == v.argmin(axis=1)).all()
+
+
+def test_kept_stage3_labels_are_added_once_and_start_stage3_and_key_the_cache(tmp_path, monkeypatch):
+    from types import SimpleNamespace
+
+    import tamp.request_mdp.learn as learn
+    from tamp.request_mdp.active import labelled_so_far
+    from tamp.request_mdp.datagen import keep_stage3
+    from tamp.request_mdp.models import read_poses
+
+    d = tmp_path / "backpack"
+    shutil.copytree(ROOT, d, ignore=shutil.ignore_patterns("cache"))
+    spec = load_domain(d).spec
+    stage1_poses, stage1_labels = read_poses(spec.data.poses)
+    kept_poses, kept_labels = read_poses(spec.data.stage3)
+    key = learn.cache_key(spec, 0, 150)
+    new = np.array([[0.5, 0.1 * k, 0.45, 0.5, 0.0, 0.15, 0.5, 0.0, -0.1] for k in range(3)])
+    cache = (np.concatenate([stage1_poses, kept_poses[:5], new]), np.concatenate([stage1_labels, kept_labels[:5], [1, 0, 1]]))
+    monkeypatch.setattr(learn, "load_stage1", lambda path: SimpleNamespace(labelled=cache))
+    keep_stage3(spec, [tmp_path / "a.npz", tmp_path / "b.npz"], "test")  # the same labels twice: kept once
+    poses, labels = read_poses(spec.data.stage3)
+    assert len(labels) == len(kept_labels) + 3 and np.allclose(poses[-3:], new) and list(labels[-3:]) == [1, 0, 1]
+    _poses, known, kept = labelled_so_far(spec)
+    assert kept == len(kept_labels) + 3 and len(known) == len(stage1_labels) + kept
+    assert learn.cache_key(spec, 0, 150) != key  # new kept labels retrain the policy
