@@ -35,6 +35,22 @@ def _ana(domain):
     return domain.load_user(DOMAIN.parent / "users" / "ana.yaml")
 
 
+def _place_base(w) -> None:
+    """Close the worker's first subtask (the base in the jig) as done unhelped."""
+    from tamp.assistive.model import WAIT
+    from tamp.assistive.state import Attempt
+
+    w._close_subtask(Attempt(WAIT, WAIT, 5.0, "waited", 0.0, "place_base()"), [])
+
+
+def _at_drill(w) -> None:
+    """The base placed and the worker settled: drill(left) is the active subtask."""
+    _place_base(w)
+    while w.person.moving:
+        w._tick()
+    assert w.sim.skill.label == "drill(left)"
+
+
 def _episode(domain, seed: int, fresh: bool = False):
     from tamp.assistive import world_sim
     from tamp.assistive.baselines import run_fixed
@@ -193,13 +209,12 @@ def test_a_safety_stop_while_returning_a_tool_ends_the_step(domain):
     motion after the stop is the way home (the drill stays in the gripper), nothing else is tidied or prepared."""
     from robots.safety import Violation
     from tamp.assistive.model import WAIT
-    from tamp.assistive.state import Attempt
     from tamp.sdk import Step
 
     w = open_world(domain, WorldConfig("sim", _ana(domain), np.random.default_rng(4), ()))
     try:
         assert w.sim.skill.label == "place_base()"
-        w._close_subtask(Attempt(WAIT, WAIT, 5.0, "waited", 0.0, "place_base()"), [])  # the base in the jig
+        _place_base(w)
         w._set_down("drill", dict(w.settings.set_down))  # as if ana had drilled
         monitor, motions = w.robot.monitor, []
         reset, check = monitor.reset, monitor.check
@@ -249,17 +264,12 @@ def test_a_rejected_hold_rises_off_the_part_before_the_way_home(domain):
     """ben (sore wrist) takes the part away from the stabilising hold at drill(left): the rejection is recognised,
     the fingers leave the part straight up the way they came down, and only then does the transit home start,
     all of it monitored and clear of his hand (the old way home started beside it and was stopped at once)."""
-    from tamp.assistive.model import WAIT
-    from tamp.assistive.state import Attempt
     from tamp.sdk import Step
 
     ben = domain.load_user(DOMAIN.parent / "users" / "ben_sore.yaml")
     w = open_world(domain, WorldConfig("sim", ben, np.random.default_rng(21), ()))
     try:
-        w._close_subtask(Attempt(WAIT, WAIT, 5.0, "waited", 0.0, "place_base()"), [])  # the base in the jig
-        while w.person.moving:
-            w._tick()
-        assert w.sim.skill.label == "drill(left)"
+        _at_drill(w)
         paths = _tool_paths(w)
         result = w.execute(Step("hold_part", ("hold_part_ben", "drill(left)"), motion=True))
         assert result.status.value == "succeeded" and result.motion["violations"] == []
@@ -282,16 +292,11 @@ def test_a_hold_is_monitored_and_stopped_when_the_worker_comes_too_close(domain)
     (the seated person's pulling-back posture, which sweeps through the arm at this bench). The hold is a monitored
     motion: the stop ends it, the step is STOPPED with the hold's violation, and the arm still rises off the part
     and goes home. The old hold measured nothing and the subtask ended helped."""
-    from tamp.assistive.model import WAIT
-    from tamp.assistive.state import Attempt
     from tamp.sdk import Step
 
     w = open_world(domain, WorldConfig("sim", _ana(domain), np.random.default_rng(7), ()))
     try:
-        w._close_subtask(Attempt(WAIT, WAIT, 5.0, "waited", 0.0, "place_base()"), [])
-        while w.person.moving:
-            w._tick()
-        assert w.sim.skill.label == "drill(left)"
+        _at_drill(w)
         w.start(Step("hold_part", ("hold_part_ana", "drill(left)"), motion=True))
         reached = False
         while not w.update().status.ended:
@@ -316,12 +321,11 @@ def test_the_free_arm_never_holds_the_worker_back(domain):
     subtask is done while the arm is on its way home: it closes then, after exactly the work it needed, not when
     the arm arrives (the old way home held her at 99.9 % until then)."""
     from tamp.assistive.model import WAIT
-    from tamp.assistive.state import Attempt
     from tamp.sdk import Step
 
     w = open_world(domain, WorldConfig("sim", _ana(domain), np.random.default_rng(4), ()))
     try:
-        w._close_subtask(Attempt(WAIT, WAIT, 5.0, "waited", 0.0, "place_base()"), [])
+        _place_base(w)
         w._set_down("drill", dict(w.settings.set_down))  # as if ana had drilled
         while w.person.moving:
             w._tick()
@@ -342,16 +346,11 @@ def test_a_tool_prepared_when_the_worker_moved_on_is_handed_over_from_where_it_i
     """ana takes the drill; the free arm prepares the driver the policy expects for fasten(left) next. She finishes
     drilling while it is lifted: the arm does not go home and back, it waits there with the driver (watched for
     her clearance) and the next step hands it over from there, without a pick."""
-    from tamp.assistive.model import WAIT
-    from tamp.assistive.state import Attempt
     from tamp.sdk import Step
 
     w = open_world(domain, WorldConfig("sim", _ana(domain), np.random.default_rng(4), ()))
     try:
-        w._close_subtask(Attempt(WAIT, WAIT, 5.0, "waited", 0.0, "place_base()"), [])
-        while w.person.moving:
-            w._tick()
-        assert w.sim.skill.label == "drill(left)"
+        _at_drill(w)
         w.sim.work = 6.5  # s: done during the driver's pick
         first = w.execute(Step("hand_tool", ("hand_tool_ana", "drill(left)", "hand_tool", "fasten(left)"), motion=True))
         assert first.status.value == "succeeded" and "prepared the driver" in first.events
