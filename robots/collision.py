@@ -172,6 +172,16 @@ class CollisionChecker:
                     best = min(best, pt[8])
         return best
 
+    def monitored_person_distance(self, tick: int) -> float:
+        """The safety monitor's person check at tick ``tick``: anything within 0.2 m exactly every tick,
+        the true clearance up to 1 m every 10th; inf when nothing is within the short horizon (unknown
+        beyond it, not "at" it)."""
+        horizon = 1.0 if tick % 10 == 0 else 0.2
+        dist = self.person_distance(horizon=horizon)
+        if dist >= horizon:
+            dist = float("inf") if horizon < 1.0 else horizon
+        return dist
+
     def penetration(self) -> tuple[float, str]:
         """Deepest penetration (negative distance) of the robot links into anything, with its name."""
         from .bullet import p

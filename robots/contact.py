@@ -124,11 +124,8 @@ class ContactHold:
         """The monitor's person check of this tick: within 0.2 m exactly every tick, up to 1 m every 10th."""
         from .safety import Violation
 
-        st, checker = self.stats, self.robot.checker
-        horizon = 1.0 if self._tick % 10 == 0 else 0.2
-        d = checker.person_distance(horizon=horizon)
-        if d >= horizon:  # nothing within the horizon: unknown beyond it, not "at" it
-            d = float("inf") if horizon < 1.0 else horizon
+        st = self.stats
+        d = self.robot.checker.monitored_person_distance(self._tick)
         st.min_person_distance = min(st.min_person_distance, d)
         limit = self.robot.monitor.min_person_distance
         if d < limit and not st.violations:

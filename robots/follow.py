@@ -305,11 +305,7 @@ class Motion:
         self._commanded.append(q)
         tool = s.robot.tool_pose()[:3, 3]
         self._tool.append(tool)
-        # every tick: anything within 0.2 m exactly; every 10th tick: the true clearance up to 1 m
-        horizon = 1.0 if (len(self._tool) + 1) % 10 == 0 else 0.2
-        dist = robot.checker.person_distance(horizon=horizon)
-        if dist >= horizon:  # nothing within the horizon: unknown beyond it, not "at" it
-            dist = float("inf") if horizon < 1.0 else horizon
+        dist = robot.checker.monitored_person_distance(len(self._tool) + 1)
         bad = robot.monitor.check(self._t, s.robot.q() if s.dynamics else q, tool, dist)
         if bad and robot.stop_on_violation:
             self._end(MotionStatus.STOPPED, bad[0].describe())
