@@ -84,13 +84,19 @@ def sim_block(domain, seeds) -> dict:
         mine = episodes[k * len(seeds):(k + 1) * len(seeds)]
         r, a, raises, ok = (np.array(c, dtype=float) for c in zip(*(e[:4] for e in mine)))
         start_ok = [e[4] for e in mine]
+        causes = [e[5] for e in mine if e[5]]
+        p_exec = np.array([e[6] for e in mine])
+        ran = ~np.isnan(p_exec)
         blocks = [{"reward": _ms(r[i:i + 10], "std"), "actions": _ms(a[i:i + 10], "std"),
                    "success": round(float(ok[i:i + 10].mean()), 2)} for i in range(0, len(r) - 9, 10)]
         users[path.stem] = {"episodes": len(r), "success": round(float(ok.mean()), 4),
                             "success_se": round(float(ok.std(ddof=1) / np.sqrt(len(ok))), 4),
                             "actions": _ms(a), "reward": _ms(r), "raise_requests": round(float(raises.mean()), 3),
                             "start_feasible_in_pybullet": round(float(np.mean(start_ok)), 3),
-                            "declared_costs": dict(user.costs), "table1_blocks": blocks}
+                            "declared_costs": dict(user.costs), "table1_blocks": blocks,
+                            "failures": {c: causes.count(c) for c in FAILURE_CAUSES if c in causes},
+                            "mean_p_success_where_executed": {
+                                "succeeded": _mean(p_exec[ran & (ok > 0)]), "failed": _mean(p_exec[ran & (ok == 0)])}}
     return {"world": "sim (pybullet, executive, in-episode refinement)", "seeds_per_user": len(seeds),
             "paper_table1": PAPER_TABLE1, "users": users,
             "cpu_seconds": round(time.process_time() - t0, 1), "wall_seconds": round(time.perf_counter() - w0, 1)}
@@ -112,9 +118,11 @@ def _worker_check(spec):
 
 def sim_episode(item: tuple[str, int]) -> tuple:
     """One pybullet episode (user file, seed) as a sweep job: (reward, actions, raise requests, success,
-    whether the start pose was feasible); the world and its pybullet client are the episode's, the strap
-    check's client the worker's."""
+    whether the start pose was feasible, why it failed (:func:`failure_cause`, "" on success), the deployed
+    classifier's p(success) where EXECUTE ran (nan when it did not)); the world and its pybullet client
+    are the episode's, the strap check's client the worker's."""
     from ..executive import run_seeded
+    from ..request_mdp.learn import load_or_train
 
     path, seed = item
     domain = _worker_domain()
@@ -122,8 +130,36 @@ def sim_episode(item: tuple[str, int]) -> tuple:
     user = domain.load_user(Path(path))
     ep = run_seeded(domain, user, "sim", seed)
     first = ep.lines[0].state
-    feasible = _worker_check(spec).feasible(np.array(first["shoulder"] + first["elbow"] + first["hand"]))
-    return (*_episode_reward(spec, user, ep), bool(ep.succeeded), bool(feasible))
+    feasible = _worker_check(spec).feasible(_pose(first))
+    cause = failure_cause(spec, ep)
+    executed = [line for line in ep.lines if line.step is not None and line.step.action == spec.execute.name]
+    p_exec = float(load_or_train(spec)[1].classifier.probability(_pose(executed[-1].state)[None])[0]) if executed else float("nan")
+    return (*_episode_reward(spec, user, ep), bool(ep.succeeded), bool(feasible), cause, p_exec)
+
+
+def _pose(state: dict) -> np.ndarray:
+    return np.array(state["shoulder"] + state["elbow"] + state["hand"])
+
+
+# Why a pybullet episode failed, from the EXECUTE step's result (SimWorld.run_strap): the strap check
+# said no at the pose the policy executed at (the classifier was wrong there), the transit to the arm,
+# the safety monitor, a motion that ran but left the strap off, or no EXECUTE within max_steps.
+FAILURE_CAUSES = ("strap check infeasible where executed", "no path to the arm", "safety stop",
+                  "motion ran, strap not on", "stopped by the executive", "no execute within max_steps")
+
+
+def failure_cause(spec, episode) -> str:
+    """One of FAILURE_CAUSES for a failed episode, "" for a successful one."""
+    if episode.succeeded:
+        return ""
+    runs = [line for line in episode.lines if line.step is not None and line.step.action == spec.execute.name]
+    if not runs:
+        return FAILURE_CAUSES[5]
+    r = runs[-1].result
+    status = r.status.value
+    if status == "failed":
+        return FAILURE_CAUSES[1] if r.reason.startswith("no path to the arm") else FAILURE_CAUSES[0]
+    return {"stopped": FAILURE_CAUSES[2], "preempted": FAILURE_CAUSES[4]}.get(status, FAILURE_CAUSES[3])
 
 
 def variants_block(domain, s1, seeds) -> dict:
@@ -323,6 +359,10 @@ def _claims(r: dict) -> dict:
     v = r["second_visit"]["raise_requests_per_episode"]
     claims["second_visit_raises<=half_first"] = v["second_visit"] <= 0.5 * v["first_visit"]
     return claims
+
+
+def _mean(a) -> float | None:
+    return round(float(np.mean(a)), 3) if len(a) else None
 
 
 def _ms(a, spread: str = "se") -> dict:

@@ -391,3 +391,27 @@ def test_broken_arm_user_is_helped_in_the_pybullet_world_sometimes(domain):
     user = domain.load_user(domain.spec.users / "broken_arm.yaml")
     eps = [run_seeded(domain, user, "sim", s) for s in range(20)]
     assert sum(e.succeeded for e in eps) >= 8
+
+
+def test_bench_names_why_each_pybullet_episode_failed(domain):
+    """The sim block's failure breakdown reads the EXECUTE step's result: each cause of SimWorld.run_strap."""
+    from types import SimpleNamespace as NS
+
+    from tamp.bench.backpack import FAILURE_CAUSES, failure_cause
+    from tamp.sdk import Step, StepResult, StepStatus
+
+    def episode(ok, *results):
+        lines = [NS(step=Step(action="move_left"), result=StepResult(StepStatus.SUCCEEDED))]
+        lines += [NS(step=Step(action="execute"), result=r) for r in results]
+        return NS(succeeded=ok, lines=lines)
+
+    spec = domain.spec
+    assert failure_cause(spec, episode(True, StepResult(StepStatus.SUCCEEDED))) == ""
+    assert failure_cause(spec, episode(False)) == "no execute within max_steps"
+    cases = [(StepResult(StepStatus.FAILED, reason="no IK solution for waypoint 2 (5.0 cm, 3 deg off)"), 0),
+             (StepResult(StepStatus.FAILED, reason="no path to the arm: timeout"), 1),
+             (StepResult(StepStatus.STOPPED, reason="person too close"), 2),
+             (StepResult(StepStatus.SUCCEEDED, reason="the tool ended 6 cm from the shoulder"), 3),
+             (StepResult(StepStatus.PREEMPTED, reason="stop"), 4)]
+    for result, k in cases:
+        assert failure_cause(spec, episode(False, result)) == FAILURE_CAUSES[k]
