@@ -21,6 +21,7 @@ import numpy as np
 from .mdp import Choice
 
 TIE = 1e-8
+LEAK = 1e-12  # a state whose moves sum to less than 1 - LEAK leaves the chain (to a goal, a give-up, ...)
 
 Expansion = Sequence[tuple[Choice, Sequence[tuple[float, int]]]]
 
@@ -100,30 +101,51 @@ def chain_stats(start: int, step: Callable[[int], Sequence[tuple[float, int]] | 
     return order, np.clip(g, 0.0, 1.0), steps  # a solve's rounding must not report P = 1.0000000000000004
 
 
+def solve_transient(q, rhs: Sequence[np.ndarray]) -> list[np.ndarray] | None:
+    """x with (I - q) x = b for each b in ``rhs``, where ``q`` (n x n, sparse) holds the probabilities of
+    moving between the n states; None when some state can never leave them (a closed loop, so I - q is
+    singular) or the solve fails. The loop check comes first because SuperLU (scipy 1.17) reads
+    uninitialised memory on some singular systems and can segfault instead of reporting them."""
+    import scipy.sparse as sp
+    import scipy.sparse.csgraph as csgraph
+    import scipy.sparse.linalg as spl
+
+    q = sp.coo_matrix(q)
+    n = q.shape[0]
+    leaving = np.flatnonzero(np.asarray(q.sum(axis=1)).ravel() < 1.0 - LEAK)
+    edge = q.data > 0
+    # the states that can reach a leaving one: breadth-first from a virtual exit, along reversed moves
+    reverse = sp.csr_matrix((np.ones(edge.sum() + len(leaving)),
+                             (np.r_[q.col[edge], np.full(len(leaving), n)], np.r_[q.row[edge], leaving])),
+                            shape=(n + 1, n + 1))
+    if len(csgraph.breadth_first_order(reverse, n, directed=True, return_predecessors=False)) < n + 1:
+        return None
+    a = (sp.identity(n, format="csc") - q.tocsc()).tocsc()
+    with warnings.catch_warnings():  # ill-conditioned chains are judged by the callers' own checks
+        warnings.simplefilter("ignore")
+        try:
+            return [np.atleast_1d(spl.spsolve(a, np.asarray(b, dtype=float))) for b in rhs]
+        except RuntimeError:
+            return None
+
+
 def _absorption(n: int, rows: list[int], cols: list[int], vals: list[float], goal: np.ndarray,
              absorbing: list[bool]) -> tuple[np.ndarray, np.ndarray]:
     """Sparse solve (a dense one cost 0.27 CPU-s at 1,500 states, this 0.003), falling back to
     fixed-point iteration for improper chains."""
     import scipy.sparse as sp
-    import scipy.sparse.linalg as spl
 
     t = sp.csr_matrix((vals, (rows, cols)), shape=(n, n))
     transient = ~goal & ~np.array(absorbing)
     tt = t[transient][:, transient]
     to_goal = np.asarray(t[transient][:, goal].sum(axis=1)).ravel()
-    a = sp.identity(tt.shape[0], format="csc") - tt.tocsc()
     g = np.zeros(n)
     steps = np.zeros(n)
     g[goal] = 1.0
-    with warnings.catch_warnings():  # a singular system (a sure loop) is answered below, not warned about
-        warnings.simplefilter("ignore")
-        try:
-            g[transient] = spl.spsolve(a, to_goal)
-            steps[transient] = spl.spsolve(a, np.ones(tt.shape[0]))
-            if np.all(np.isfinite(g)) and np.all(np.isfinite(steps)):
-                return g, steps
-        except RuntimeError:
-            pass
+    solved = solve_transient(tt, [to_goal, np.ones(tt.shape[0])])
+    if solved is not None and all(np.all(np.isfinite(x)) for x in solved):
+        g[transient], steps[transient] = solved
+        return g, steps
     gt, st = np.zeros(tt.shape[0]), np.zeros(tt.shape[0])
     for _ in range(100_000):  # improper parts keep growing expected steps; cap them
         ng, ns = tt @ gt + to_goal, tt @ st + 1.0
@@ -141,7 +163,6 @@ def policy_values(start: int, step: Callable[[int], tuple[float, Sequence[tuple[
     up (-penalty) where ``step`` is None: ``step(s)`` is (reward, transitions). With -penalty (giving up
     at once), lower bounds on the optimal values."""
     import scipy.sparse as sp
-    import scipy.sparse.linalg as spl
 
     order, index, rows, cols, vals, b = [start], {start: 0}, [], [], [], []
     k = 0
@@ -158,12 +179,7 @@ def policy_values(start: int, step: Callable[[int], tuple[float, Sequence[tuple[
             vals.append(p)
         k += 1
     n = len(order)
-    a = sp.identity(n, format="csc") - sp.csc_matrix((vals, (rows, cols)), shape=(n, n))
-    with warnings.catch_warnings():  # a singular system (a sure loop) is answered below, not warned about
-        warnings.simplefilter("ignore")
-        try:
-            x = np.atleast_1d(spl.spsolve(a, np.array(b)))
-        except RuntimeError:
-            x = np.full(n, -np.inf)
+    solved = solve_transient(sp.csr_matrix((vals, (rows, cols)), shape=(n, n)), [np.array(b)])
+    x = np.full(n, -np.inf) if solved is None else solved[0]
     # a policy that may loop forever has no finite value: counted as giving up, which is always possible
     return dict(zip(order, np.where(np.isfinite(x), x, -penalty).tolist()))

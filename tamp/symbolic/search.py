@@ -23,12 +23,11 @@ atoms no reachable action reads share one node and one value. Callers may ask ab
 from __future__ import annotations
 
 import logging
-import warnings
 from typing import Callable
 
 import numpy as np
 
-from .bellman import choose, choose_rows
+from .bellman import choose, choose_rows, solve_transient
 from .clock import Deadline
 from .mdp import Choice, GroundMDP
 from .vi import StateLimit
@@ -320,7 +319,6 @@ class SearchGraph:
         (1.8e-10 at triangle p70's -555), which backups since then may have removed and a second solve
         would put back, so the search never met its 1e-10 residual."""
         import scipy.sparse as sp
-        import scipy.sparse.linalg as spl
 
         n = len(ids)
         where = np.full(len(v), -1, dtype=np.int64)
@@ -342,17 +340,14 @@ class SearchGraph:
         if system == self._last_system:
             return False
         self._last_system = system
-        a = (sp.identity(n, format="csr")
-             - sp.csr_matrix((prob[inside], (src[inside], where[succ[inside]])), shape=(n, n))).tocsc()
-        with warnings.catch_warnings():  # a singular system (an improper loop) is answered below
-            warnings.simplefilter("ignore")
-            try:
-                x = np.atleast_1d(spl.spsolve(a, b))
-            except RuntimeError:
-                return False
-        # an improper greedy policy (a loop that never ends) gives a singular or ill-conditioned system
+        q = sp.csr_matrix((prob[inside], (src[inside], where[succ[inside]])), shape=(n, n))
+        solved = solve_transient(q, [b])  # None: an improper greedy policy (a loop that never ends)
+        if solved is None:
+            return False
+        x = solved[0]
+        # an ill-conditioned system (a loop that almost never ends) gives no usable solution either
         if not np.all(np.isfinite(x)) or np.any(x > 1e-9) or np.any(x < -1e3 * self.mdp.penalty - 1e6) \
-                or not np.allclose(a @ x, b, rtol=0.0, atol=1e-8):
+                or not np.allclose(x - q @ x, b, rtol=0.0, atol=1e-8):
             return False
         v[ids] = np.maximum(x, -self.mdp.penalty)
         self.upper_bounds = False
