@@ -3,7 +3,7 @@
 - ``sim``: the deployed policy (what `tamp learn` caches: stages 1-3, Q(EXECUTE) as the domain's
   ``exact_execute`` sets it: exact in the shipped domain) run by the executive in the pybullet world,
   100 seeds per shipped person, with the paper's Table I beside 10-trial blocks; the fraction of start
-  poses already feasible.
+  poses already feasible; why each failed episode failed and the classifier's p(success) where EXECUTE ran.
 - ``variants``: the paper's variant and the exact variant (Q(EXECUTE) = its average cost) frozen,
   side by side on the same pybullet seeds; the baseline executes at once (no requests).
 - ``classifier``: the deployed and the stage-1 classifiers on 200 fresh pybullet-labelled poses
