@@ -67,7 +67,7 @@ def convergence(runs: list[dict], alpha: float, updates: int = 15) -> dict:
             for s in subs:
                 last = s.attempts[-1]
                 if len(s.attempts) == 1 and last.outcome in ("helped", "waited"):
-                    seqs.setdefault((s.skill, last.instantiation), []).append(last.seconds)
+                    seqs.setdefault((s.skill, last.instantiation), []).append(s.transition_seconds()[0])
         for key, ds in seqs.items():
             if len(ds) < max(updates, 20):
                 continue

@@ -190,9 +190,9 @@ class Learner:
         L, notes = self.layers, []
         skill_name = sub.skill.split("(")[0]
         after = False  # whether a rejection came before in this subtask
-        for att in sub.attempts:
+        for att, seconds in zip(sub.attempts, sub.transition_seconds()):  # d(s), the lead-in on the first transition
             if att.behaviour == WAIT:
-                v = L.update_duration(sub.leader, sub.skill, duration_key(WAIT, after), att.seconds)
+                v = L.update_duration(sub.leader, sub.skill, duration_key(WAIT, after), seconds)
                 notes.append(f"R_duration({sub.skill}, wait) = {v:.2f}")
                 continue
             beh = self.model.behaviour(att.behaviour)
@@ -200,12 +200,12 @@ class Learner:
                 continue  # it was meant for another skill (the belief was wrong): says nothing about this one
             if att.outcome in ("rejected", "failed"):  # a failed motion is evidence against it here, as a rejection is
                 after = True
-                if L.record_attempt(sub.leader, sub.skill, att.behaviour, True, att.seconds):
+                if L.record_attempt(sub.leader, sub.skill, att.behaviour, True, seconds):
                     self.drops.append((sub.leader, sub.skill, att.behaviour))
                     notes.append(f"{att.behaviour} dropped for {sub.skill} ({L.settings.drop_after} rejections in a row)")
                 continue
-            L.record_attempt(sub.leader, sub.skill, att.behaviour, False, att.seconds)
-            v = L.update_duration(sub.leader, sub.skill, duration_key(att.instantiation, after), att.seconds)
+            L.record_attempt(sub.leader, sub.skill, att.behaviour, False, seconds)
+            v = L.update_duration(sub.leader, sub.skill, duration_key(att.instantiation, after), seconds)
             notes.append(f"R_duration({sub.skill}, {att.instantiation}) = {v:.2f}")
         return notes
 

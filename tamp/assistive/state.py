@@ -28,6 +28,14 @@ class Subtask:
     attempts: tuple[Attempt, ...]
     duration: float  # d(s): seconds spent in the task state
 
+    def transition_seconds(self) -> tuple[float, ...]:
+        """Seconds of each attempt's transition, together d(s): the first one starts with the task state, so it also
+        carries the lead-in (the worker already on this subtask while the arm still finished the step before: its
+        chores, its way home), which no attempt's own clock saw. Without it a choice whose preparation spills into
+        the task state would look cheaper than it is."""
+        lead_in = max(0.0, self.duration - sum(a.seconds for a in self.attempts))
+        return tuple(a.seconds + (lead_in if k == 0 else 0.0) for k, a in enumerate(self.attempts))
+
     def to_json(self) -> dict[str, Any]:
         return {"skill": self.skill, "leader": self.leader, "duration": round(self.duration, 3),
                 "attempts": [a.to_json() for a in self.attempts]}

@@ -84,6 +84,25 @@ def test_a_failed_motion_counts_against_the_behaviour_like_a_rejection(domain):
     assert learner.choose(state)[0].behaviour != first
 
 
+def test_the_duration_layer_learns_d_s_with_the_lead_in(domain):
+    """The seed's update uses d(s), the time spent in the task state. When the arm was still busy with the step
+    before (a tidy, its way home) the worker was already on this subtask: those seconds belong to the first
+    transition, else a choice whose chores spill into the task state looks cheaper than it is (pybullet)."""
+    from tamp.assistive.state import Attempt, Subtask
+
+    learner = domain.learner(replace(_user(domain, "ana"), name="ana_lead_in"))
+    wait = Subtask("wire()", "ana_lead_in", (Attempt("wait", "wait", 8.7, "waited", 0.0, "wire()"),), 12.3)
+    assert wait.transition_seconds() == pytest.approx((12.3,))
+    learner.absorb(wait)
+    assert learner.layers.duration_value("ana_lead_in", "wire()", "wait", 14.0) == (pytest.approx(-12.3), "own")
+    rejected = Subtask("wire()", "ana_lead_in", (Attempt("light", "light_ana", 2.0, "rejected", 0.9, "wire()"),
+                                                  Attempt("wait", "wait", 7.0, "waited", 0.0, "wire()")), 10.0)
+    assert rejected.transition_seconds() == pytest.approx((3.0, 7.0))  # the lead-in on the first transition only
+    learner.absorb(rejected)
+    assert learner.layers.lost_value("ana_lead_in", "wire()", "light", 99.0) == pytest.approx(-3.0)
+    assert learner.layers.duration_value("ana_lead_in", "wire()", "wait@after", 14.0) == (pytest.approx(-7.0), "own")
+
+
 def test_episode_reaches_goal_and_learning_helps(domain):
     user = replace(_user(domain, "ben"))
     times = []
