@@ -16,6 +16,8 @@ from pathlib import Path
 
 import numpy as np
 
+from ..goal_selection.acquisition import NOISE_EVENTS
+
 DOMAIN = Path(__file__).resolve().parents[2] / "domains" / "tidying" / "domain.yaml"
 PAPER_USERS = ("top_right", "pink_bottom_left")
 USERS = PAPER_USERS + ("colour_groups", "yellow_beside_blue")
@@ -50,15 +52,21 @@ PAPER_TABLE_1 = [
 ]
 
 
-def _table_1(outcomes: list[list[tuple[str, ...]]]) -> dict:
+def _table_1(outcomes: list[list[tuple[str, ...]]], noise: list[list[list[list[str]]]]) -> dict:
     """Interaction efficiency as in the paper: instructions the robot carried out as meant over all
-    instructions, from every teaching interaction of every repeat."""
+    instructions, from every teaching interaction of every repeat; beside it, how often each kind of
+    the teacher's noise struck an instruction and how often that instruction then failed (a slip the
+    parser reads right, or a placement one cell off that stays where the person meant, is no failure)."""
     flat = [o for rep in outcomes for inter in rep for o in inter]
+    events = [e for rep in noise for inter in rep for e in inter]
     per_task = [len(inter) for rep in outcomes for inter in rep]
     n = len(flat)
+    struck = {kind: {"instructions": sum(kind in e for e in events),
+                     "failed": sum(kind in e and o != "success" for e, o in zip(events, flat))}
+              for kind in NOISE_EVENTS}
     return {"instructions": n, "instructions_per_task_median": float(np.median(per_task)) if per_task else None,
             "robot_failures": flat.count("robot failure"), "language_failures": flat.count("language failure"),
-            "efficiency": round(flat.count("success") / n, 3) if n else None}
+            "efficiency": round(flat.count("success") / n, 3) if n else None, "noise_struck": struck}
 
 
 def _features_vs_rule(user, names: list[str], selected: list[list[str]]) -> dict:
@@ -114,7 +122,8 @@ def acquisition_repeat(job: AcquisitionJob) -> dict:
     acq = acquire(user, base, np.random.default_rng(seed), domain.parts.profile, anneal,
                   tests=tests, until_good=False, max_interactions=job.interactions)
     record = {"user": job.user, "repeat": job.repeat, "curve": [float(f) for f in acq.curve],
-              "outcomes": [list(o) for o in acq.outcomes], "names": list(acq.profile.names),
+              "outcomes": [list(o) for o in acq.outcomes], "noise": [[list(e) for e in inter] for inter in acq.noise],
+              "names": list(acq.profile.names),
               "selected": acq.profile.selected()}
     if job.ablations:
         same = held_out_scenes(base, job.test_scenes, np.random.default_rng(1000 + user.seed))
@@ -161,7 +170,7 @@ def _acquisition(domain, quick: bool) -> dict:
         entry = {"description": user.description, "paper_profile": name in PAPER_USERS, "noise": user.noise.as_dict(),
                  "test_scenes": jobs[0].test_scenes, "test_objects": [3, 6], "repeats": len(curves),
                  "target_fraction": user.target_fraction, **_curve_stats(curves, user.target_fraction),
-                 "table_1": _table_1([r["outcomes"] for r in mine]),
+                 "table_1": _table_1([r["outcomes"] for r in mine], [r["noise"] for r in mine]),
                  "features_vs_rule": _features_vs_rule(user, mine[0]["names"], [r["selected"] for r in mine])}
         ablated = [r for r in mine if "same_curve" in r]
         if ablated:

@@ -48,6 +48,13 @@ class Interaction:
     scene: Scene = field(compare=False)
     outcomes: tuple[str, ...] = ()  # per instruction: success | robot failure | language failure
     tidy_at_end: bool = False  # the scene was tidy to the person when the interaction ended
+    noise: tuple[tuple[str, ...], ...] = ()  # per instruction: the teacher's noise that struck it (NOISE_EVENTS)
+
+
+# What struck one instruction, so Table 1's accounting can say which noise turned into failures: a
+# slip of the tongue, words heard that parse differently from the words meant (or not at all), and
+# a placement that came to rest on a neighbouring cell.
+NOISE_EVENTS = ("slip", "parsed otherwise", "misplaced")
 
 
 def select_goal(profile: Profile, scene: Scene, state: TidyState, rng: np.random.Generator,
@@ -89,13 +96,15 @@ def interact(user: SimUser, scene: Scene, state: TidyState, profile: Profile | N
         accepted = user.label(scene, goal.cells, rng)
         records.append((goal.cells, int(accepted)))
     records.append((state.cells, int(user.label(scene, state.cells, rng))))
-    history, said, spoken, outcomes = History(), [], [], []
+    history, said, spoken, outcomes, noise = History(), [], [], [], []
     for _ in range(max_instructions):
         utt = user.instruction(scene, state, said, rng)
         if utt is None:
             break
         spoken.append(utt.text)
         heard = parse(utt.text, scene.classes)
+        misheard = not heard.ok or heard.clauses != parse(utt.clean, scene.classes).clauses
+        events = ["slip"] * (utt.text != utt.clean) + ["parsed otherwise"] * misheard
         res = resolve(heard, scene, state, history)
         history = res.history
         before = state
@@ -105,9 +114,12 @@ def interact(user: SimUser, scene: Scene, state: TidyState, profile: Profile | N
                 log.debug("command %r gave an inapplicable step %s: %s", utt.text, step.label(), why)
                 break
             state = _misplace(scene, nxt, step, rng, user.noise.misplace)
+            if state != nxt:
+                events.append("misplaced")
+        noise.append(tuple(events))
         if _did_as_meant(scene, before, state, utt):
             outcomes.append("success")
-        elif not heard.ok or heard.clauses != parse(utt.clean, scene.classes).clauses:
+        elif misheard:
             outcomes.append("language failure")
         else:
             outcomes.append("robot failure")
@@ -117,7 +129,7 @@ def interact(user: SimUser, scene: Scene, state: TidyState, profile: Profile | N
     if tidy != (rng.random() < user.noise.mislabel):  # "this is tidy", said (or held back) by mistake
         spoken.append("this is tidy")
         records[-1] = (state.cells, 1)
-    return Interaction(tuple(records), tuple(spoken), accepted, scene, tuple(outcomes), tidy)
+    return Interaction(tuple(records), tuple(spoken), accepted, scene, tuple(outcomes), tidy, tuple(noise))
 
 
 def _misplace(scene: Scene, state: TidyState, step, rng: np.random.Generator, rate: float) -> TidyState:
@@ -192,6 +204,7 @@ class Acquired:
     interactions: int
     profiles: list[Profile] = field(default_factory=list)  # after each interaction
     outcomes: list[tuple[str, ...]] = field(default_factory=list)  # per interaction, per instruction
+    noise: list[tuple[tuple[str, ...], ...]] = field(default_factory=list)  # per interaction, per instruction
 
 
 def acquire(user: SimUser, base: Scene, rng: np.random.Generator, profile_config: ProfileConfig = ProfileConfig(),
@@ -211,6 +224,7 @@ def acquire(user: SimUser, base: Scene, rng: np.random.Generator, profile_config
     spoken: list[int] = []
     history: list[Profile] = []
     outcomes: list[tuple[str, ...]] = []
+    noise: list[tuple[tuple[str, ...], ...]] = []
     limit = max_interactions or user.interactions
     k = 0
     for k in range(1, limit + 1):
@@ -223,10 +237,11 @@ def acquire(user: SimUser, base: Scene, rng: np.random.Generator, profile_config
         history.append(profile)
         spoken.append(len(inter.instructions))
         outcomes.append(inter.outcomes)
+        noise.append(inter.noise)
         if tests is not None:
             curve.append(success_rate(user, profile, tests, np.random.default_rng(scoring), anneal_config))
             log.info("%s: interaction %d, %d instructions, success %.2f", user.name, k, len(inter.instructions),
                      curve[-1])
             if until_good and curve[-1] >= user.target_fraction:
                 break
-    return Acquired(profile, data, curve, spoken, k, history, outcomes)
+    return Acquired(profile, data, curve, spoken, k, history, outcomes, noise)

@@ -150,3 +150,25 @@ def test_imprecise_placements_land_next_to_the_named_cell(base):
     moved = [_misplace(scene, state, step, rng, 1.0).cells[0] for _ in range(20)]
     assert all(c != g.cell(8, 4) and g.chebyshev(c, g.cell(8, 4)) == 1 for c in moved)
     assert _misplace(scene, state, step, rng, 0.0) == state
+
+
+def test_table_1_accounting_says_which_noise_struck_each_instruction(base):
+    """Why the corner teachers' efficiency is near 1.0: every placement that lands one cell off is
+    noted, and for a corner rule (within 2 of a corner, the robot placing on the free cell nearest
+    to it) most of them stay where the person meant, so they are no robot failure; every language
+    failure is an utterance heard otherwise than meant."""
+    from dataclasses import replace
+    from tamp.goal_selection.acquisition import NOISE_EVENTS
+    from tamp.goal_selection.users import Noise
+    clumsy = replace(TOP_RIGHT, noise=Noise(misplace=1.0, slips=1.0))
+    events, outcomes = [], []
+    for k in range(3):
+        scene, state = random_scene(base, 4, np.random.default_rng(k), ("block", "basket"), unique=True)
+        inter = interact(clumsy, scene, state, None, np.random.default_rng(k), FAST)
+        assert len(inter.noise) == len(inter.outcomes) and all(set(e) <= set(NOISE_EVENTS) for e in inter.noise)
+        events += inter.noise
+        outcomes += inter.outcomes
+    placed = [o for e, o in zip(events, outcomes) if "misplaced" in e]
+    assert len(placed) >= 6 and placed.count("success") > len(placed) / 2
+    assert all("slip" in e for e in events)  # every utterance has a word of four letters that slipped
+    assert all("parsed otherwise" in e for e, o in zip(events, outcomes) if o == "language failure")
