@@ -138,7 +138,9 @@ def acquisition_repeat(job: AcquisitionJob) -> dict:
 
 def acquisition_jobs(quick: bool, interactions: int, users=USERS, repeats: int | None = None,
                      test_scenes: int | None = None) -> list[AcquisitionJob]:
-    repeats = repeats or (1 if quick else 4)
+    # Eight repeats: the median of four is the mean of the 2nd and 3rd curves, so one repeat failing two of
+    # the thirteen test scenes pulls it under 90 %; eight make the median a statement about the learner.
+    repeats = repeats or (1 if quick else 8)
     n_tests = test_scenes or (4 if quick else 13)  # the paper's thirteen test images
     return [AcquisitionJob(name, r, n_tests, interactions, name in PAPER_USERS and r == 0 and not quick)
             for name in users for r in range(repeats)]
